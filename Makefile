@@ -1,0 +1,36 @@
+# One venv in the repo; every target that runs code depends on it being set up.
+VENV   := .venv
+PY     := $(VENV)/bin/python
+PIP    := $(VENV)/bin/pip
+STAMP  := $(VENV)/.installed
+
+.PHONY: setup test lint bench reproduce-figures clean
+
+setup: $(STAMP)
+
+# torch first, pinned to the CPU wheel on this machine's disk: a looser pin pulls a CUDA build.
+$(STAMP): pyproject.toml
+	python3 -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q torch==2.13.0
+	$(PIP) install -q -e '.[dev]'
+	touch $(STAMP)
+
+test: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/pytest
+
+lint: setup
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+bench: setup
+	$(PY) -m bench
+
+# The thesis's figures from fresh runs on defaults; each run writes runs/<command>/<stamp>/.
+reproduce-figures: setup
+	$(VENV)/bin/selfrep train-cpg
+	$(VENV)/bin/selfrep train-cpg signal=mixture
+
+clean:
+	rm -rf $(VENV) .pytest_cache .ruff_cache

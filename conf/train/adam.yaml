@@ -1,0 +1,3 @@
+method: adam
+epochs: 2000
+lr: 0.01

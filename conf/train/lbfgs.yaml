@@ -1,0 +1,2 @@
+method: lbfgs
+epochs: 200

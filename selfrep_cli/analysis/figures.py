@@ -1,0 +1,90 @@
+"""Figures of a training run: the MSE curve (thesis fig. 5.1) and the free run (fig. 5.2)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def plot_mse_curve(
+    epochs: Sequence[int],
+    train_mse: Sequence[float],
+    val_mse: Sequence[float | None],
+    title: str,
+    path: Path,
+) -> Path:
+    """Training and validation MSE per epoch on a log scale."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.0), constrained_layout=True)
+    ax.semilogy(epochs, train_mse, label="train", color="tab:blue")
+    if any(v is not None for v in val_mse):
+        ax.semilogy(
+            epochs,
+            [np.nan if v is None else v for v in val_mse],
+            label="validation (held-out tail)",
+            color="tab:orange",
+        )
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("mean squared error (scaled units)")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_free_run(
+    target: np.ndarray,
+    generated: np.ndarray,
+    dt: float,
+    period_steps: float,
+    servo_limit: float,
+    title: str,
+    path: Path,
+    periods_shown: float = 4.0,
+) -> Path:
+    """Closed-loop output against the training wave, per servo, at the start and the end.
+
+    The right-hand column is the end of the long free run, where a network that only
+    looked good at first has settled into whatever it really does.
+    """
+    steps, servos = generated.shape
+    span = min(steps // 2, max(round(periods_shown * period_steps), 10))
+    windows = [
+        ("start of free run", slice(0, span)),
+        ("end of free run", slice(steps - span, steps)),
+    ]
+    fig, axes = plt.subplots(
+        servos,
+        2,
+        figsize=(10, 1.9 * servos + 1.0),
+        sharey=True,
+        squeeze=False,
+        constrained_layout=True,
+    )
+    t = np.arange(steps) * dt
+    for row in range(servos):
+        for col, (label, win) in enumerate(windows):
+            ax = axes[row, col]
+            ax.plot(t[win], target[win, row], color="0.6", lw=2.2, label="training wave")
+            ax.plot(
+                t[win], generated[win, row], color="tab:red", lw=1.1, label="network, closed loop"
+            )
+            for lim in (-servo_limit, servo_limit):
+                ax.axhline(lim, color="k", lw=0.6, ls=":")
+            ax.set_ylabel(f"servo {row + 1} (rad)")
+            if row == 0:
+                ax.set_title(label)
+            if row == servos - 1:
+                ax.set_xlabel("time (s)")
+    axes[0, 0].legend(loc="upper right", fontsize="small")
+    fig.suptitle(title)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

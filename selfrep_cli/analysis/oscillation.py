@@ -1,0 +1,146 @@
+"""Does a trajectory keep oscillating, or fall to a fixed point?
+
+One measure for every closed-loop run (the FTDNN here, the MLP and recurrent network
+later), so that they are judged alike. Amplitudes are half the peak-to-peak range in an
+early and a late window; the period and the phase lags come from the spectrum of the
+second half, where transients have died out.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+SUSTAINED = "sustained"
+FIXED_POINT = "fixed_point"
+DECAYING = "decaying"
+DIVERGED = "diverged"
+
+
+@dataclass(frozen=True)
+class OscillationReport:
+    """Verdict and measurements; angles in the trajectory's units, times in steps."""
+
+    verdict: str
+    fixed_point: list[float] | None
+    amplitude_early: list[float]
+    amplitude_late: list[float]
+    amplitude_ratio: list[float | None]
+    period: float | None
+    phase_lag: list[float | None]
+    max_abs: float
+    within_limit: bool
+    servo_limit: float
+    window: int
+
+    def to_dict(self) -> dict[str, object]:
+        return asdict(self)
+
+
+def _half_range(x: np.ndarray) -> np.ndarray:
+    return (x.max(axis=0) - x.min(axis=0)) / 2.0
+
+
+def _spectrum(x: np.ndarray, pad: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """rfft of each de-meaned column, zero-padded for a finer frequency grid."""
+    n = x.shape[0]
+    spec = np.fft.rfft(x - x.mean(axis=0), n=n * pad, axis=0)
+    freqs = np.fft.rfftfreq(n * pad)
+    return spec, freqs
+
+
+def measure_oscillation(
+    trajectory: np.ndarray,
+    servo_limit: float = 0.5,
+    window: int | None = None,
+    amplitude_tolerance: float = 5e-3,
+    sustain_ratio: float = 0.5,
+) -> OscillationReport:
+    """Judge a (steps, servos) trajectory.
+
+    - `diverged`: it holds non-finite values;
+    - `fixed_point`: every servo's late amplitude is under `amplitude_tolerance`
+      (the point is the late mean);
+    - `sustained`: some servo still swings by at least the tolerance late on and keeps at
+      least `sustain_ratio` of its early amplitude;
+    - `decaying`: it still moves late on, but by less than that share.
+
+    `window` (steps, default a tenth of the run) sets the early and late windows.
+    `phase_lag[i]` is how many steps servo i+1 trails servo i at the dominant frequency.
+    """
+    traj = np.asarray(trajectory, dtype=float)
+    if traj.ndim == 1:
+        traj = traj[:, None]
+    steps, servos = traj.shape
+    window = window or max(steps // 10, 2)
+    if steps < 2 * window:
+        raise ValueError(f"{steps} steps is too short for two windows of {window}")
+
+    if not np.all(np.isfinite(traj)):
+        return OscillationReport(
+            DIVERGED, None, [], [], [], None, [], float("inf"), False, servo_limit, window
+        )
+
+    early = _half_range(traj[:window])
+    late = _half_range(traj[-window:])
+    ratio = [float(lt / er) if er > 0 else None for er, lt in zip(early, late, strict=True)]
+    moving = late >= amplitude_tolerance
+    max_abs = float(np.abs(traj).max())
+    within = bool(max_abs <= servo_limit + 1e-9)
+
+    if not moving.any():
+        return OscillationReport(
+            FIXED_POINT,
+            traj[-window:].mean(axis=0).tolist(),
+            early.tolist(),
+            late.tolist(),
+            ratio,
+            None,
+            [None] * (servos - 1),
+            max_abs,
+            within,
+            servo_limit,
+            window,
+        )
+
+    spec, freqs = _spectrum(traj[steps // 2 :])
+    lead = int(np.argmax(late))
+    peak = int(np.argmax(np.abs(spec[1:, lead]))) + 1
+    period = float(1.0 / freqs[peak])
+    lags: list[float | None] = []
+    for i in range(servos - 1):
+        if moving[i] and moving[i + 1]:
+            angle = float(np.angle(spec[peak, i] * np.conj(spec[peak, i + 1])))
+            lags.append(angle / (2 * np.pi) * period)
+        else:
+            lags.append(None)
+
+    sustained = any(
+        m and r is not None and r >= sustain_ratio for m, r in zip(moving, ratio, strict=True)
+    )
+    return OscillationReport(
+        SUSTAINED if sustained else DECAYING,
+        None,
+        early.tolist(),
+        late.tolist(),
+        ratio,
+        period,
+        lags,
+        max_abs,
+        within,
+        servo_limit,
+        window,
+    )
+
+
+def tracking_error(generated: np.ndarray, target: np.ndarray, window: int) -> tuple[float, float]:
+    """RMS error against the target over the first and the last `window` steps.
+
+    Early error says how well the free run follows the wave it was taught; late error
+    also counts any drift in phase, which the amplitude and period alone do not show.
+    """
+    diff = np.asarray(generated, dtype=float) - np.asarray(target, dtype=float)
+    early = float(np.sqrt(np.mean(diff[:window] ** 2)))
+    late = float(np.sqrt(np.mean(diff[-window:] ** 2)))
+    return early, late

@@ -1,0 +1,95 @@
+"""The focused time-delay neural network (thesis §3.3, fig. 3.11).
+
+A two-layer feedforward network with a tapped delay line on its input: per servo the
+current angle and `delays` past angles go in, the next target angle of every servo comes
+out. With `delays = 0` it is the plain MLP the thesis compares against.
+
+Two forms of one network: `FocusedTDNN` (torch, for training) works on scaled values;
+`NumpyFtdnn` (for control loops, called every control step) takes and returns radians
+with the scaling folded into its weights, because a tiny torch call costs more than a
+physics step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+from selfrep_cli.brain.scaling import MinMaxScaling
+from selfrep_cli.errors import UserError
+
+
+@dataclass(frozen=True)
+class FtdnnTopology:
+    servos: int
+    delays: int = 2
+    hidden: int = 5
+
+    def validate(self) -> None:
+        if self.servos < 1:
+            raise UserError(f"brain servos must be at least 1, got {self.servos}")
+        if self.delays < 0:
+            raise UserError(f"brain.delays must be ≥ 0, got {self.delays}")
+        if self.hidden < 1:
+            raise UserError(f"brain.hidden must be at least 1, got {self.hidden}")
+
+    @property
+    def inputs(self) -> int:
+        return self.servos * (self.delays + 1)
+
+    def as_dict(self) -> dict[str, int]:
+        return asdict(self)
+
+
+class FocusedTDNN(nn.Module):
+    """tanh hidden layer, linear output; input is the flattened (servo, tap) window."""
+
+    def __init__(self, topology: FtdnnTopology) -> None:
+        super().__init__()
+        self.topology = topology
+        self.hidden = nn.Linear(topology.inputs, topology.hidden)
+        self.output = nn.Linear(topology.hidden, topology.servos)
+
+    def forward(self, taps: torch.Tensor) -> torch.Tensor:
+        return self.output(torch.tanh(self.hidden(taps.flatten(start_dim=-2))))
+
+    def weights(self) -> dict[str, np.ndarray]:
+        return {
+            "W1": self.hidden.weight.detach().cpu().numpy().astype(float),
+            "b1": self.hidden.bias.detach().cpu().numpy().astype(float),
+            "W2": self.output.weight.detach().cpu().numpy().astype(float),
+            "b2": self.output.bias.detach().cpu().numpy().astype(float),
+        }
+
+    def load_weights(self, weights: dict[str, np.ndarray]) -> None:
+        dtype = self.hidden.weight.dtype
+        with torch.no_grad():
+            self.hidden.weight.copy_(torch.as_tensor(weights["W1"], dtype=dtype))
+            self.hidden.bias.copy_(torch.as_tensor(weights["b1"], dtype=dtype))
+            self.output.weight.copy_(torch.as_tensor(weights["W2"], dtype=dtype))
+            self.output.bias.copy_(torch.as_tensor(weights["b2"], dtype=dtype))
+
+
+class NumpyFtdnn:
+    """The same network in numpy, in radians: taps (servos, delays+1) → next angles."""
+
+    def __init__(
+        self, topology: FtdnnTopology, weights: dict[str, np.ndarray], scaling: MinMaxScaling
+    ) -> None:
+        self.topology = topology
+        taps = topology.delays + 1
+        gain_in = np.repeat(scaling.gain, taps)
+        offset_in = np.repeat(scaling.offset, taps)
+        w1 = np.asarray(weights["W1"], dtype=float)
+        w2 = np.asarray(weights["W2"], dtype=float)
+        # Fold s = gain·(x − offset) − 1 into layer 1 and its inverse into layer 2.
+        self._w1 = w1 * gain_in
+        self._b1 = np.asarray(weights["b1"], dtype=float) - w1 @ (gain_in * offset_in + 1.0)
+        self._w2 = w2 / scaling.gain[:, None]
+        self._b2 = (np.asarray(weights["b2"], dtype=float) + 1.0) / scaling.gain + scaling.offset
+
+    def __call__(self, taps: np.ndarray) -> np.ndarray:
+        return self._w2 @ np.tanh(self._w1 @ taps.reshape(-1) + self._b1) + self._b2

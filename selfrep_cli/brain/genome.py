@@ -1,0 +1,123 @@
+"""The genome file: one portable JSON document that holds a trained brain.
+
+It carries everything a later command needs to run the controller without retraining:
+the topology, the weights, the input/output scaling, the servo range and the signal the
+network was trained on. JSON keeps it readable and diffable; Python writes floats with
+`repr`, so weights round-trip bit for bit.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from selfrep_cli.brain.ftdnn import FocusedTDNN, FtdnnTopology, NumpyFtdnn
+from selfrep_cli.brain.scaling import MinMaxScaling
+from selfrep_cli.errors import UserError
+
+FORMAT = "selfrep-genome"
+VERSION = 1
+KINDS = ("ftdnn",)
+
+
+@dataclass
+class Genome:
+    kind: str
+    topology: FtdnnTopology
+    weights: dict[str, np.ndarray]
+    scaling: MinMaxScaling
+    servo_limit: float
+    signal: dict[str, Any] = field(default_factory=dict)
+    training: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def from_model(
+        cls,
+        model: FocusedTDNN,
+        scaling: MinMaxScaling,
+        servo_limit: float,
+        signal: dict[str, Any],
+        training: dict[str, Any],
+    ) -> Genome:
+        return cls("ftdnn", model.topology, model.weights(), scaling, servo_limit, signal, training)
+
+    def numpy_brain(self) -> NumpyFtdnn:
+        return NumpyFtdnn(self.topology, self.weights, self.scaling)
+
+    def torch_model(self) -> FocusedTDNN:
+        import torch
+
+        model = FocusedTDNN(self.topology).to(torch.float64)
+        model.load_weights(self.weights)
+        return model
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "kind": self.kind,
+            "topology": self.topology.as_dict(),
+            "weights": {k: np.asarray(v).tolist() for k, v in self.weights.items()},
+            "scaling": {"lo": self.scaling.lo.tolist(), "hi": self.scaling.hi.tolist()},
+            "servo_limit": self.servo_limit,
+            "signal": self.signal,
+            "training": self.training,
+        }
+
+    def save(self, path: Path) -> None:
+        path.write_text(json.dumps(self.to_dict(), indent=1) + "\n")
+
+
+def genome_from_dict(doc: dict[str, Any]) -> Genome:
+    """Build a Genome from its JSON document; KeyError/ValueError mean a malformed file."""
+    if doc.get("format") != FORMAT:
+        raise ValueError(f"not a {FORMAT} file")
+    if doc.get("version") != VERSION:
+        raise ValueError(f"genome version {doc.get('version')} is not {VERSION}")
+    if doc["kind"] not in KINDS:
+        raise ValueError(f"unknown network kind {doc['kind']!r}")
+    topology = FtdnnTopology(**{k: int(v) for k, v in doc["topology"].items()})
+    weights = {k: np.asarray(v, dtype=float) for k, v in doc["weights"].items()}
+    expected = {
+        "W1": (topology.hidden, topology.inputs),
+        "b1": (topology.hidden,),
+        "W2": (topology.servos, topology.hidden),
+        "b2": (topology.servos,),
+    }
+    for name, shape in expected.items():
+        if weights[name].shape != shape:
+            raise ValueError(f"weight {name} has shape {weights[name].shape}, expected {shape}")
+    scaling = MinMaxScaling(
+        lo=np.asarray(doc["scaling"]["lo"], dtype=float),
+        hi=np.asarray(doc["scaling"]["hi"], dtype=float),
+    )
+    if scaling.lo.shape != (topology.servos,) or scaling.hi.shape != (topology.servos,):
+        raise ValueError("scaling does not have one range per servo")
+    return Genome(
+        kind=doc["kind"],
+        topology=topology,
+        weights=weights,
+        scaling=scaling,
+        servo_limit=float(doc["servo_limit"]),
+        signal=dict(doc.get("signal", {})),
+        training=dict(doc.get("training", {})),
+    )
+
+
+def load_genome(path: str | Path) -> Genome:
+    """Read a genome file; any problem with it is a UserError that names the file."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise UserError(f"genome file {path} does not exist") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise UserError(f"genome file {path} is not readable JSON: {exc}") from None
+    try:
+        return genome_from_dict(doc)
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise UserError(f"genome file {path} is malformed: {exc}") from None

@@ -1,0 +1,167 @@
+"""Open-loop training of a network on tapped-delay samples.
+
+Levenberg–Marquardt is the default, as in the thesis: the networks have tens of weights,
+so the full Jacobian of the residuals (torch.func) and a dense solve are cheap, and LM
+converges in far fewer epochs than gradient methods. The μ schedule is MATLAB `trainlm`'s.
+Adam and L-BFGS are there for comparison.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+from torch.func import functional_call, jacfwd
+
+from selfrep_cli.errors import UserError
+
+METHODS = ("lm", "adam", "lbfgs")
+
+
+@dataclass(frozen=True)
+class TrainSettings:
+    method: str = "lm"
+    epochs: int = 200
+    lr: float = 0.01
+    mu: float = 1e-3
+    mu_dec: float = 0.1
+    mu_inc: float = 10.0
+    mu_max: float = 1e10
+
+    def validate(self) -> None:
+        if self.method not in METHODS:
+            raise UserError(
+                f"train.method must be one of {', '.join(METHODS)}, got {self.method!r}"
+            )
+        if self.epochs < 1:
+            raise UserError(f"train.epochs must be at least 1, got {self.epochs}")
+        if self.lr <= 0:
+            raise UserError(f"train.lr must be positive, got {self.lr}")
+        if not 0 < self.mu_dec < 1 < self.mu_inc:
+            raise UserError("train.mu_dec must be in (0, 1) and train.mu_inc above 1")
+
+
+@dataclass(frozen=True)
+class EpochReport:
+    """MSE in the network's scaled units after `epoch` epochs (epoch 0 is the start)."""
+
+    epoch: int
+    train_mse: float
+    val_mse: float | None
+
+
+EpochCallback = Callable[[EpochReport], None]
+
+
+def _mse(model: nn.Module, x: torch.Tensor, y: torch.Tensor) -> float:
+    with torch.no_grad():
+        return float(torch.mean((model(x) - y) ** 2))
+
+
+def train_network(
+    model: nn.Module,
+    train: tuple[torch.Tensor, torch.Tensor],
+    val: tuple[torch.Tensor, torch.Tensor] | None,
+    settings: TrainSettings,
+    on_epoch: EpochCallback | None = None,
+) -> list[EpochReport]:
+    """Train `model` in place on scaled (inputs, targets); returns one report per epoch.
+
+    LM stops early, as `trainlm` does, when μ passes `mu_max` (no step lowers the error).
+    """
+    settings.validate()
+    history: list[EpochReport] = []
+
+    def report(epoch: int) -> None:
+        rep = EpochReport(epoch, _mse(model, *train), None if val is None else _mse(model, *val))
+        history.append(rep)
+        if on_epoch is not None:
+            on_epoch(rep)
+
+    report(0)
+    step = {"lm": _lm_epochs, "adam": _adam_epochs, "lbfgs": _lbfgs_epochs}[settings.method]
+    step(model, *train, settings, report)
+    return history
+
+
+def _lm_epochs(
+    model: nn.Module,
+    x: torch.Tensor,
+    y: torch.Tensor,
+    settings: TrainSettings,
+    report: Callable[[int], None],
+) -> None:
+    names = [n for n, _ in model.named_parameters()]
+    shapes = [p.shape for _, p in model.named_parameters()]
+    sizes = [p.numel() for _, p in model.named_parameters()]
+
+    def unflatten(theta: torch.Tensor) -> dict[str, torch.Tensor]:
+        parts = torch.split(theta, sizes)
+        return {n: part.view(s) for n, part, s in zip(names, parts, shapes, strict=True)}
+
+    def residuals(theta: torch.Tensor) -> torch.Tensor:
+        return (functional_call(model, unflatten(theta), (x,)) - y).reshape(-1)
+
+    theta = torch.cat([p.detach().reshape(-1) for p in model.parameters()])
+    eye = torch.eye(theta.numel(), dtype=theta.dtype)
+    mu = settings.mu
+    with torch.no_grad():
+        err = residuals(theta)
+        sse = float(err @ err)
+    for epoch in range(1, settings.epochs + 1):
+        jac = jacfwd(residuals)(theta).detach()
+        jtj, jte = jac.T @ jac, jac.T @ err
+        while mu <= settings.mu_max:
+            delta = torch.linalg.solve(jtj + mu * eye, -jte)
+            with torch.no_grad():
+                new_err = residuals(theta + delta)
+                new_sse = float(new_err @ new_err)
+            if new_sse < sse:
+                theta, err, sse = theta + delta, new_err, new_sse
+                mu = max(mu * settings.mu_dec, 1e-20)
+                break
+            mu *= settings.mu_inc
+        with torch.no_grad():
+            for p, new in zip(model.parameters(), unflatten(theta).values(), strict=True):
+                p.copy_(new)
+        report(epoch)
+        if mu > settings.mu_max:
+            return
+
+
+def _adam_epochs(
+    model: nn.Module,
+    x: torch.Tensor,
+    y: torch.Tensor,
+    settings: TrainSettings,
+    report: Callable[[int], None],
+) -> None:
+    opt = torch.optim.Adam(model.parameters(), lr=settings.lr)
+    for epoch in range(1, settings.epochs + 1):
+        opt.zero_grad()
+        loss = torch.mean((model(x) - y) ** 2)
+        loss.backward()
+        opt.step()
+        report(epoch)
+
+
+def _lbfgs_epochs(
+    model: nn.Module,
+    x: torch.Tensor,
+    y: torch.Tensor,
+    settings: TrainSettings,
+    report: Callable[[int], None],
+) -> None:
+    opt = torch.optim.LBFGS(model.parameters(), lr=1.0, max_iter=20, line_search_fn="strong_wolfe")
+
+    def closure() -> torch.Tensor:
+        opt.zero_grad()
+        loss = torch.mean((model(x) - y) ** 2)
+        loss.backward()
+        return loss
+
+    for epoch in range(1, settings.epochs + 1):
+        opt.step(closure)
+        report(epoch)

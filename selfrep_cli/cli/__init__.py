@@ -1,0 +1,1 @@
+"""The `selfrep` command line: Typer for options, Hydra for every other knob."""

@@ -1,0 +1,129 @@
+"""The Typer app `selfrep`. Each subcommand hands its options and overrides to one job."""
+
+from __future__ import annotations
+
+import signal
+import sys
+from pathlib import Path
+
+import typer
+
+from selfrep_cli import __version__
+from selfrep_cli.cli.hydra_bridge import quote_value, run_hydra
+from selfrep_cli.errors import UserError
+
+# Unknown words are Hydra overrides; Typer keeps --help for itself.
+HYDRA_ARGS = {"allow_extra_args": True, "ignore_unknown_options": True}
+
+app = typer.Typer(
+    name="selfrep",
+    help=(
+        "Self-replicating modular robots after Dutta (2007): CPG-trained time-delay networks, "
+        "PyBullet bodies, MCAP logs you can replay in Foxglove. Every run writes "
+        "runs/<command>/<stamp>/ with log.mcap, figures/, summary.json and its outputs."
+    ),
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+SeedOption = typer.Option(None, "--seed", help="Random seed of the run (sets train.seed).")
+OutOption = typer.Option(
+    None, "--out", help="Run directory to write (default runs/<command>/<stamp>/); must be new."
+)
+MultirunOption = typer.Option(
+    False, "-m", "--multirun", help="Sweep: run once per combination of comma-separated values."
+)
+CfgOption = typer.Option(
+    None, "--cfg", help="Print the composed config (job, hydra or all) and exit without running."
+)
+
+
+def _out_override(out: Path | None, multirun: bool) -> list[str]:
+    """Refuse an --out that would overwrite something, before Hydra creates anything."""
+    if out is None:
+        return []
+    if out.exists() and not out.is_dir():
+        raise UserError(f"--out {out} is an existing file; give a new directory")
+    if out.is_dir() and any(out.iterdir()):
+        raise UserError(f"--out {out} already holds files; give a new or empty directory")
+    key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
+    return [f"{key}={quote_value(str(out))}"]
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"selfrep {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """Self-replicating modular robots after Dutta (2007)."""
+
+
+@app.command("train-cpg", context_settings=HYDRA_ARGS)
+def train_cpg(
+    ctx: typer.Context,
+    seed: int | None = SeedOption,
+    out: Path | None = OutOption,
+    multirun: bool = MultirunOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Train the FTDNN on a CPG wave (thesis §5.2), then run it closed loop and judge it.
+
+    Writes log.mcap, figures/mse.png (fig. 5.1), figures/freerun.png (fig. 5.2),
+    genome.json and summary.json, and prints what the free run did.
+
+    Overrides after the options, e.g.:
+
+      selfrep train-cpg signal=mixture
+
+      selfrep train-cpg signal.servos=3 brain.hidden=8 train.epochs=500
+
+      selfrep train-cpg train=adam            (train: lm | adam | lbfgs)
+
+      selfrep train-cpg -m train.seed=0,1,2   (one run directory per seed)
+
+    Config groups: signal (travelling | mixture | turn), brain (ftdnn),
+    train (lm | adam | lbfgs), debug (tiny). See every knob with --cfg job.
+    """
+    from selfrep_cli.jobs import train_cpg as job
+
+    overrides = list(ctx.args) + _out_override(out, multirun)
+    if seed is not None:
+        overrides.append(f"train.seed={seed}")
+    run_hydra("train-cpg", "train_cpg", job.main, overrides, multirun, cfg)
+
+
+def _terminate(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Console entry point: one line and exit 2 for bad input, 130 when interrupted."""
+    signal.signal(signal.SIGTERM, _terminate)
+    command = typer.main.get_command(app)
+    try:
+        command.main(args=argv, prog_name="selfrep", standalone_mode=False)
+    except UserError as exc:
+        print(f"selfrep: error: {exc}", file=sys.stderr)
+        return 2
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.TyperException as exc:
+        print(f"selfrep: error: {exc.format_message()}", file=sys.stderr)
+        return 2
+    except (KeyboardInterrupt, typer.Abort):
+        print("selfrep: interrupted; logs written so far are finalized", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

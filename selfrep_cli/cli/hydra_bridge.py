@@ -1,0 +1,115 @@
+"""Run a real `@hydra.main` job from inside a Typer command.
+
+Hydra owns `sys.argv`, so the bridge sets it to the job name, then Hydra's own flags,
+then the overrides (Hydra's parser needs them contiguous), calls the decorated task and
+restores `sys.argv`. That keeps run directories, `.hydra/`, `--cfg job`, `-m` sweeps and
+launchers working. HYDRA_FULL_ERROR makes Hydra raise instead of printing its own
+multi-line report, so that the CLI can turn config errors into one line.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import hydra
+from hydra.errors import HydraException
+from omegaconf import DictConfig
+from omegaconf.errors import OmegaConfBaseException
+
+from selfrep_cli.errors import UserError
+from selfrep_cli.jobs import schema
+
+Task = Callable[[DictConfig], Any]
+
+
+class _Escape(BaseException):
+    """Carries a job's exception past Hydra's launchers, which store and drop failures."""
+
+    def __init__(self, error: Exception) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+
+def config_dir() -> Path:
+    """`conf/` at the top of the source tree, or the copy packed into an installed wheel."""
+    package = Path(__file__).resolve().parents[1]
+    for candidate in (package / "conf", package.parent / "conf"):
+        if candidate.is_dir():
+            return candidate
+    raise UserError(f"selfrep's config directory was not found next to {package}")
+
+
+def describe_config_error(exc: BaseException) -> str:
+    """One line from a Hydra/OmegaConf error, naming the key and what was wrong."""
+    full_key = getattr(exc, "full_key", None)
+    cause = exc.__cause__
+    if not full_key and cause is not None:
+        full_key = getattr(cause, "full_key", None)
+    text = str(exc)
+    if isinstance(cause, OmegaConfBaseException) and len(str(cause)) > 0:
+        text = str(cause)
+    text = text.split("\n    full_key:")[0]
+    text = text.split("Config search path")[0]
+    text = text.replace(":\n\t", ": ").replace("\n\t", ", ").replace("\n\n", "; ")
+    text = re.sub(r"\s+", " ", text).strip().rstrip(";,")
+    if "not in" in text and text.startswith("Key "):
+        text += " (list the knobs with --cfg job)"
+    if full_key and full_key not in text:
+        text = f"{full_key}: {text}"
+    return text
+
+
+def quote_value(value: str) -> str:
+    """Quote a value for a Hydra override so paths with spaces or '=' pass through."""
+    return "'" + value.replace("\\", "\\\\").replace("'", "\\'") + "'"
+
+
+def run_hydra(
+    job_name: str,
+    config_name: str,
+    task: Task,
+    overrides: list[str],
+    multirun: bool = False,
+    show_cfg: str | None = None,
+) -> None:
+    """Compose `conf/<config_name>.yaml` with `overrides` and run `task` through Hydra."""
+    for arg in overrides:
+        if arg.startswith("-"):
+            raise UserError(
+                f"unknown option {arg}; see --help (other knobs are overrides like key=value)"
+            )
+    schema.register()
+
+    @hydra.main(version_base="1.3", config_path=str(config_dir()), config_name=config_name)
+    def _entry(cfg: DictConfig) -> Any:
+        try:
+            return task(cfg)
+        except Exception as exc:
+            raise _Escape(exc) from exc
+
+    argv = [job_name]
+    if multirun:
+        argv.append("--multirun")
+    if show_cfg:
+        argv += ["--cfg", show_cfg]
+    argv += overrides
+    saved_argv, saved_env = sys.argv, os.environ.get("HYDRA_FULL_ERROR")
+    sys.argv = argv
+    os.environ["HYDRA_FULL_ERROR"] = "1"
+    try:
+        _entry()
+    except _Escape as escaped:
+        raise escaped.error from None
+    except (HydraException, OmegaConfBaseException) as exc:
+        raise UserError(describe_config_error(exc)) from None
+    finally:
+        sys.argv = saved_argv
+        if saved_env is None:
+            os.environ.pop("HYDRA_FULL_ERROR", None)
+        else:
+            os.environ["HYDRA_FULL_ERROR"] = saved_env

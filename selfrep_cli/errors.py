@@ -1,0 +1,10 @@
+"""The one exception type that means "the user asked for something we cannot do".
+
+Every room raises `UserError` for bad input (a value out of range, a missing or corrupt
+file); the CLI turns it into one line on stderr and exit status 2. Anything else that
+escapes is a bug and keeps its traceback.
+"""
+
+
+class UserError(Exception):
+    """Bad input from the user: an option, override, value or file. Message is one line."""

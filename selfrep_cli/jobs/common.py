@@ -1,0 +1,100 @@
+"""What every job does alike: find its run directory, describe the run, show progress."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from selfrep_cli import __version__
+
+console = Console(soft_wrap=True)
+
+
+def run_directory() -> Path:
+    """The run directory Hydra made for this job (runs/<command>/<stamp>/ by default)."""
+    return Path(HydraConfig.get().runtime.output_dir)
+
+
+def discard_unstarted_run(run_dir: Path) -> None:
+    """Remove a run directory that holds nothing but Hydra's own files.
+
+    Called when a job refuses its config before doing any work, so a rejected command
+    leaves no empty run behind; a directory holding anything else is left alone.
+    """
+    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra"}:
+        shutil.rmtree(run_dir)
+
+
+def git_revision() -> str:
+    root = Path(__file__).resolve().parents[2]
+    try:
+        rev = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return rev + ("-dirty" if dirty else "")
+
+
+def run_metadata(command: str, cfg: DictConfig, seed: int) -> dict[str, dict[str, str]]:
+    """The MCAP metadata record of a run: enough to run it again."""
+    return {
+        "run": {
+            "command": command,
+            "seed": str(seed),
+            "selfrep_version": __version__,
+            "git_revision": git_revision(),
+            "python": sys.version.split()[0],
+        },
+        "config": {"yaml": OmegaConf.to_yaml(cfg, resolve=True)},
+    }
+
+
+def write_json(path: Path, data: Any) -> Path:
+    path.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n")
+    return path
+
+
+def show_progress() -> bool:
+    """Progress bars on a terminal only; CI logs and pipes stay quiet."""
+    return sys.stderr.isatty() and not os.environ.get("CI")
+
+
+@contextmanager
+def progress_bar(description: str, total: int):
+    """Yield an `advance(n=1)` function that drives a progress bar, or does nothing."""
+    if not show_progress():
+        yield lambda n=1: None
+        return
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+        transient=True,
+    ) as progress:
+        task = progress.add_task(description, total=total)
+        yield lambda n=1: progress.advance(task, n)

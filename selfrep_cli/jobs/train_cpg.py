@@ -1,0 +1,351 @@
+"""`selfrep train-cpg`: train an FTDNN on a CPG wave, then let it run closed loop.
+
+Reproduces thesis §5.2 (fig. 5.1, the MSE curve; fig. 5.2, the network's own output
+against the training wave) and asks the question the thesis answers only by eye: over
+a long free run, does the network hold the oscillation or settle to a fixed point?
+`train_genome` is the reusable part: later commands call it to get a genome.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from omegaconf import DictConfig
+from rich.table import Table
+
+from selfrep_cli.analysis.figures import plot_free_run, plot_mse_curve
+from selfrep_cli.analysis.oscillation import (
+    OscillationReport,
+    measure_oscillation,
+    tracking_error,
+)
+from selfrep_cli.brain import (
+    FocusedTDNN,
+    FtdnnTopology,
+    Genome,
+    MinMaxScaling,
+    TrainSettings,
+    free_run,
+    train_network,
+)
+from selfrep_cli.brain.training import EpochReport
+from selfrep_cli.errors import UserError
+from selfrep_cli.jobs.common import (
+    console,
+    discard_unstarted_run,
+    progress_bar,
+    run_directory,
+    run_metadata,
+    write_json,
+)
+from selfrep_cli.record import RunLog
+from selfrep_cli.record.schemas import SERVO_ANGLES, TRAIN_LOSS
+from selfrep_cli.signals import WaveSpec, fundamental_period, generate, tapped_delay_samples
+
+COMMAND = "train-cpg"
+
+
+@dataclass(frozen=True)
+class CpgJobParts:
+    """The validated pieces of a train-cpg config."""
+
+    wave: WaveSpec
+    topology: FtdnnTopology
+    settings: TrainSettings
+    seed: int
+    val_fraction: float
+    train_periods: float
+    freerun_periods: float
+    dt: float
+    signal_name: str
+
+
+@dataclass
+class CpgTraining:
+    genome: Genome
+    history: list[EpochReport]
+    period: float
+    target: np.ndarray
+    generated: np.ndarray
+    oscillation: OscillationReport
+    target_oscillation: OscillationReport
+
+
+def parse_parts(cfg: DictConfig) -> CpgJobParts:
+    """Turn the composed config into validated parts; UserError names a bad value."""
+    s, b, t = cfg.signal, cfg.brain, cfg.train
+    if b.kind != "ftdnn":
+        raise UserError(f"brain.kind must be ftdnn for train-cpg, got {b.kind!r}")
+    wave = WaveSpec(
+        servos=s.servos,
+        shape=s.shape,
+        amplitude=s.amplitude,
+        period=s.period,
+        lag=s.lag,
+        x_step=s.x_step,
+        order=None if s.order is None else tuple(s.order),
+        pulse_servos=tuple(s.pulse_servos),
+        pulse_level=s.pulse_level,
+        noise=s.noise,
+        servo_limit=s.servo_limit,
+    )
+    wave.validate()
+    topology = FtdnnTopology(servos=s.servos, delays=b.delays, hidden=b.hidden)
+    topology.validate()
+    settings = TrainSettings(
+        method=t.method,
+        epochs=t.epochs,
+        lr=t.lr,
+        mu=t.mu,
+        mu_dec=t.mu_dec,
+        mu_inc=t.mu_inc,
+        mu_max=t.mu_max,
+    )
+    settings.validate()
+    if not 0 <= t.val_fraction < 0.9:
+        raise UserError(f"train.val_fraction must be in [0, 0.9), got {t.val_fraction}")
+    if s.train_periods < 1:
+        raise UserError(f"signal.train_periods must be at least 1, got {s.train_periods}")
+    if cfg.freerun.periods < 2:
+        raise UserError(f"freerun.periods must be at least 2, got {cfg.freerun.periods}")
+    if s.dt <= 0:
+        raise UserError(f"signal.dt must be positive seconds, got {s.dt}")
+    return CpgJobParts(
+        wave,
+        topology,
+        settings,
+        t.seed,
+        t.val_fraction,
+        s.train_periods,
+        cfg.freerun.periods,
+        s.dt,
+        s.name,
+    )
+
+
+def _tensor(x: np.ndarray) -> torch.Tensor:
+    return torch.as_tensor(x, dtype=torch.float64)
+
+
+def train_genome(
+    parts: CpgJobParts,
+    on_epoch: Callable[[EpochReport], None] | None = None,
+) -> tuple[Genome, list[EpochReport], np.ndarray]:
+    """Train a genome on the configured wave; returns it, its history and the trajectory."""
+    torch.manual_seed(parts.seed)
+    topo = parts.topology
+    period = fundamental_period(parts.wave)
+    steps = math.ceil(parts.train_periods * period) + topo.delays + 1
+    trajectory = generate(parts.wave, steps, seed=parts.seed)
+    scaling = MinMaxScaling.fit(trajectory)
+    taps, targets = tapped_delay_samples(trajectory, topo.delays)
+    x, y = _tensor(scaling.scale(taps, servo_axis=1)), _tensor(scaling.scale(targets))
+    n_val = round(len(x) * parts.val_fraction)
+    if len(x) - n_val < 2:
+        raise UserError(f"only {len(x) - n_val} training samples: raise signal.train_periods")
+    train = (x[: len(x) - n_val], y[: len(y) - n_val])
+    val = (x[len(x) - n_val :], y[len(y) - n_val :]) if n_val else None
+
+    model = FocusedTDNN(topo).to(torch.float64)
+    history = train_network(model, train, val, parts.settings, on_epoch)
+    final = history[-1]
+    genome = Genome.from_model(
+        model,
+        scaling,
+        parts.wave.servo_limit,
+        signal={"name": parts.signal_name, **_wave_dict(parts.wave), "dt": parts.dt},
+        training={
+            "method": parts.settings.method,
+            "epochs_run": final.epoch,
+            "seed": parts.seed,
+            "train_mse": final.train_mse,
+            "val_mse": final.val_mse,
+        },
+    )
+    return genome, history, trajectory
+
+
+def _wave_dict(wave: WaveSpec) -> dict[str, Any]:
+    return {
+        "servos": wave.servos,
+        "shape": wave.shape,
+        "amplitude": wave.amplitude,
+        "period": wave.period,
+        "lag": wave.lag,
+        "x_step": wave.x_step,
+        "order": list(wave.dispatch_order()),
+        "pulse_servos": list(wave.pulse_servos),
+        "pulse_level": wave.pulse_level,
+        "noise": wave.noise,
+        "servo_limit": wave.servo_limit,
+    }
+
+
+def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:
+    """Train, free-run and measure, logging every epoch and step to `log`."""
+    log.json_channel("/train/loss", TRAIN_LOSS)
+    log.json_channel("/cpg/target", SERVO_ANGLES)
+    log.json_channel("/cpg/generated", SERVO_ANGLES)
+
+    def on_epoch(rep: EpochReport) -> None:
+        log.log_json(
+            "/train/loss",
+            {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
+            time_s=float(rep.epoch),
+        )
+        if rep.epoch:
+            advance(1)
+
+    genome, history, trajectory = train_genome(parts, on_epoch)
+    period = fundamental_period(parts.wave)
+    horizon = math.ceil(parts.freerun_periods * period)
+    seed_window = trajectory[: parts.topology.delays + 1]
+    generated = free_run(genome.numpy_brain(), seed_window, horizon)
+    target = generate(replace(parts.wave, noise=0.0), horizon)
+    for step in range(horizon):
+        t = step * parts.dt
+        log.log_json("/cpg/target", {"step": step, "angles": target[step].tolist()}, t)
+        log.log_json("/cpg/generated", {"step": step, "angles": generated[step].tolist()}, t)
+    limit = parts.wave.servo_limit
+    return CpgTraining(
+        genome,
+        history,
+        period,
+        target,
+        generated,
+        measure_oscillation(generated, servo_limit=limit),
+        measure_oscillation(target, servo_limit=limit),
+    )
+
+
+def _summary(parts: CpgJobParts, result: CpgTraining, files: dict[str, str]) -> dict[str, Any]:
+    first, last = result.history[0], result.history[-1]
+    two_periods = max(2, round(2 * result.period))
+    rms_early, rms_late = tracking_error(result.generated, result.target, two_periods)
+    return {
+        "command": COMMAND,
+        "signal": result.genome.signal,
+        "brain": {"kind": "ftdnn", **parts.topology.as_dict()},
+        "training": {
+            "method": parts.settings.method,
+            "epochs_run": last.epoch,
+            "seed": parts.seed,
+            "mse_units": "scaled to [-1, 1] per servo (mapminmax)",
+            "initial_train_mse": first.train_mse,
+            "final_train_mse": last.train_mse,
+            "final_val_mse": last.val_mse,
+            "train_mse_reduction": first.train_mse / last.train_mse if last.train_mse else None,
+        },
+        "free_run": {
+            "steps": len(result.generated),
+            "periods": len(result.generated) / result.period,
+            "target_fundamental_period_steps": result.period,
+            "target_dominant_period_steps": result.target_oscillation.period,
+            "rms_error_first_two_periods": rms_early,
+            "rms_error_last_two_periods": rms_late,
+            "target_phase_lag_steps": result.target_oscillation.phase_lag,
+            "target_amplitude": result.target_oscillation.amplitude_late,
+            **result.oscillation.to_dict(),
+        },
+        "files": files,
+    }
+
+
+def _fmt(x: float | None, spec: str = ".3f") -> str:
+    return "—" if x is None else format(x, spec)
+
+
+def print_report(summary: dict[str, Any], run_dir: Path) -> None:
+    fr, tr = summary["free_run"], summary["training"]
+    table = Table(title=f"free run: {fr['periods']:.0f} periods, closed loop")
+    for col in ("servo", "amp early", "amp late", "target amp", "lag → next", "target lag"):
+        table.add_column(col, justify="right")
+    servos = len(fr["amplitude_early"]) or len(fr["target_amplitude"])
+    for i in range(servos):
+        lag = fr["phase_lag"][i] if i < len(fr["phase_lag"]) else None
+        tlag = fr["target_phase_lag_steps"][i] if i < servos - 1 else None
+        table.add_row(
+            str(i + 1),
+            _fmt(fr["amplitude_early"][i] if fr["amplitude_early"] else None),
+            _fmt(fr["amplitude_late"][i] if fr["amplitude_late"] else None),
+            _fmt(fr["target_amplitude"][i]),
+            _fmt(lag, ".1f"),
+            _fmt(tlag, ".1f"),
+        )
+    console.print(table)
+    verdict = fr["verdict"].replace("_", " ")
+    if fr["fixed_point"] is not None:
+        verdict += " at [" + ", ".join(f"{v:+.3f}" for v in fr["fixed_point"]) + "] rad"
+    console.print(f"verdict: [bold]{verdict}[/bold]")
+    console.print(
+        f"dominant period {_fmt(fr['period'], '.1f')} steps "
+        f"(target {_fmt(fr['target_dominant_period_steps'], '.1f')}); "
+        f"inside ±{fr['servo_limit']} rad: {'yes' if fr['within_limit'] else 'no'} "
+        f"(max |θ| {fr['max_abs']:.3f})"
+    )
+    console.print(
+        f"RMS error against the wave: {fr['rms_error_first_two_periods']:.3g} rad over the "
+        f"first two periods, {fr['rms_error_last_two_periods']:.3g} over the last two"
+    )
+    console.print(
+        f"MSE {tr['initial_train_mse']:.3g} → {tr['final_train_mse']:.3g} train, "
+        f"{_fmt(tr['final_val_mse'], '.3g')} validation, after {tr['epochs_run']} "
+        f"{tr['method'].upper()} epochs"
+    )
+    console.print(f"run directory: {run_dir}")
+
+
+def main(cfg: DictConfig) -> dict[str, Any]:
+    """The Hydra task of `selfrep train-cpg`."""
+    run_dir = run_directory()
+    try:
+        parts = parse_parts(cfg)
+    except UserError:
+        discard_unstarted_run(run_dir)
+        raise
+    figures = run_dir / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    metadata = run_metadata(COMMAND, cfg, parts.seed)
+    with (
+        RunLog(run_dir / "log.mcap", metadata) as log,
+        progress_bar(f"train {parts.settings.method}", parts.settings.epochs) as advance,
+    ):
+        result = run_train_cpg(parts, log, advance)
+
+    genome_path = run_dir / "genome.json"
+    result.genome.save(genome_path)
+    name = parts.signal_name
+    mse_png = plot_mse_curve(
+        [h.epoch for h in result.history],
+        [h.train_mse for h in result.history],
+        [h.val_mse for h in result.history],
+        f"FTDNN training on the {name} wave ({parts.settings.method.upper()}, "
+        f"{parts.topology.delays} delays, {parts.topology.hidden} hidden)",
+        figures / "mse.png",
+    )
+    free_png = plot_free_run(
+        result.target,
+        result.generated,
+        parts.dt,
+        result.period,
+        parts.wave.servo_limit,
+        f"Closed-loop free run against the {name} training wave "
+        f"(verdict: {result.oscillation.verdict.replace('_', ' ')})",
+        figures / "freerun.png",
+    )
+    files = {
+        "log": "log.mcap",
+        "genome": genome_path.name,
+        "mse_figure": str(mse_png.relative_to(run_dir)),
+        "freerun_figure": str(free_png.relative_to(run_dir)),
+    }
+    summary = _summary(parts, result, files)
+    write_json(run_dir / "summary.json", summary)
+    print_report(summary, run_dir)
+    return summary

@@ -1,0 +1,60 @@
+"""One `log.mcap` per run, written with foxglove-sdk (zstd chunks, indexes, statistics).
+
+Each RunLog has its own foxglove Context, so two runs in one process never share
+channels. Used as a context manager it finalizes the file however the block ends,
+Ctrl-C included: a run that is stopped still leaves a readable, indexed log.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+
+import foxglove
+from foxglove.mcap import MCAPCompression, MCAPWriteOptions
+
+from selfrep_cli.record.schemas import JsonSchema
+
+NANOSECONDS = 1_000_000_000
+
+
+class RunLog:
+    def __init__(self, path: Path, metadata: dict[str, dict[str, str]] | None = None) -> None:
+        self.path = Path(path)
+        self._context = foxglove.Context()
+        self._writer = foxglove.open_mcap(
+            self.path,
+            context=self._context,
+            writer_options=MCAPWriteOptions(compression=MCAPCompression.Zstd),
+        )
+        self._channels: dict[str, foxglove.Channel] = {}
+        self._closed = False
+        for name, values in (metadata or {}).items():
+            self._writer.write_metadata(name, {k: str(v) for k, v in values.items()})
+
+    def json_channel(self, topic: str, schema: JsonSchema) -> foxglove.Channel:
+        """Declare (once) a JSON channel with its schema; later calls return the same one."""
+        if topic not in self._channels:
+            self._channels[topic] = foxglove.Channel(topic, schema=schema, context=self._context)
+        return self._channels[topic]
+
+    def log_json(self, topic: str, message: dict[str, Any], time_s: float) -> None:
+        """Log on a channel declared with `json_channel`; `time_s` is simulated time."""
+        self._channels[topic].log(message, log_time=round(time_s * NANOSECONDS))
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._writer.close()
+
+    def __enter__(self) -> RunLog:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
