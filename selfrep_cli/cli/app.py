@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from selfrep_cli import __version__
-from selfrep_cli.cli.hydra_bridge import quote_value, run_hydra
+from selfrep_cli.cli.hydra_bridge import Task, quote_value, run_hydra
 from selfrep_cli.errors import UserError
 
 # Unknown words are Hydra overrides; Typer keeps --help for itself.
@@ -38,6 +38,25 @@ MultirunOption = typer.Option(
 CfgOption = typer.Option(
     None, "--cfg", help="Print the composed config (job, hydra or all) and exit without running."
 )
+
+
+class Interrupted(Exception):
+    """Ctrl-C or SIGTERM during a job. Typer would turn KeyboardInterrupt into a bare
+    exit status; this keeps it distinct so that `main` can say what happened."""
+
+
+def _launch(
+    job_name: str,
+    config_name: str,
+    task: Task,
+    overrides: list[str],
+    multirun: bool,
+    cfg: str | None,
+) -> None:
+    try:
+        run_hydra(job_name, config_name, task, overrides, multirun, cfg)
+    except KeyboardInterrupt:
+        raise Interrupted from None
 
 
 def _out_override(out: Path | None, multirun: bool) -> list[str]:
@@ -98,7 +117,7 @@ def train_cpg(
     overrides = list(ctx.args) + _out_override(out, multirun)
     if seed is not None:
         overrides.append(f"train.seed={seed}")
-    run_hydra("train-cpg", "train_cpg", job.main, overrides, multirun, cfg)
+    _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg)
 
 
 def _terminate(signum: int, frame: object) -> None:
@@ -107,10 +126,14 @@ def _terminate(signum: int, frame: object) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Console entry point: one line and exit 2 for bad input, 130 when interrupted."""
+    # Ctrl-C and SIGTERM both unwind the job, so that open MCAP files are finalized. The
+    # SIGINT handler is set explicitly: a process started in the background inherits an
+    # ignored SIGINT, and Python then installs none.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _terminate)
     command = typer.main.get_command(app)
     try:
-        command.main(args=argv, prog_name="selfrep", standalone_mode=False)
+        status = command.main(args=argv, prog_name="selfrep", standalone_mode=False)
     except UserError as exc:
         print(f"selfrep: error: {exc}", file=sys.stderr)
         return 2
@@ -119,10 +142,11 @@ def main(argv: list[str] | None = None) -> int:
     except typer.TyperException as exc:
         print(f"selfrep: error: {exc.format_message()}", file=sys.stderr)
         return 2
-    except (KeyboardInterrupt, typer.Abort):
+    except (Interrupted, KeyboardInterrupt, typer.Abort):
         print("selfrep: interrupted; logs written so far are finalized", file=sys.stderr)
         return 130
-    return 0
+    # Without standalone mode, Typer returns an exit status (from --help, --version) or None.
+    return status if isinstance(status, int) else 0
 
 
 if __name__ == "__main__":

@@ -1,0 +1,90 @@
+import numpy as np
+import pytest
+import torch
+
+from selfrep_cli.brain import (
+    FocusedTDNN,
+    FtdnnTopology,
+    Genome,
+    MinMaxScaling,
+    TrainSettings,
+    free_run,
+    load_genome,
+    train_network,
+)
+from selfrep_cli.errors import UserError
+from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples
+
+
+def default_data(servos: int = 2):
+    wave = generate(WaveSpec(servos=servos), 243)
+    scaling = MinMaxScaling.fit(wave)
+    taps, targets = tapped_delay_samples(wave, 2)
+    x = torch.as_tensor(scaling.scale(taps, servo_axis=1))
+    y = torch.as_tensor(scaling.scale(targets))
+    return wave, scaling, x, y
+
+
+def trained(method: str, epochs: int, seed: int = 0):
+    torch.manual_seed(seed)
+    wave, scaling, x, y = default_data()
+    model = FocusedTDNN(FtdnnTopology(servos=2)).double()
+    history = train_network(model, (x, y), None, TrainSettings(method=method, epochs=epochs))
+    return model, scaling, history, wave
+
+
+def test_lm_lowers_the_training_mse_a_hundredfold_on_the_default_wave():
+    _, _, history, _ = trained("lm", 200)
+    assert history[0].train_mse / history[-1].train_mse >= 100
+
+
+@pytest.mark.parametrize("method", ["adam", "lbfgs"])
+def test_gradient_methods_also_learn(method):
+    _, _, history, _ = trained(method, 60)
+    assert history[-1].train_mse < history[0].train_mse / 5
+
+
+def test_genome_round_trips_and_numpy_matches_torch(tmp_path):
+    model, scaling, _, wave = trained("lm", 20)
+    genome = Genome.from_model(model, scaling, 0.5, {"name": "travelling"}, {"method": "lm"})
+    path = tmp_path / "genome.json"
+    genome.save(path)
+    loaded = load_genome(path)
+    for key, value in genome.weights.items():
+        np.testing.assert_array_equal(loaded.weights[key], value)
+    np.testing.assert_array_equal(loaded.scaling.lo, scaling.lo)
+
+    taps, _ = tapped_delay_samples(wave, 2)
+    numpy_out = np.array([loaded.numpy_brain()(t) for t in taps[:50]])
+    with torch.no_grad():
+        scaled = loaded.torch_model()(torch.as_tensor(scaling.scale(taps[:50], servo_axis=1)))
+    torch_out = scaling.unscale(scaled.numpy())
+    np.testing.assert_allclose(numpy_out, torch_out, atol=1e-6)
+
+
+def test_free_run_feeds_outputs_back_from_the_seed_window():
+    model, scaling, _, wave = trained("lm", 200)
+    brain = Genome.from_model(model, scaling, 0.5, {}, {}).numpy_brain()
+    run = free_run(brain, wave[:3], 100)
+    np.testing.assert_array_equal(run[:3], wave[:3])
+    np.testing.assert_allclose(run[3], brain(wave[:3][::-1].T))
+    np.testing.assert_allclose(run[4], brain(run[1:4][::-1].T))
+
+
+def test_constant_servo_keeps_unit_gain():
+    scaling = MinMaxScaling.fit(np.array([[0.3, -0.4], [0.3, 0.4]]))
+    np.testing.assert_allclose(scaling.scale(np.array([0.3, 0.0])), [0.0, 0.0])
+    np.testing.assert_allclose(scaling.unscale(scaling.scale(np.array([0.25, 0.1]))), [0.25, 0.1])
+
+
+@pytest.mark.parametrize(
+    "content, word",
+    [("{not json", "not readable JSON"), ('{"format": "other"}', "malformed")],
+)
+def test_bad_genome_files_are_user_errors(tmp_path, content, word):
+    path = tmp_path / "g.json"
+    path.write_text(content)
+    with pytest.raises(UserError, match=word):
+        load_genome(path)
+    with pytest.raises(UserError, match="does not exist"):
+        load_genome(tmp_path / "missing.json")
