@@ -1,0 +1,47 @@
+"""Run every benchmark and write bench/results.json and bench/RESULTS.md."""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import sys
+from pathlib import Path
+
+from bench import brain_bench
+
+HERE = Path(__file__).resolve().parent
+
+
+def machine() -> dict[str, str]:
+    return {
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cpus": str(os.cpu_count()),
+    }
+
+
+def main() -> int:
+    results = brain_bench.run()
+    doc = {"machine": machine(), "benchmarks": results}
+    (HERE / "results.json").write_text(json.dumps(doc, indent=2) + "\n")
+    lines = [
+        "# Benchmark results",
+        "",
+        "Written by `make bench`. Machine: "
+        + ", ".join(f"{k} {v}" for k, v in doc["machine"].items()),
+        "",
+        "| benchmark | figures | judged by | ratio |",
+        "|---|---|---|---|",
+    ]
+    for r in results:
+        figures = "; ".join(f"{k} = {v:.4g}" for k, v in r["figures"].items())
+        lines.append(f"| {r['name']} | {figures} | {r['ratio_name']} | {r['ratio']:.3g} |")
+    (HERE / "RESULTS.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
