@@ -6,6 +6,7 @@ from selfrep_cli.analysis.oscillation import (
     DIVERGED,
     FIXED_POINT,
     SUSTAINED,
+    compare_to_target,
     measure_oscillation,
     tracking_error,
 )
@@ -54,3 +55,12 @@ def test_tracking_error_is_zero_on_the_target_and_sees_phase_drift():
     drifted = np.sin(2 * np.pi * T / 24.2)[:, None]
     early, late = tracking_error(drifted, wave, 48)
     assert early < 0.2 < late
+
+
+def test_a_blow_up_is_diverged_and_another_cycle_does_not_match_the_target():
+    assert measure_oscillation(1e6 * np.sin(T / 5.0)).verdict == DIVERGED
+    target = measure_oscillation(0.4 * np.sin(2 * np.pi * T / 24))
+    same = measure_oscillation(0.39 * np.sin(2 * np.pi * T / 24 + 1.0))
+    other = measure_oscillation(0.4 * np.sin(2 * np.pi * T / 15))
+    assert compare_to_target(same, target)["matches_target"]
+    assert not compare_to_target(other, target)["matches_target"]

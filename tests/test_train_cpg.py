@@ -10,8 +10,10 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from selfrep_cli.analysis.oscillation import measure_oscillation
 from selfrep_cli.brain import load_genome
 from selfrep_cli.record import read_messages, read_metadata, topic_counts
 
@@ -32,8 +34,17 @@ def test_a_run_writes_log_figures_genome_and_summary(tiny_run: Path):
     assert (tiny_run / ".hydra" / "config.yaml").is_file()
     summary = read_summary(tiny_run)
     assert summary["training"]["epochs_run"] == 5
-    assert summary["free_run"]["verdict"] in {"sustained", "fixed_point", "decaying", "diverged"}
-    assert summary["free_run"]["periods"] >= 6
+    free = summary["free_run"]
+    assert free["periods"] >= 6 and free["shorter_than_50_periods"]
+    # The printed verdict is the measure's, applied to the logged free run.
+    assert (
+        free["verdict"]
+        == measure_oscillation(
+            np.array(
+                [m.data["angles"] for m in read_messages(tiny_run / "log.mcap", ["/cpg/generated"])]
+            )
+        ).verdict
+    )
     genome = load_genome(tiny_run / "genome.json")
     assert genome.topology.servos == 2 and genome.topology.delays == 2
     assert genome.signal["name"] == "travelling"
@@ -90,7 +101,12 @@ def test_same_seed_gives_the_same_numbers(selfrep, tmp_path: Path):
         (["signal=nosuch"], "signal/nosuch"),
         (["train.epochs=abc"], "train.epochs"),
         (["train.method=sgd"], "train.method"),
-        (["no.such.key=1"], "no"),
+        (["no.such.key=1"], "Key 'no' not in"),
+        (["train.mu=0"], "train.mu"),
+        (["signal.lag=nan"], "signal.lag must be a finite number"),
+        (["signal=3"], "Config group override"),
+        (["--cfg", "nonsense"], "--cfg"),
+        (["--seed", "1", "train.seed=2"], "--seed"),
         (["--bogus"], "--bogus"),
         (["--seed", "x"], "--seed"),
     ],

@@ -16,6 +16,8 @@ SUSTAINED = "sustained"
 FIXED_POINT = "fixed_point"
 DECAYING = "decaying"
 DIVERGED = "diverged"
+# A run that swings past this many times the servo range has left any physical meaning.
+DIVERGED_FACTOR = 1000.0
 
 
 @dataclass(frozen=True)
@@ -29,7 +31,7 @@ class OscillationReport:
     amplitude_ratio: list[float | None]
     period: float | None
     phase_lag: list[float | None]
-    max_abs: float
+    max_abs: float | None
     within_limit: bool
     servo_limit: float
     window: int
@@ -59,7 +61,7 @@ def measure_oscillation(
 ) -> OscillationReport:
     """Judge a (steps, servos) trajectory.
 
-    - `diverged`: it holds non-finite values;
+    - `diverged`: it holds non-finite values or exceeds DIVERGED_FACTOR × servo_limit;
     - `fixed_point`: every servo's late amplitude is under `amplitude_tolerance`
       (the point is the late mean);
     - `sustained`: some servo still swings by at least the tolerance late on and keeps at
@@ -77,9 +79,11 @@ def measure_oscillation(
     if steps < 2 * window:
         raise ValueError(f"{steps} steps is too short for two windows of {window}")
 
-    if not np.all(np.isfinite(traj)):
+    if not np.all(np.isfinite(traj)) or np.abs(traj).max() > DIVERGED_FACTOR * servo_limit:
+        finite = traj[np.isfinite(traj)]
+        max_abs = float(np.abs(finite).max()) if finite.size else None
         return OscillationReport(
-            DIVERGED, None, [], [], [], None, [], float("inf"), False, servo_limit, window
+            DIVERGED, None, [], [], [], None, [], max_abs, False, servo_limit, window
         )
 
     early = _half_range(traj[:window])
@@ -144,3 +148,33 @@ def tracking_error(generated: np.ndarray, target: np.ndarray, window: int) -> tu
     early = float(np.sqrt(np.mean(diff[:window] ** 2)))
     late = float(np.sqrt(np.mean(diff[-window:] ** 2)))
     return early, late
+
+
+def compare_to_target(
+    run: OscillationReport,
+    target: OscillationReport,
+    period_tolerance: float = 0.05,
+    lag_tolerance: float = 0.1,
+) -> dict[str, object]:
+    """Is a sustained oscillation the one that was trained, or some other cycle?
+
+    Matches when the dominant period is within `period_tolerance` (relative) of the
+    target's, every consecutive-servo lag within `lag_tolerance` of a target period, and
+    the run stays inside the servo range.
+    """
+    if run.verdict != SUSTAINED or run.period is None or target.period is None:
+        return {"matches_target": False, "period_error": None, "lag_error": None}
+    period_error = (run.period - target.period) / target.period
+    lag_errors = []
+    for got, want in zip(run.phase_lag, target.phase_lag, strict=True):
+        if got is None or want is None:
+            continue
+        diff = (got - want + target.period / 2) % target.period - target.period / 2
+        lag_errors.append(abs(diff))
+    lag_error = max(lag_errors) if lag_errors else None
+    matches = (
+        abs(period_error) <= period_tolerance
+        and (lag_error is None or lag_error <= lag_tolerance * target.period)
+        and run.within_limit
+    )
+    return {"matches_target": bool(matches), "period_error": period_error, "lag_error": lag_error}

@@ -41,6 +41,10 @@ class TrainSettings:
             raise UserError(f"train.lr must be positive, got {self.lr}")
         if not 0 < self.mu_dec < 1 < self.mu_inc:
             raise UserError("train.mu_dec must be in (0, 1) and train.mu_inc above 1")
+        if not 0 < self.mu <= self.mu_max < float("inf"):
+            raise UserError(
+                f"train.mu must satisfy 0 < mu ≤ mu_max < ∞, got mu={self.mu}, mu_max={self.mu_max}"
+            )
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,8 @@ from selfrep_cli import __version__
 from selfrep_cli.cli.hydra_bridge import Task, quote_value, run_hydra
 from selfrep_cli.errors import UserError
 
+CFG_CHOICES = ("job", "hydra", "all")
+
 # Unknown words are Hydra overrides; Typer keeps --help for itself.
 HYDRA_ARGS = {"allow_extra_args": True, "ignore_unknown_options": True}
 
@@ -53,6 +55,10 @@ def _launch(
     multirun: bool,
     cfg: str | None,
 ) -> None:
+    if cfg is not None and cfg not in CFG_CHOICES:
+        raise UserError(f"--cfg must be one of {', '.join(CFG_CHOICES)}, got {cfg!r}")
+    if cfg is not None and multirun:
+        raise UserError("--cfg prints one composed config; drop -m/--multirun")
     try:
         run_hydra(job_name, config_name, task, overrides, multirun, cfg)
     except KeyboardInterrupt:
@@ -67,8 +73,20 @@ def _out_override(out: Path | None, multirun: bool) -> list[str]:
         raise UserError(f"--out {out} is an existing file; give a new directory")
     if out.is_dir() and any(out.iterdir()):
         raise UserError(f"--out {out} already holds files; give a new or empty directory")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"--out {out} cannot be created: {exc.strerror}") from None
     key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
     return [f"{key}={quote_value(str(out))}"]
+
+
+def _seed_override(seed: int | None, key: str, overrides: list[str]) -> list[str]:
+    if seed is None:
+        return []
+    if any(o.lstrip("+~").startswith(f"{key}=") for o in overrides):
+        raise UserError(f"--seed and {key}= both set the seed; give one of them")
+    return [f"{key}={seed}"]
 
 
 def _version(value: bool) -> None:
@@ -115,8 +133,7 @@ def train_cpg(
     from selfrep_cli.jobs import train_cpg as job
 
     overrides = list(ctx.args) + _out_override(out, multirun)
-    if seed is not None:
-        overrides.append(f"train.seed={seed}")
+    overrides += _seed_override(seed, "train.seed", overrides)
     _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg)
 
 
@@ -132,6 +149,8 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _terminate)
     command = typer.main.get_command(app)
+    if not (sys.argv[1:] if argv is None else argv):
+        argv = ["--help"]
     try:
         status = command.main(args=argv, prog_name="selfrep", standalone_mode=False)
     except UserError as exc:

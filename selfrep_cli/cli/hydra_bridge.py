@@ -105,7 +105,9 @@ def run_hydra(
         _entry()
     except _Escape as escaped:
         raise escaped.error from None
-    except (HydraException, OmegaConfBaseException) as exc:
+    except (HydraException, OmegaConfBaseException, ValueError) as exc:
+        # Jobs' own errors arrive as _Escape, so these come from composing the config
+        # (a ValueError, e.g., for `signal=3`: a group option that is not a name).
         raise UserError(describe_config_error(exc)) from None
     finally:
         sys.argv = saved_argv

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import shutil
 import subprocess
@@ -17,6 +18,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from selfrep_cli import __version__
+from selfrep_cli.errors import UserError
 
 console = Console(soft_wrap=True)
 
@@ -72,9 +74,34 @@ def run_metadata(command: str, cfg: DictConfig, seed: int) -> dict[str, dict[str
     }
 
 
+def _json_safe(value: Any) -> Any:
+    """NaN and ±inf have no JSON spelling: write them as null."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
 def write_json(path: Path, data: Any) -> Path:
-    path.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n")
+    path.write_text(json.dumps(_json_safe(data), indent=2, allow_nan=False) + "\n")
     return path
+
+
+def require_finite(cfg: DictConfig, prefix: str = "") -> None:
+    """Refuse NaN or infinite numbers anywhere in a config, naming the key.
+
+    Every range check compares, and a comparison with NaN is always false, so without
+    this a NaN would slip through all of them.
+    """
+    for key, value in cfg.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, DictConfig):
+            require_finite(value, name + ".")
+        elif isinstance(value, float) and not math.isfinite(value):
+            raise UserError(f"{name} must be a finite number, got {value}")
 
 
 def show_progress() -> bool:

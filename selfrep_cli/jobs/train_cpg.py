@@ -22,6 +22,7 @@ from rich.table import Table
 from selfrep_cli.analysis.figures import plot_free_run, plot_mse_curve
 from selfrep_cli.analysis.oscillation import (
     OscillationReport,
+    compare_to_target,
     measure_oscillation,
     tracking_error,
 )
@@ -40,6 +41,7 @@ from selfrep_cli.jobs.common import (
     console,
     discard_unstarted_run,
     progress_bar,
+    require_finite,
     run_directory,
     run_metadata,
     write_json,
@@ -49,6 +51,10 @@ from selfrep_cli.record.schemas import SERVO_ANGLES, TRAIN_LOSS
 from selfrep_cli.signals import WaveSpec, fundamental_period, generate, tapped_delay_samples
 
 COMMAND = "train-cpg"
+MAX_PERIOD_STEPS = 10_000
+MAX_STEPS = 2_000_000
+# The issue's (and the thesis comparison's) long horizon; shorter runs are flagged.
+LONG_HORIZON_PERIODS = 50
 
 
 @dataclass(frozen=True)
@@ -79,6 +85,7 @@ class CpgTraining:
 
 def parse_parts(cfg: DictConfig) -> CpgJobParts:
     """Turn the composed config into validated parts; UserError names a bad value."""
+    require_finite(cfg)
     s, b, t = cfg.signal, cfg.brain, cfg.train
     if b.kind != "ftdnn":
         raise UserError(f"brain.kind must be ftdnn for train-cpg, got {b.kind!r}")
@@ -108,12 +115,23 @@ def parse_parts(cfg: DictConfig) -> CpgJobParts:
         mu_max=t.mu_max,
     )
     settings.validate()
-    if not 0 <= t.val_fraction < 0.9:
-        raise UserError(f"train.val_fraction must be in [0, 0.9), got {t.val_fraction}")
-    if s.train_periods < 1:
-        raise UserError(f"signal.train_periods must be at least 1, got {s.train_periods}")
-    if cfg.freerun.periods < 2:
-        raise UserError(f"freerun.periods must be at least 2, got {cfg.freerun.periods}")
+    if not 0 <= t.val_fraction <= 1:
+        raise UserError(f"train.val_fraction must be in [0, 1], got {t.val_fraction}")
+    period = fundamental_period(wave)
+    if period > MAX_PERIOD_STEPS:
+        raise UserError(f"the wave's period of {period:g} steps exceeds {MAX_PERIOD_STEPS}")
+    train_steps = s.train_periods * period
+    if not topology.delays + 3 <= train_steps <= MAX_STEPS:
+        raise UserError(
+            f"signal.train_periods × period must give {topology.delays + 3} to {MAX_STEPS} "
+            f"training steps, got {train_steps:g}"
+        )
+    horizon = cfg.freerun.periods * period
+    if not max(2.0, (topology.delays + 2) / period) <= cfg.freerun.periods or horizon > MAX_STEPS:
+        raise UserError(
+            f"freerun.periods must be at least 2 (and cover {topology.delays + 2} steps) "
+            f"and give at most {MAX_STEPS} steps, got {cfg.freerun.periods}"
+        )
     if s.dt <= 0:
         raise UserError(f"signal.dt must be positive seconds, got {s.dt}")
     return CpgJobParts(
@@ -144,17 +162,29 @@ def train_genome(
     steps = math.ceil(parts.train_periods * period) + topo.delays + 1
     trajectory = generate(parts.wave, steps, seed=parts.seed)
     scaling = MinMaxScaling.fit(trajectory)
-    taps, targets = tapped_delay_samples(trajectory, topo.delays)
-    x, y = _tensor(scaling.scale(taps, servo_axis=1)), _tensor(scaling.scale(targets))
-    n_val = round(len(x) * parts.val_fraction)
-    if len(x) - n_val < 2:
-        raise UserError(f"only {len(x) - n_val} training samples: raise signal.train_periods")
-    train = (x[: len(x) - n_val], y[: len(y) - n_val])
-    val = (x[len(x) - n_val :], y[len(y) - n_val :]) if n_val else None
+
+    def samples(traj: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+        taps, targets = tapped_delay_samples(traj, topo.delays)
+        return _tensor(scaling.scale(taps, servo_axis=1)), _tensor(scaling.scale(targets))
+
+    train = samples(trajectory)
+    # A periodic wave repeats itself, so a held-out tail of it would only repeat training
+    # samples. Validation samples the same wave half a step off the training grid instead.
+    val_steps = max(round(steps * parts.val_fraction), topo.delays + 2)
+    val = (
+        samples(generate(parts.wave, val_steps, seed=parts.seed + 1, start=0.5))
+        if parts.val_fraction > 0
+        else None
+    )
 
     model = FocusedTDNN(topo).to(torch.float64)
     history = train_network(model, train, val, parts.settings, on_epoch)
     final = history[-1]
+    if not math.isfinite(final.train_mse):
+        raise UserError(
+            f"training diverged (MSE {final.train_mse}) with train.method={parts.settings.method}"
+            f"; lower train.lr"
+        )
     genome = Genome.from_model(
         model,
         scaling,
@@ -237,6 +267,7 @@ def _summary(parts: CpgJobParts, result: CpgTraining, files: dict[str, str]) -> 
             "epochs_run": last.epoch,
             "seed": parts.seed,
             "mse_units": "scaled to [-1, 1] per servo (mapminmax)",
+            "validation": "the same wave sampled half a step off the training grid",
             "initial_train_mse": first.train_mse,
             "final_train_mse": last.train_mse,
             "final_val_mse": last.val_mse,
@@ -245,6 +276,8 @@ def _summary(parts: CpgJobParts, result: CpgTraining, files: dict[str, str]) -> 
         "free_run": {
             "steps": len(result.generated),
             "periods": len(result.generated) / result.period,
+            "shorter_than_50_periods": len(result.generated) / result.period < LONG_HORIZON_PERIODS,
+            **compare_to_target(result.oscillation, result.target_oscillation),
             "target_fundamental_period_steps": result.period,
             "target_dominant_period_steps": result.target_oscillation.period,
             "rms_error_first_two_periods": rms_early,
@@ -259,6 +292,21 @@ def _summary(parts: CpgJobParts, result: CpgTraining, files: dict[str, str]) -> 
 
 def _fmt(x: float | None, spec: str = ".3f") -> str:
     return "—" if x is None else format(x, spec)
+
+
+def verdict_phrase(fr: dict[str, Any]) -> str:
+    """The verdict in words: which attractor the free run ended on."""
+    verdict = fr["verdict"].replace("_", " ")
+    if fr["fixed_point"] is not None:
+        verdict += " at [" + ", ".join(f"{v:+.3f}" for v in fr["fixed_point"]) + "] rad"
+    if fr["verdict"] == "sustained":
+        verdict += (
+            ", the trained wave"
+            if fr["matches_target"]
+            else f", but another cycle than the trained wave (period {fr['period']:.1f} steps"
+            f"{'' if fr['within_limit'] else ', outside the servo range'})"
+        )
+    return verdict
 
 
 def print_report(summary: dict[str, Any], run_dir: Path) -> None:
@@ -279,9 +327,7 @@ def print_report(summary: dict[str, Any], run_dir: Path) -> None:
             _fmt(tlag, ".1f"),
         )
     console.print(table)
-    verdict = fr["verdict"].replace("_", " ")
-    if fr["fixed_point"] is not None:
-        verdict += " at [" + ", ".join(f"{v:+.3f}" for v in fr["fixed_point"]) + "] rad"
+    verdict = verdict_phrase(fr)
     console.print(f"verdict: [bold]{verdict}[/bold]")
     console.print(
         f"dominant period {_fmt(fr['period'], '.1f')} steps "
@@ -321,31 +367,31 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     genome_path = run_dir / "genome.json"
     result.genome.save(genome_path)
     name = parts.signal_name
-    mse_png = plot_mse_curve(
+    files = {
+        "log": "log.mcap",
+        "genome": genome_path.name,
+        "mse_figure": "figures/mse.png",
+        "freerun_figure": "figures/freerun.png",
+    }
+    summary = _summary(parts, result, files)
+    plot_mse_curve(
         [h.epoch for h in result.history],
         [h.train_mse for h in result.history],
         [h.val_mse for h in result.history],
         f"FTDNN training on the {name} wave ({parts.settings.method.upper()}, "
         f"{parts.topology.delays} delays, {parts.topology.hidden} hidden)",
-        figures / "mse.png",
+        run_dir / files["mse_figure"],
     )
-    free_png = plot_free_run(
+    plot_free_run(
         result.target,
         result.generated,
         parts.dt,
         result.period,
         parts.wave.servo_limit,
-        f"Closed-loop free run against the {name} training wave "
-        f"(verdict: {result.oscillation.verdict.replace('_', ' ')})",
-        figures / "freerun.png",
+        f"Closed-loop free run against the {name} training wave\n"
+        f"verdict: {verdict_phrase(summary['free_run'])}",
+        run_dir / files["freerun_figure"],
     )
-    files = {
-        "log": "log.mcap",
-        "genome": genome_path.name,
-        "mse_figure": str(mse_png.relative_to(run_dir)),
-        "freerun_figure": str(free_png.relative_to(run_dir)),
-    }
-    summary = _summary(parts, result, files)
     write_json(run_dir / "summary.json", summary)
     print_report(summary, run_dir)
     return summary

@@ -84,6 +84,8 @@ class WaveSpec:
             raise UserError(
                 f"signal.pulse_level must be within ±{self.servo_limit}, got {self.pulse_level}"
             )
+        if len(set(self.pulse_servos)) != len(self.pulse_servos):
+            raise UserError(f"signal.pulse_servos lists a servo twice: {list(self.pulse_servos)}")
         if len(self.pulse_servos) >= self.servos:
             raise UserError("signal.pulse_servos leaves no servo oscillating")
 
@@ -96,10 +98,14 @@ def fundamental_period(spec: WaveSpec) -> float:
     return spec.period if spec.shape == "sine" else _MIXTURE_PERIOD_X / spec.x_step
 
 
-def generate(spec: WaveSpec, steps: int, seed: int = 0) -> np.ndarray:
-    """Sample the wave: an array of shape (steps, servos) in radians, within ±servo_limit."""
+def generate(spec: WaveSpec, steps: int, seed: int = 0, start: float = 0.0) -> np.ndarray:
+    """Sample the wave: an array of shape (steps, servos) in radians, within ±servo_limit.
+
+    `start` shifts the sampling grid (in steps); a half-step shift gives samples of the
+    same wave that a network trained on the integer grid has never seen.
+    """
     spec.validate()
-    t = np.arange(steps, dtype=float)
+    t = start + np.arange(steps, dtype=float)
     out = np.empty((steps, spec.servos))
     for rank, servo in enumerate(spec.dispatch_order()):
         shifted = t - rank * spec.lag
