@@ -88,3 +88,41 @@ def plot_free_run(
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_path(
+    com_xy: np.ndarray,
+    heading: np.ndarray,
+    time: np.ndarray,
+    outlines: tuple[np.ndarray, np.ndarray],
+    title: str,
+    path: Path,
+) -> Path:
+    """Centre-of-mass path in the plane, with the body at start and end, and the heading."""
+    fig, (ax, axh) = plt.subplots(
+        1, 2, figsize=(11, 4.6), constrained_layout=True, gridspec_kw={"width_ratios": [3, 2]}
+    )
+    ax.plot(com_xy[:, 0], com_xy[:, 1], color="tab:blue", lw=1.2, label="centre of mass")
+    ax.plot(*com_xy[0], "o", color="tab:green", label="start")
+    ax.plot(*com_xy[-1], "s", color="tab:red", label="end")
+    for modules, colour, label in (
+        (outlines[0], "tab:green", "body at start"),
+        (outlines[1], "tab:red", "body at end"),
+    ):
+        ax.plot(modules[:, 0], modules[:, 1], "-o", color=colour, alpha=0.45, ms=4, label=label)
+        ax.plot(*modules[0, :2], "*", color=colour, ms=11)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title("path in the ground plane (★ = head)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    axh.plot(time, np.degrees(np.unwrap(heading)), color="tab:purple")
+    axh.set_xlabel("simulated time (s)")
+    axh.set_ylabel("heading, tail → head (deg)")
+    axh.set_title("heading (anticlockwise positive)")
+    axh.grid(True, alpha=0.3)
+    fig.suptitle(title)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

@@ -81,6 +81,19 @@ def _out_override(out: Path | None, multirun: bool) -> list[str]:
     return [f"{key}={quote_value(str(out))}"]
 
 
+BehaviourOption = typer.Option(
+    None, "--behaviour", help="forward | backward | clockwise | anticlockwise (default forward)."
+)
+ModulesOption = typer.Option(None, "--modules", help="Modules in the chain (default 4).")
+IterationsOption = typer.Option(
+    None, "--iterations", help="Control ticks to run, 0.1 s each (default 100)."
+)
+GenomeOption = typer.Option(
+    None, "--genome", help="A genome.json to drive the body; default: train one first."
+)
+ManoeuvreSeedOption = typer.Option(None, "--seed", help="Seed of the run (sets seed).")
+
+
 def _seed_override(seed: int | None, key: str, overrides: list[str]) -> list[str]:
     if seed is None:
         return []
@@ -135,6 +148,47 @@ def train_cpg(
     overrides = list(ctx.args) + _out_override(out, multirun)
     overrides += _seed_override(seed, "train.seed", overrides)
     _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg)
+
+
+@app.command("manoeuvre", context_settings=HYDRA_ARGS)
+def manoeuvre(
+    ctx: typer.Context,
+    behaviour: str | None = BehaviourOption,
+    modules: int | None = ModulesOption,
+    iterations: int | None = IterationsOption,
+    genome: Path | None = GenomeOption,
+    seed: int | None = ManoeuvreSeedOption,
+    out: Path | None = OutOption,
+    multirun: bool = MultirunOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Drive a cylinder chain in PyBullet with a trained genome (thesis §5.3, §5.4).
+
+    The network's outputs are dispatched to the servos in the behaviour's order (forward
+    1→3→2, backward 3→1→2, turns 2→1→3 with a pulse on servo 1). Writes log.mcap (3D scene
+    for Foxglove), figures/path.png, genome.json and summary.json, and prints the metres
+    and degrees per 100 iterations beside the thesis's.
+
+      selfrep manoeuvre --behaviour forward
+
+      selfrep manoeuvre --behaviour anticlockwise --iterations 300
+
+      selfrep manoeuvre -m modules=3,4,5,6          (forward for 3 to 6 modules)
+
+      selfrep manoeuvre world=isotropic             (world: lateral | anisotropic | isotropic)
+
+      selfrep manoeuvre --genome runs/train-cpg/<stamp>/genome.json --modules 3
+    """
+    from selfrep_cli.jobs import manoeuvre as job
+
+    overrides = list(ctx.args) + _out_override(out, multirun)
+    for key, value in (("behaviour", behaviour), ("modules", modules), ("iterations", iterations)):
+        if value is not None:
+            overrides.append(f"{key}={value}")
+    if genome is not None:
+        overrides.append(f"genome={quote_value(str(genome.resolve()))}")
+    overrides += _seed_override(seed, "seed", overrides)
+    _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg)
 
 
 def _terminate(signum: int, frame: object) -> None:

@@ -70,7 +70,89 @@ class TrainCpgConfig:
     freerun: FreeRunConfig = field(default_factory=FreeRunConfig)
 
 
+@dataclass
+class ModuleConfig:
+    radius: float = 0.03
+    length: float = 0.1
+    mass: float = 0.2
+    restitution: float = 0.0
+    colour: list[float] = field(default_factory=lambda: [0.85, 0.55, 0.15, 1.0])
+
+
+@dataclass
+class ServoConfig:
+    axis: list[float] = field(default_factory=lambda: [0.0, 0.0, 1.0])
+    lower: float = -0.5
+    upper: float = 0.5
+    max_velocity: float = 2.0
+    max_force: float = 2.0
+    p_gain: float = 10.0
+    acceleration: float = -1.0
+
+
+@dataclass
+class BodyConfig:
+    """A chain of identical modules; the number of modules is the job's `modules`."""
+
+    module: ModuleConfig = field(default_factory=ModuleConfig)
+    servo: ServoConfig = field(default_factory=ServoConfig)
+    gap: float = 0.004
+
+
+@dataclass
+class FrictionConfig:
+    model: str = "lateral"
+    contact_mu: float = 0.02
+    lateral_mu: float = 1.0
+    v0: float = 0.05
+    mu: float = 0.5
+    anisotropic_ratio: float = 0.02
+
+
+@dataclass
+class WorldConfig:
+    dt: float = 1.0 / 240.0
+    solver_iterations: int = 10
+    gui: bool = False
+    friction: FrictionConfig = field(default_factory=FrictionConfig)
+
+
+@dataclass
+class ControllerConfig:
+    # Seconds per iteration (one control tick of the robot server).
+    tick: float = 0.1
+    feedback: str = "commanded"
+    # Dispatch lag between consecutive servos, as a fraction of the wave's period;
+    # null = 1 / max(servos, 3), the lag that makes forward and backward mirror images.
+    lag_periods: float | None = None
+
+
+@dataclass
+class RecordConfig:
+    # Rate of the 3D scene, pose and joint channels, in simulated Hz.
+    rate_hz: float = 30.0
+
+
+@dataclass
+class ManoeuvreConfig(TrainCpgConfig):
+    """train-cpg's knobs (signal, brain, train, freerun: how a genome is trained when none
+    is given) plus the body, the world and the controller loop."""
+
+    behaviour: str = "forward"
+    modules: int = 4
+    iterations: int = 100
+    seed: int = 0
+    genome: str | None = None
+    # Constant pulse of the turning genomes (rad, before the sign of the turn).
+    pulse_level: float = 0.3
+    body: BodyConfig = field(default_factory=BodyConfig)
+    world: WorldConfig = field(default_factory=WorldConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    record: RecordConfig = field(default_factory=RecordConfig)
+
+
 def register() -> None:
     """Make the schemas known to Hydra; safe to call more than once."""
     cs = ConfigStore.instance()
     cs.store(name="train_cpg_schema", node=TrainCpgConfig)
+    cs.store(name="manoeuvre_schema", node=ManoeuvreConfig)

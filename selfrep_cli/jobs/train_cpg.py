@@ -48,7 +48,13 @@ from selfrep_cli.jobs.common import (
 )
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.schemas import SERVO_ANGLES, TRAIN_LOSS
-from selfrep_cli.signals import WaveSpec, fundamental_period, generate, tapped_delay_samples
+from selfrep_cli.signals import (
+    WaveSpec,
+    fundamental_period,
+    generate,
+    tapped_delay_samples,
+    wave_to_dict,
+)
 
 COMMAND = "train-cpg"
 MAX_PERIOD_STEPS = 10_000
@@ -189,7 +195,7 @@ def train_genome(
         model,
         scaling,
         parts.wave.servo_limit,
-        signal={"name": parts.signal_name, **_wave_dict(parts.wave), "dt": parts.dt},
+        signal={"name": parts.signal_name, **wave_to_dict(parts.wave), "dt": parts.dt},
         training={
             "method": parts.settings.method,
             "epochs_run": final.epoch,
@@ -199,22 +205,6 @@ def train_genome(
         },
     )
     return genome, history, trajectory
-
-
-def _wave_dict(wave: WaveSpec) -> dict[str, Any]:
-    return {
-        "servos": wave.servos,
-        "shape": wave.shape,
-        "amplitude": wave.amplitude,
-        "period": wave.period,
-        "lag": wave.lag,
-        "x_step": wave.x_step,
-        "order": list(wave.dispatch_order()),
-        "pulse_servos": list(wave.pulse_servos),
-        "pulse_level": wave.pulse_level,
-        "noise": wave.noise,
-        "servo_limit": wave.servo_limit,
-    }
 
 
 def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:

@@ -28,3 +28,27 @@ SERVO_ANGLES: JsonSchema = {
     },
     "required": ["step", "angles"],
 }
+
+ORGANISM_POSE: JsonSchema = {
+    "title": "selfrep.OrganismPose",
+    "description": "Centre of mass in the ground plane (m) and heading (rad, tail to head, "
+    "anticlockwise from +x).",
+    "type": "object",
+    "properties": {
+        "x": {"type": "number"},
+        "y": {"type": "number"},
+        "heading": {"type": "number"},
+    },
+    "required": ["x", "y", "heading"],
+}
+
+JOINTS: JsonSchema = {
+    "title": "selfrep.Joints",
+    "description": "Measured angle and commanded target of every servo (rad), head first.",
+    "type": "object",
+    "properties": {
+        "angle": {"type": "array", "items": {"type": "number"}},
+        "target": {"type": "array", "items": {"type": "number"}},
+    },
+    "required": ["angle", "target"],
+}

@@ -39,9 +39,17 @@ class RunLog:
             self._channels[topic] = foxglove.Channel(topic, schema=schema, context=self._context)
         return self._channels[topic]
 
-    def log_json(self, topic: str, message: dict[str, Any], time_s: float) -> None:
-        """Log on a channel declared with `json_channel`; `time_s` is simulated time."""
+    def typed_channel(self, topic: str, channel_type: type) -> Any:
+        """Declare (once) a Foxglove-schema channel, e.g. `foxglove.channels.SceneUpdateChannel`."""
+        if topic not in self._channels:
+            self._channels[topic] = channel_type(topic, context=self._context)
+        return self._channels[topic]
+
+    def log(self, topic: str, message: Any, time_s: float) -> None:
+        """Log on a declared channel (a dict on JSON ones); `time_s` is simulated time."""
         self._channels[topic].log(message, log_time=round(time_s * NANOSECONDS))
+
+    log_json = log
 
     def close(self) -> None:
         if not self._closed:

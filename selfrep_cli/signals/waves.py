@@ -119,3 +119,29 @@ def generate(spec: WaveSpec, steps: int, seed: int = 0, start: float = 0.0) -> n
         rng = np.random.default_rng(seed)
         out += rng.uniform(-spec.noise, spec.noise, size=out.shape)
     return np.clip(out, -spec.servo_limit, spec.servo_limit)
+
+
+def wave_to_dict(spec: WaveSpec) -> dict[str, object]:
+    """The wave as plain JSON-ready values (stored in genome files)."""
+    return {
+        "servos": spec.servos,
+        "shape": spec.shape,
+        "amplitude": spec.amplitude,
+        "period": spec.period,
+        "lag": spec.lag,
+        "x_step": spec.x_step,
+        "order": list(spec.dispatch_order()),
+        "pulse_servos": list(spec.pulse_servos),
+        "pulse_level": spec.pulse_level,
+        "noise": spec.noise,
+        "servo_limit": spec.servo_limit,
+    }
+
+
+def wave_from_dict(values: dict[str, object]) -> WaveSpec:
+    """The inverse of `wave_to_dict`; unknown keys (a signal's name, dt) are ignored."""
+    fields = {k: values[k] for k in wave_to_dict(WaveSpec()) if k in values}
+    for key in ("order", "pulse_servos"):
+        if key in fields and fields[key] is not None:
+            fields[key] = tuple(fields[key])
+    return WaveSpec(**fields)

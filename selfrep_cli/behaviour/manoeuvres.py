@@ -1,0 +1,77 @@
+"""Manoeuvres by the order in which the wave is dispatched through the servos (§5.3).
+
+The thesis's orders for the 4-module, 3-servo body:
+
+    forward        1 → 3 → 2
+    backward       3 → 1 → 2
+    clockwise      2 → 1 → 3
+    anticlockwise  2 → 1 → 3, with a constant pulse on servo 1
+
+Reading of the thesis used here (DESIGN.md: "the command latency of the robot server makes
+the travelling wave"): the brain is trained on in-phase CPG waves and the travelling wave
+comes from the dispatch alone, each servo in the order one lag after the one before. With a
+lag of 1/max(N, 3) period, forward and backward are exact mirror images: phase steps of
+equal size and opposite sign along the body (for three servos, ∓120°).
+
+Which end is servo 1? A chain driven by lateral undulation moves against its travelling
+wave, in any friction model that moves it at all. The thesis's forward order sends the wave
+from servo 1's end to the other, so for "forward" to mean "towards the head" (the camera
+end), the thesis must count servos from the tail. We do the same in thesis orders; inside
+the code servo 0 is the head joint, so thesis servo k is index N − k.
+
+Turning needs a bent body: anticlockwise holds servo 1 at a constant pulse (§5.3). The
+thesis's clockwise genome came from an under-trained network whose weights the text does
+not give, so clockwise here is the mirror of anticlockwise: the pulse of opposite sign.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from selfrep_cli.errors import UserError
+
+BEHAVIOURS = ("forward", "backward", "clockwise", "anticlockwise")
+
+
+@dataclass(frozen=True)
+class ManoeuvrePlan:
+    behaviour: str
+    order: tuple[int, ...]  # servo indices (0 = head joint), first dispatched first
+    pulse_servos: tuple[int, ...]  # servo indices held at a constant pulse
+    pulse_sign: float  # sign of the pulse level, for turns
+    thesis_order: str  # the order as the thesis writes it (1 = tail-end servo)
+
+
+def manoeuvre_plan(behaviour: str, servos: int) -> ManoeuvrePlan:
+    """The dispatch order (thesis numbering, 1 = tail-end servo) of a behaviour."""
+    if behaviour not in BEHAVIOURS:
+        raise UserError(f"behaviour must be one of {', '.join(BEHAVIOURS)}, got {behaviour!r}")
+    if servos < 2:
+        raise UserError(f"manoeuvres need at least 2 servos (3 modules), got {servos}")
+    n = servos
+    if behaviour in ("forward", "backward"):
+        if n == 2:  # the phase step of forward (−lag per servo headwards) needs 2 → 1
+            thesis = (2, 1) if behaviour == "forward" else (1, 2)
+        elif behaviour == "forward":
+            thesis = (1, *range(n, 1, -1))
+        else:
+            thesis = (n, *range(1, n))
+        return ManoeuvrePlan(behaviour, _internal(thesis, n), (), 1.0, _written(thesis))
+    if n != 3:
+        raise UserError(
+            f"{behaviour} turns are defined for the 4-module (3-servo) body, got {n + 1} modules"
+        )
+    thesis = (2, 1, 3)
+    sign = 1.0 if behaviour == "anticlockwise" else -1.0
+    return ManoeuvrePlan(
+        behaviour, _internal(thesis, n), _internal((1,), n), sign, _written(thesis)
+    )
+
+
+def _internal(thesis: tuple[int, ...], servos: int) -> tuple[int, ...]:
+    """Thesis servo k (1 = tail end) is index N − k here (0 = head joint)."""
+    return tuple(servos - k for k in thesis)
+
+
+def _written(thesis: tuple[int, ...]) -> str:
+    return " → ".join(str(k) for k in thesis)

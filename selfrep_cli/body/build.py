@@ -1,0 +1,200 @@
+"""Building a genotype into one PyBullet multibody.
+
+The head (module 0) is the base; every other module is a link whose frame sits on its
+joint, at the front end of the module, with the shape and inertial frames half a length
+behind it (notes/pybullet-docking.md). The base's inertial offset stays zero, because
+PyBullet reports and resets base poses at the centre of mass.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from selfrep_cli.body.genotype import BodyGenotype
+from selfrep_cli.body.servo import ServoLaw
+
+# A cylinder primitive lies along its local z axis: turn it to lie along the chain (x).
+_ALONG_X = pb.getQuaternionFromEuler([0.0, math.pi / 2, 0.0])
+
+
+@dataclass
+class BuiltBody:
+    """A genotype in a PyBullet world: ids, per-module constants, and its servo law."""
+
+    genotype: BodyGenotype
+    client: int
+    body_id: int
+    joints: list[int]
+    links: list[int]  # -1 for the head (base), then 0..N-2
+    masses: np.ndarray
+    servo_law: ServoLaw
+    max_force: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @property
+    def module_count(self) -> int:
+        return len(self.links)
+
+    def joint_angles(self) -> np.ndarray:
+        states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def joint_velocities(self) -> np.ndarray:
+        states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
+        return np.array([s[1] for s in states])
+
+    def drive(self, targets: np.ndarray) -> None:
+        """One physics step of the servo law towards `targets` (rad)."""
+        velocity = self.servo_law(targets, self.joint_angles())
+        pb.setJointMotorControlArray(
+            self.body_id,
+            self.joints,
+            pb.VELOCITY_CONTROL,
+            targetVelocities=velocity.tolist(),
+            forces=self.max_force.tolist(),
+            physicsClientId=self.client,
+        )
+
+    def module_poses(self) -> tuple[np.ndarray, np.ndarray]:
+        """Centre-of-mass positions (N, 3) and orientations (N, 4, xyzw) of every module."""
+        pos, orn = pb.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
+        positions, orientations = [pos], [orn]
+        if len(self.links) > 1:
+            for state in pb.getLinkStates(
+                self.body_id, self.links[1:], physicsClientId=self.client
+            ):
+                positions.append(state[0])
+                orientations.append(state[1])
+        return np.asarray(positions), np.asarray(orientations)
+
+    def module_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions (N, 3), orientations (N, 4) and linear velocities (N, 3) of the modules."""
+        pos, orn = pb.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
+        vel, _ = pb.getBaseVelocity(self.body_id, physicsClientId=self.client)
+        positions, orientations, velocities = [pos], [orn], [vel]
+        if len(self.links) > 1:
+            for state in pb.getLinkStates(
+                self.body_id, self.links[1:], computeLinkVelocity=1, physicsClientId=self.client
+            ):
+                positions.append(state[0])
+                orientations.append(state[1])
+                velocities.append(state[6])
+        return np.asarray(positions), np.asarray(orientations), np.asarray(velocities)
+
+    def centre_of_mass(self) -> np.ndarray:
+        positions, _ = self.module_poses()
+        return (self.masses[:, None] * positions).sum(axis=0) / self.masses.sum()
+
+
+def module_axes(orientations: np.ndarray) -> np.ndarray:
+    """Each module's long axis (its local x) in world coordinates, from xyzw quaternions."""
+    x, y, z, w = orientations.T
+    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], axis=1)
+
+
+def build_body(
+    genotype: BodyGenotype,
+    client: int,
+    position: tuple[float, float] = (0.0, 0.0),
+    heading: float = 0.0,
+    dt: float = 1.0 / 240.0,
+) -> BuiltBody:
+    """Create the multibody with its head at `position`, pointing along `heading` (rad)."""
+    genotype.validate()
+    mods = genotype.modules
+
+    def shapes(index: int) -> tuple[int, int]:
+        m = mods[index]
+        offset = [0.0, 0.0, 0.0] if index == 0 else [-m.length / 2, 0.0, 0.0]
+        col = pb.createCollisionShape(
+            pb.GEOM_CYLINDER,
+            radius=m.radius,
+            height=m.length,
+            collisionFramePosition=offset,
+            collisionFrameOrientation=_ALONG_X,
+            physicsClientId=client,
+        )
+        vis = pb.createVisualShape(
+            pb.GEOM_CYLINDER,
+            radius=m.radius,
+            length=m.length,
+            rgbaColor=list(m.colour),
+            visualFramePosition=offset,
+            visualFrameOrientation=_ALONG_X,
+            physicsClientId=client,
+        )
+        return col, vis
+
+    base_col, base_vis = shapes(0)
+    link_shapes = [shapes(i) for i in range(1, len(mods))]
+    link_positions = []
+    for i in range(1, len(mods)):
+        back = mods[0].length / 2 if i == 1 else mods[i - 1].length
+        link_positions.append([-(back + genotype.gap), 0.0, 0.0])
+    n_links = len(mods) - 1
+    body = pb.createMultiBody(
+        baseMass=mods[0].mass,
+        baseCollisionShapeIndex=base_col,
+        baseVisualShapeIndex=base_vis,
+        basePosition=[position[0], position[1], mods[0].radius + 1e-3],
+        baseOrientation=pb.getQuaternionFromEuler([0.0, 0.0, heading]),
+        linkMasses=[m.mass for m in mods[1:]],
+        linkCollisionShapeIndices=[c for c, _ in link_shapes],
+        linkVisualShapeIndices=[v for _, v in link_shapes],
+        linkPositions=link_positions,
+        linkOrientations=[[0, 0, 0, 1]] * n_links,
+        linkInertialFramePositions=[[-m.length / 2, 0.0, 0.0] for m in mods[1:]],
+        linkInertialFrameOrientations=[[0, 0, 0, 1]] * n_links,
+        linkParentIndices=list(range(n_links)),
+        linkJointTypes=[pb.JOINT_REVOLUTE] * n_links,
+        linkJointAxis=[list(e.servo.axis) for e in genotype.edges],
+        physicsClientId=client,
+    )
+    joints = list(range(n_links))
+    links = [-1, *joints]
+    for module, link in zip(mods, links, strict=True):
+        pb.changeDynamics(
+            body,
+            link,
+            restitution=module.restitution,
+            linearDamping=0.0,
+            angularDamping=0.0,
+            physicsClientId=client,
+        )
+    for joint, edge in zip(joints, genotype.edges, strict=True):
+        pb.changeDynamics(
+            body,
+            joint,
+            jointLowerLimit=edge.servo.lower,
+            jointUpperLimit=edge.servo.upper,
+            physicsClientId=client,
+        )
+    # Neighbours overlap at their corners when a joint bends; they are hinged, not colliding.
+    for a in range(-1, n_links - 1):
+        pb.setCollisionFilterPair(body, body, a, a + 1, 0, physicsClientId=client)
+    servos = [e.servo for e in genotype.edges]
+    law = ServoLaw(
+        p_gain=np.array([s.p_gain for s in servos]),
+        max_velocity=np.array([s.max_velocity for s in servos]),
+        acceleration=np.array([s.acceleration for s in servos]),
+        dt=dt,
+    )
+    built = BuiltBody(
+        genotype=genotype,
+        client=client,
+        body_id=body,
+        joints=joints,
+        links=links,
+        masses=np.array([m.mass for m in mods]),
+        servo_law=law,
+        max_force=np.array([s.max_force for s in servos]),
+        lower=np.array([s.lower for s in servos]),
+        upper=np.array([s.upper for s in servos]),
+    )
+    built.drive(np.zeros(n_links))
+    return built

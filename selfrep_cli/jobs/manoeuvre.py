@@ -1,0 +1,319 @@
+"""`selfrep manoeuvre`: a trained genome drives a cylinder chain in PyBullet (thesis §5.3–5.4).
+
+Without `--genome` it first trains the matching genome with train-cpg's own
+`train_genome` (the servo count and any turning pulse follow the behaviour). Then the
+robot-server loop dispatches the network's outputs in the behaviour's servo order, the
+log records the body in 3D for Foxglove, and the summary puts the measured metres and
+degrees per 100 iterations beside the thesis's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+from rich.table import Table
+
+from selfrep_cli.analysis.figures import plot_path
+from selfrep_cli.analysis.locomotion import locomotion_metrics
+from selfrep_cli.behaviour import CpgController, DispatchPlan, ManoeuvrePlan, manoeuvre_plan
+from selfrep_cli.behaviour.loop import Sample, run_controller
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.brain import Genome, load_genome
+from selfrep_cli.errors import UserError
+from selfrep_cli.jobs.common import (
+    console,
+    discard_unstarted_run,
+    progress_bar,
+    require_finite,
+    run_directory,
+    run_metadata,
+    write_json,
+)
+from selfrep_cli.jobs.train_cpg import CpgJobParts, parse_parts, train_genome
+from selfrep_cli.record import RunLog
+from selfrep_cli.record.scene import ModuleShape, SceneRecorder
+from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE, TRAIN_LOSS
+from selfrep_cli.signals import fundamental_period, generate, wave_from_dict
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+
+COMMAND = "manoeuvre"
+MAX_ITERATIONS = 100_000
+
+# What the thesis reports per 100 iterations (§5.2–5.4), keyed by (behaviour, modules).
+THESIS = {
+    ("forward", 4): {
+        "metric": "displacement_per_100_iterations_m",
+        "value": 0.05,
+        "source": "§5.2: the stage-2 body covers 0.05 m in 100 iterations",
+    },
+    ("forward", 6): {
+        "metric": "displacement_per_100_iterations_m",
+        "value": 0.1,
+        "source": "§5.4: stage 4 covers about 0.1 m, double stage 2",
+    },
+    ("anticlockwise", 4): {
+        "metric": "heading_change_per_100_iterations_deg",
+        "value": 30.0,
+        "source": "§5.3: a sharp 30° turn in 100 iterations, the centre of mass nearly fixed",
+    },
+}
+
+
+@dataclass(frozen=True)
+class ManoeuvreParts:
+    behaviour: str
+    modules: int
+    iterations: int
+    seed: int
+    plan: ManoeuvrePlan
+    genotype: BodyGenotype
+    physics: PhysicsSettings
+    friction: FrictionModel
+    tick_steps: int
+    tick: float
+    feedback: str
+    lag_periods: float
+    sample_every: int
+    genome: Genome | None
+    cpg: CpgJobParts | None
+
+
+def _genotype(cfg: DictConfig) -> BodyGenotype:
+    m, s = cfg.body.module, cfg.body.servo
+    module = ModuleGene(
+        radius=m.radius,
+        length=m.length,
+        mass=m.mass,
+        restitution=m.restitution,
+        colour=tuple(m.colour),
+    )
+    servo = ServoGene(
+        axis=tuple(s.axis),
+        lower=s.lower,
+        upper=s.upper,
+        max_velocity=s.max_velocity,
+        max_force=s.max_force,
+        p_gain=s.p_gain,
+        acceleration=s.acceleration,
+    )
+    genotype = BodyGenotype.chain(cfg.modules, module, servo, gap=cfg.body.gap)
+    genotype.validate()
+    return genotype
+
+
+def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
+    """Validate everything before any work; UserError names the bad value."""
+    require_finite(cfg)
+    genotype = _genotype(cfg)
+    servos = genotype.servo_count
+    plan = manoeuvre_plan(cfg.behaviour, servos)
+    w = cfg.world
+    physics = PhysicsSettings(dt=w.dt, solver_iterations=w.solver_iterations, gui=w.gui)
+    physics.validate()
+    f = w.friction
+    friction = FrictionModel(
+        model=f.model,
+        contact_mu=f.contact_mu,
+        lateral_mu=f.lateral_mu,
+        v0=f.v0,
+        mu=f.mu,
+        anisotropic_ratio=f.anisotropic_ratio,
+    )
+    friction.validate()
+    if not 1 <= cfg.iterations <= MAX_ITERATIONS:
+        raise UserError(f"iterations must be 1 to {MAX_ITERATIONS}, got {cfg.iterations}")
+    c = cfg.controller
+    tick_steps = round(c.tick / w.dt)
+    if tick_steps < 1:
+        raise UserError(f"controller.tick must be at least one physics step ({w.dt:.4g} s)")
+    if c.feedback not in ("commanded", "measured"):
+        raise UserError(f"controller.feedback must be commanded or measured, got {c.feedback!r}")
+    lag_periods = 1.0 / max(servos, 3) if c.lag_periods is None else c.lag_periods
+    if not 0 <= lag_periods <= 1:
+        raise UserError(f"controller.lag_periods must be in [0, 1], got {lag_periods}")
+    if not cfg.record.rate_hz > 0:
+        raise UserError(f"record.rate_hz must be positive, got {cfg.record.rate_hz}")
+    sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
+    if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
+        raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
+
+    genome, cpg = None, None
+    if cfg.genome is not None:
+        genome = load_genome(cfg.genome)
+        if genome.topology.servos != servos:
+            raise UserError(
+                f"genome {cfg.genome} drives {genome.topology.servos} servos, but a "
+                f"{cfg.modules}-module body has {servos}"
+            )
+    else:
+        trained = OmegaConf.structured(OmegaConf.to_object(cfg))
+        trained.signal.servos = servos
+        trained.signal.pulse_servos = list(plan.pulse_servos)
+        trained.signal.pulse_level = plan.pulse_sign * cfg.pulse_level
+        trained.signal.name = f"{plan.behaviour}-{servos}-servo"
+        trained.train.seed = cfg.seed
+        cpg = parse_parts(trained)
+    return ManoeuvreParts(
+        cfg.behaviour,
+        cfg.modules,
+        cfg.iterations,
+        cfg.seed,
+        plan,
+        genotype,
+        physics,
+        friction,
+        tick_steps,
+        tick_steps * w.dt,
+        c.feedback,
+        lag_periods,
+        sample_every,
+        genome,
+        cpg,
+    )
+
+
+def _log_training(log: RunLog):
+    log.json_channel("/train/loss", TRAIN_LOSS)
+
+    def on_epoch(rep) -> None:
+        log.log_json(
+            "/train/loss",
+            {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
+            time_s=float(rep.epoch),
+        )
+
+    return on_epoch
+
+
+def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[Any, dict]:
+    """Build the world and body, run the controller loop, and log it at the record rate."""
+    wave = replace(wave_from_dict(genome.signal), noise=0.0)
+    period_ticks = fundamental_period(wave)
+    seed_window = generate(wave, genome.topology.delays + 1)
+    plan = DispatchPlan(parts.plan.order, parts.lag_periods * period_ticks)
+    controller = CpgController(
+        genome.numpy_brain(), seed_window, plan, parts.tick_steps, parts.feedback
+    )
+    log.json_channel("/organism/pose", ORGANISM_POSE)
+    log.json_channel("/joints", JOINTS)
+    with World(parts.physics, parts.friction) as world:
+        body = world.add_body(parts.genotype)
+        shapes = [ModuleShape(m.radius, m.length, m.colour) for m in parts.genotype.modules]
+        scene = SceneRecorder(log, "organism", shapes)
+
+        def on_sample(s: Sample) -> None:
+            scene.record(s.time, s.positions.tolist(), s.orientations.tolist())
+            log.log("/organism/pose", {"x": s.com[0], "y": s.com[1], "heading": s.heading}, s.time)
+            log.log("/joints", {"angle": s.angles.tolist(), "target": s.targets.tolist()}, s.time)
+
+        trace = run_controller(
+            world,
+            body,
+            controller,
+            parts.iterations * parts.tick_steps,
+            parts.sample_every,
+            on_sample,
+            advance,
+        )
+    info = {
+        "period_ticks": period_ticks,
+        "dispatch_lag_ticks": plan.lag_ticks,
+        "period_s": period_ticks * parts.tick,
+    }
+    return trace, info
+
+
+def _thesis(parts: ManoeuvreParts, metrics: dict[str, float]) -> dict[str, Any] | None:
+    ref = THESIS.get((parts.behaviour, parts.modules))
+    if ref is None:
+        return None
+    return {**ref, "ours": metrics[ref["metric"]]}
+
+
+def print_report(summary: dict[str, Any]) -> None:
+    m = summary["metrics"]
+    table = Table(
+        title=f"{summary['behaviour']}, {summary['modules']} modules, "
+        f"{m['iterations']} iterations ({m['seconds']:.1f} s simulated)"
+    )
+    table.add_column("measure")
+    table.add_column("ours", justify="right")
+    table.add_column("thesis", justify="right")
+    ref = summary["thesis"] or {}
+    rows = [
+        ("displacement / 100 it (m)", "displacement_per_100_iterations_m"),
+        ("progress along heading / 100 it (m)", "progress_per_100_iterations_m"),
+        ("heading change / 100 it (deg)", "heading_change_per_100_iterations_deg"),
+        ("lateral drift (m)", "lateral_drift_m"),
+        ("straightness (net / path)", "straightness"),
+    ]
+    for label, key in rows:
+        thesis = f"{ref['value']:g}" if ref.get("metric") == key else ""
+        table.add_row(label, f"{m[key]:+.3f}", thesis)
+    console.print(table)
+    if ref:
+        console.print(f"thesis: {ref['source']}")
+    console.print(
+        f"dispatch order (thesis numbering, 1 = tail-end servo): "
+        f"{summary['dispatch']['thesis_order']}"
+    )
+    console.print(f"run directory: {summary['run_directory']}")
+
+
+def main(cfg: DictConfig) -> dict[str, Any]:
+    """The Hydra task of `selfrep manoeuvre`."""
+    run_dir = run_directory()
+    try:
+        parts = parse_manoeuvre(cfg)
+    except UserError:
+        discard_unstarted_run(run_dir)
+        raise
+    (run_dir / "figures").mkdir(parents=True, exist_ok=True)
+    steps = parts.iterations * parts.tick_steps
+    with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
+        genome = parts.genome
+        if genome is None:
+            genome, _, _ = train_genome(parts.cpg, _log_training(log))
+        genome.save(run_dir / "genome.json")
+        with progress_bar(f"{parts.behaviour} ({parts.modules} modules)", steps) as advance:
+            trace, info = drive(parts, genome, log, advance)
+
+    time = trace.array("time")
+    com = trace.array("com")[:, :2]
+    heading = trace.array("heading")
+    metrics = locomotion_metrics(time, com, heading, parts.iterations, info["period_s"])
+    positions = trace.array("positions")
+    plot_path(
+        com,
+        heading,
+        time,
+        (positions[0], positions[-1]),
+        f"{parts.behaviour}: {parts.modules} modules, {parts.iterations} iterations, "
+        f"{parts.friction.model} friction",
+        run_dir / "figures" / "path.png",
+    )
+    summary = {
+        "command": COMMAND,
+        "behaviour": parts.behaviour,
+        "modules": parts.modules,
+        "servos": parts.genotype.servo_count,
+        "iteration_s": parts.tick,
+        "friction_model": parts.friction.model,
+        "feedback": parts.feedback,
+        "dispatch": {
+            "order_head_first_indices": list(parts.plan.order),
+            "thesis_order": parts.plan.thesis_order,
+            "lag_periods": parts.lag_periods,
+            **info,
+        },
+        "genome": {"file": "genome.json", "trained_here": parts.genome is None, **genome.training},
+        "metrics": metrics,
+        "thesis": _thesis(parts, metrics),
+        "run_directory": str(run_dir),
+        "files": {"log": "log.mcap", "path_figure": "figures/path.png"},
+    }
+    write_json(run_dir / "summary.json", summary)
+    print_report(summary)
+    return summary

@@ -1,0 +1,100 @@
+"""A PyBullet client with the measured physics defaults, a ground plane and bodies in it.
+
+DIRECT by default; `gui=True` opens the PyBullet window. Like a Gymnasium environment it is
+driven by explicit calls (`add_body`, `step`), so a notebook can drive it as the CLI does.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import TracebackType
+
+import pybullet as pb
+
+from selfrep_cli.body import BodyGenotype, BuiltBody, build_body
+from selfrep_cli.errors import UserError
+from selfrep_cli.world.friction import GRAVITY, FrictionModel
+
+
+@dataclass(frozen=True)
+class PhysicsSettings:
+    """DESIGN.md's measured defaults: 1/240 s, no substeps, 10 solver iterations."""
+
+    dt: float = 1.0 / 240.0
+    solver_iterations: int = 10
+    gui: bool = False
+
+    def validate(self) -> None:
+        if not 0 < self.dt <= 0.05:
+            raise UserError(f"world.dt must be in (0, 0.05] seconds, got {self.dt}")
+        if self.solver_iterations < 1:
+            raise UserError("world.solver_iterations must be at least 1")
+
+
+class World:
+    def __init__(self, physics: PhysicsSettings, friction: FrictionModel) -> None:
+        physics.validate()
+        friction.validate()
+        self.physics = physics
+        self.friction = friction
+        self.client = pb.connect(pb.GUI if physics.gui else pb.DIRECT)
+        if self.client < 0:
+            raise UserError("could not open the PyBullet GUI (is there a display?)")
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=physics.dt,
+            numSubSteps=0,
+            numSolverIterations=physics.solver_iterations,
+            physicsClientId=self.client,
+        )
+        pb.setGravity(0, 0, -GRAVITY, physicsClientId=self.client)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=self.client)
+        self.ground = pb.createMultiBody(0, plane, physicsClientId=self.client)
+        pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=self.client)
+        self.bodies: list[BuiltBody] = []
+        self.steps = 0
+
+    @property
+    def time(self) -> float:
+        return self.steps * self.physics.dt
+
+    def add_body(
+        self,
+        genotype: BodyGenotype,
+        position: tuple[float, float] = (0.0, 0.0),
+        heading: float = 0.0,
+    ) -> BuiltBody:
+        body = build_body(genotype, self.client, position, heading, self.physics.dt)
+        self.friction.prepare(body)
+        self.bodies.append(body)
+        return body
+
+    def step(self) -> None:
+        """Advance one physics step, the friction model applied to every body first."""
+        for body in self.bodies:
+            self.friction.apply(body)
+        pb.stepSimulation(physicsClientId=self.client)
+        self.steps += 1
+
+    def touching(self, body: BuiltBody) -> list[bool]:
+        """Touch sensor per module: in contact with anything but the ground and itself."""
+        touched = [False] * body.module_count
+        for c in pb.getContactPoints(bodyA=body.body_id, physicsClientId=self.client):
+            if c[2] not in (self.ground, body.body_id) and c[8] <= 0:
+                touched[body.links.index(c[3])] = True
+        return touched
+
+    def close(self) -> None:
+        if self.client >= 0 and pb.isConnected(self.client):
+            pb.disconnect(self.client)
+        self.client = -1
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
