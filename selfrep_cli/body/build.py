@@ -49,8 +49,16 @@ class BuiltBody:
         return np.array([s[1] for s in states])
 
     def drive(self, targets: np.ndarray) -> None:
-        """One physics step of the servo law towards `targets` (rad)."""
-        velocity = self.servo_law(targets, self.joint_angles())
+        """One physics step of the servo law towards `targets` (rad).
+
+        PyBullet does not enforce the limits of a createMultiBody joint driven by a
+        velocity motor (measured: a ±0.5 rad joint went to 3 rad), so the servo keeps its
+        own: targets are clipped to the range and no step's velocity may cross a limit.
+        """
+        position = self.joint_angles()
+        velocity = self.servo_law(np.clip(targets, self.lower, self.upper), position)
+        dt = self.servo_law.dt
+        velocity = np.clip(velocity, (self.lower - position) / dt, (self.upper - position) / dt)
         pb.setJointMotorControlArray(
             self.body_id,
             self.joints,
@@ -164,14 +172,6 @@ def build_body(
             restitution=module.restitution,
             linearDamping=0.0,
             angularDamping=0.0,
-            physicsClientId=client,
-        )
-    for joint, edge in zip(joints, genotype.edges, strict=True):
-        pb.changeDynamics(
-            body,
-            joint,
-            jointLowerLimit=edge.servo.lower,
-            jointUpperLimit=edge.servo.upper,
             physicsClientId=client,
         )
     # Neighbours overlap at their corners when a joint bends; they are hinged, not colliding.

@@ -9,6 +9,7 @@ degrees per 100 iterations beside the thesis's.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -17,10 +18,11 @@ from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_path
 from selfrep_cli.analysis.locomotion import locomotion_metrics
+from selfrep_cli.analysis.oscillation import measure_oscillation
 from selfrep_cli.behaviour import CpgController, DispatchPlan, ManoeuvrePlan, manoeuvre_plan
 from selfrep_cli.behaviour.loop import Sample, run_controller
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
-from selfrep_cli.brain import Genome, load_genome
+from selfrep_cli.brain import Genome, free_run, load_genome
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
@@ -40,6 +42,8 @@ from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 COMMAND = "manoeuvre"
 MAX_ITERATIONS = 100_000
+# The genome's own closed-loop free run, outside physics, reported beside the manoeuvre.
+FREE_RUN_PERIODS = 60
 
 # What the thesis reports per 100 iterations (§5.2–5.4), keyed by (behaviour, modules).
 THESIS = {
@@ -217,7 +221,17 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
             on_sample,
             advance,
         )
+    steps = math.ceil(FREE_RUN_PERIODS * period_ticks)
+    alone = measure_oscillation(
+        free_run(genome.numpy_brain(), seed_window, steps), servo_limit=genome.servo_limit
+    )
     info = {
+        "genome_free_run": {
+            "periods": FREE_RUN_PERIODS,
+            "verdict": alone.verdict,
+            "amplitude_early": alone.amplitude_early,
+            "amplitude_late": alone.amplitude_late,
+        },
         "period_ticks": period_ticks,
         "dispatch_lag_ticks": plan.lag_ticks,
         "period_s": period_ticks * parts.tick,

@@ -1,0 +1,97 @@
+"""Bodies, the servo law and friction models in real PyBullet physics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene, ServoLaw
+from selfrep_cli.errors import UserError
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+
+
+def chain(n: int, **servo) -> BodyGenotype:
+    return BodyGenotype.chain(n, ModuleGene(), ServoGene(**servo))
+
+
+def drive_wave(model: str, n: int = 4, seconds: float = 6.0, direction: float = 1.0):
+    """A travelling sine wave (120° per servo) for `seconds`; returns the x-y displacement."""
+    with World(PhysicsSettings(), FrictionModel(model=model)) as world:
+        body = world.add_body(chain(n))
+        start = body.centre_of_mass()
+        servos = np.arange(n - 1)
+        for _ in range(round(seconds / world.physics.dt)):
+            body.drive(0.4 * np.sin(2 * np.pi * (world.time / 2.4 - direction * servos / 3)))
+            world.step()
+        return (body.centre_of_mass() - start)[:2]
+
+
+@pytest.mark.parametrize("n", range(2, 9))
+def test_bodies_build_and_stand_still_with_zero_targets(n):
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        body = world.add_body(chain(n))
+        assert body.module_count == n and len(body.joints) == n - 1
+        start = body.centre_of_mass()
+        for _ in range(480):
+            body.drive(np.zeros(n - 1))
+            world.step()
+        assert np.linalg.norm(body.centre_of_mass() - start) < 2e-3
+        assert np.abs(body.joint_angles()).max() < 1e-2
+        assert abs(body.centre_of_mass()[2] - 0.03) < 2e-3  # resting on the ground
+
+
+def test_a_travelling_wave_moves_a_chain_under_lateral_friction_not_isotropic():
+    lateral = np.linalg.norm(drive_wave("lateral"))
+    isotropic = np.linalg.norm(drive_wave("isotropic"))
+    assert lateral > 0.05
+    assert isotropic < lateral / 5
+
+
+def test_reversing_the_wave_reverses_the_motion():
+    ahead, back = drive_wave("lateral", direction=1.0), drive_wave("lateral", direction=-1.0)
+    assert ahead[0] > 0.05 and back[0] < -0.05
+    assert abs(ahead[0] + back[0]) < 0.3 * abs(ahead[0])
+
+
+def test_the_servo_law_reaches_a_step_target_within_its_velocity_limit():
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        body = world.add_body(chain(3, max_velocity=1.5))
+        target = np.array([0.3, -0.3])
+        peak = 0.0
+        for _ in range(240):
+            body.drive(target)
+            world.step()
+            peak = max(peak, np.abs(body.joint_velocities()).max())
+        np.testing.assert_allclose(body.joint_angles(), target, atol=0.02)
+        assert peak <= 1.5 * 1.05
+
+
+def test_limits_hold_when_the_target_is_beyond_them():
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        body = world.add_body(chain(3, max_force=5.0))
+        for _ in range(480):
+            body.drive(np.array([3.0, -3.0]))  # the law drives past the limit; the joint stops
+            world.step()
+        assert np.abs(body.joint_angles()).max() <= 0.5 + 5e-3
+
+
+def test_the_acceleration_limit_ramps_the_velocity_command():
+    law = ServoLaw(np.array([100.0]), np.array([5.0]), np.array([10.0]), dt=0.01)
+    commands = [law(np.array([1.0]), np.array([0.0]))[0] for _ in range(5)]
+    np.testing.assert_allclose(commands, [0.1, 0.2, 0.3, 0.4, 0.5])
+
+
+@pytest.mark.parametrize(
+    "make, word",
+    [
+        (lambda: BodyGenotype.chain(0, ModuleGene(), ServoGene()), "at least 2 modules"),
+        (
+            lambda: chain(3).__class__.chain(3, ModuleGene(radius=-1), ServoGene()).validate(),
+            "radius",
+        ),
+        (lambda: chain(3, upper=4.0).validate(), "limits"),
+    ],
+)
+def test_bad_bodies_name_the_problem(make, word):
+    with pytest.raises(UserError, match=word):
+        make()

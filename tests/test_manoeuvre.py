@@ -1,0 +1,130 @@
+"""`selfrep manoeuvre` end to end on tiny runs: motion, Foxglove log, determinism, errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from selfrep_cli.record import read_messages, topic_counts
+
+
+def summary(run: Path) -> dict:
+    return json.loads((run / "summary.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def forward_run(tmp_path_factory) -> Path:
+    from selfrep_cli.cli.app import main
+
+    out = tmp_path_factory.mktemp("manoeuvre") / "forward"
+    assert (
+        main(
+            [
+                "manoeuvre",
+                "--behaviour",
+                "forward",
+                "--iterations",
+                "40",
+                "--out",
+                str(out),
+                "train.epochs=60",
+            ]
+        )
+        == 0
+    )
+    return out
+
+
+def test_forward_moves_the_four_module_body_head_first(forward_run: Path):
+    s = summary(forward_run)
+    assert s["modules"] == 4 and s["dispatch"]["thesis_order"] == "1 → 3 → 2"
+    assert s["metrics"]["progress_along_heading_m"] > 0.02
+    assert (forward_run / "figures" / "path.png").is_file()
+    assert (forward_run / "genome.json").is_file()
+
+
+def test_the_log_replays_in_foxglove(forward_run: Path):
+    log = forward_run / "log.mcap"
+    counts = topic_counts(log)
+    assert {"/scene", "/tf", "/organism/pose", "/joints", "/train/loss"} <= set(counts)
+    # 40 iterations of 0.1 s at 30 Hz, plus the final sample.
+    assert counts["/scene"] == counts["/organism/pose"] == 121
+    scene = next(read_messages(log, ["/scene"]))
+    assert scene.schema == "foxglove.SceneUpdate"
+    assert len(scene.data.entities[0].cylinders) == 4
+    assert next(read_messages(log, ["/tf"])).schema == "foxglove.FrameTransforms"
+    times = [m.log_time_ns for m in read_messages(log, ["/organism/pose"])]
+    assert times[0] == 0 and times[-1] == pytest.approx(4e9, rel=1e-6)  # simulated time
+
+
+def test_backward_goes_the_other_way_and_a_genome_file_is_reused(selfrep, forward_run, tmp_path):
+    out = tmp_path / "back"
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--behaviour",
+        "backward",
+        "--iterations",
+        "40",
+        "--genome",
+        str(forward_run / "genome.json"),
+        "--out",
+        str(out),
+    )
+    assert code == 0, err
+    s = summary(out)
+    assert not s["genome"]["trained_here"]
+    assert s["metrics"]["progress_along_heading_m"] < -0.02
+
+
+def test_the_same_seed_gives_the_same_path(selfrep, forward_run, tmp_path):
+    genome = str(forward_run / "genome.json")
+    for name in ("a", "b"):
+        args = (
+            "manoeuvre",
+            "--iterations",
+            "15",
+            "--genome",
+            genome,
+            "--out",
+            str(tmp_path / name),
+        )
+        assert selfrep(*args)[0] == 0
+    paths = [
+        [m.data for m in read_messages(tmp_path / n / "log.mcap", ["/organism/pose"])]
+        for n in ("a", "b")
+    ]
+    assert paths[0] == paths[1]
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--modules", "0"], "at least 2 modules"),
+        (["body.module.radius=-0.1"], "radius"),
+        (["body.servo.upper=4"], "limits"),
+        (["--behaviour", "sideways"], "behaviour must be one of"),
+        (["--behaviour", "clockwise", "--modules", "5"], "4-module"),
+        (["world.friction.model=ice"], "friction.model"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(selfrep, tmp_path, monkeypatch, args, words):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = selfrep("manoeuvre", *args)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and words in lines[0], err
+
+
+def test_a_genome_for_the_wrong_number_of_servos_is_refused(selfrep, forward_run, tmp_path):
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--modules",
+        "6",
+        "--genome",
+        str(forward_run / "genome.json"),
+        "--out",
+        str(tmp_path / "x"),
+    )
+    assert code == 2 and "drives 3 servos" in err
