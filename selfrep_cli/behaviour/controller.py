@@ -12,7 +12,8 @@ sensors read and returns the targets, so the same brain runs in any world.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,35 +67,36 @@ class CpgController:
         self.tick_steps = tick_steps
         self.feedback = feedback
         # history[m] is the brain's output for tick m − (taps − 1); the seed fills ticks ≤ 0.
-        self.history: list[np.ndarray] = [row.copy() for row in seed_window]
-        self.measured: list[np.ndarray] = [row.copy() for row in seed_window]
+        self.history: list[list[float]] = [row.tolist() for row in seed_window]
+        self.measured: list[list[float]] = [row.tolist() for row in seed_window]
         self.ticks = 0
-        self._columns = np.arange(self.servos)
+        self._delay_steps = self.delay_steps.tolist()
 
-    def _tick(self, joint_angles: np.ndarray) -> None:
+    def _tick(self, joint_angles: Sequence[float]) -> None:
         source = self.history
         if self.feedback == "measured":
             if self.ticks > 0:
-                self.measured.append(np.asarray(joint_angles, dtype=float).copy())
+                self.measured.append(list(joint_angles))
             source = self.measured
-        window = np.stack(source[-self.taps :])[::-1].T
-        self.history.append(self.brain(window))
+        window = np.array(source[-self.taps :])[::-1].T
+        self.history.append(self.brain(window).tolist())
         self.ticks += 1
 
-    def targets(self, step: int) -> np.ndarray:
-        """Interpolated target of every servo at physics step `step`."""
-        u = (step - self.delay_steps) / self.tick_steps
-        j = np.floor(u)
-        frac = u - j
-        offset = self.taps - 1
-        last = len(self.history) - 1
-        a_idx = np.clip(j.astype(int) + offset, 0, last)
-        b_idx = np.clip(a_idx + 1, 0, last)
-        a = np.array([self.history[i][s] for i, s in zip(a_idx, self._columns, strict=True)])
-        b = np.array([self.history[i][s] for i, s in zip(b_idx, self._columns, strict=True)])
-        return a + (b - a) * frac
+    def targets(self, step: int) -> list[float]:
+        """Interpolated target of every servo at physics step `step` (plain floats: this
+        runs every physics step)."""
+        history, offset, last = self.history, self.taps - 1, len(self.history) - 1
+        out = []
+        for servo, delay in enumerate(self._delay_steps):
+            u = (step - delay) / self.tick_steps
+            j = math.floor(u)
+            a_idx = min(max(j + offset, 0), last)
+            b_idx = min(a_idx + 1, last)
+            a = history[a_idx][servo]
+            out.append(a + (history[b_idx][servo] - a) * (u - j))
+        return out
 
-    def control(self, step: int, joint_angles: np.ndarray) -> np.ndarray:
+    def control(self, step: int, joint_angles: Sequence[float]) -> list[float]:
         """Sense → brain (on tick boundaries) → the servo targets for this physics step."""
         if step % self.tick_steps == 0:
             self._tick(joint_angles)

@@ -9,7 +9,7 @@ a job can log them without this room knowing about files.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,7 +40,7 @@ class Trace:
 class Controller:
     """What the loop needs of a brain instance (see behaviour.controller)."""
 
-    def control(self, step: int, joint_angles: np.ndarray) -> np.ndarray: ...
+    def control(self, step: int, joint_angles: Sequence[float]) -> Sequence[float]: ...
 
 
 def heading_of(positions: np.ndarray) -> float:
@@ -58,7 +58,7 @@ def run_controller(
     on_progress: Callable[[int], None] | None = None,
 ) -> Trace:
     trace = Trace()
-    targets = np.zeros(len(body.joints))
+    targets = [0.0] * len(body.joints)
     for step in range(steps + 1):
         angles = body.joint_angles()
         if step % sample_every == 0 or step == steps:
@@ -68,8 +68,8 @@ def run_controller(
                 world.time,
                 com,
                 heading_of(positions),
-                angles,
-                targets.copy(),
+                np.array(angles),
+                np.array(targets),
                 positions,
                 orientations,
             )
@@ -78,8 +78,8 @@ def run_controller(
                 on_sample(sample)
         if step == steps:
             break
-        targets = np.clip(controller.control(step, angles), body.lower, body.upper)
-        body.drive(targets)
+        targets = body.clip_targets(controller.control(step, angles))
+        body.drive(targets, angles)
         world.step()
         if on_progress is not None and step % 240 == 0:
             on_progress(min(240, steps - step))

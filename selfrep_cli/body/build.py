@@ -9,6 +9,7 @@ PyBullet reports and resets base poses at the centre of mass.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,35 +37,52 @@ class BuiltBody:
     lower: np.ndarray
     upper: np.ndarray
 
+    def __post_init__(self) -> None:
+        self._lower = self.lower.tolist()
+        self._upper = self.upper.tolist()
+        self._max_force = self.max_force.tolist()
+        self._masses = self.masses.tolist()
+        self._links_after_head = self.links[1:]
+
     @property
     def module_count(self) -> int:
         return len(self.links)
 
-    def joint_angles(self) -> np.ndarray:
+    def joint_angles(self) -> list[float]:
         states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
-        return np.array([s[0] for s in states])
+        return [s[0] for s in states]
 
     def joint_velocities(self) -> np.ndarray:
         states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
         return np.array([s[1] for s in states])
 
-    def drive(self, targets: np.ndarray) -> None:
+    def clip_targets(self, targets: Sequence[float]) -> list[float]:
+        return [
+            min(max(t, lo), hi) for t, lo, hi in zip(targets, self._lower, self._upper, strict=True)
+        ]
+
+    def drive(self, targets: Sequence[float], position: Sequence[float] | None = None) -> None:
         """One physics step of the servo law towards `targets` (rad).
 
+        `position` is this step's joint angles if the caller has read them already.
         PyBullet does not enforce the limits of a createMultiBody joint driven by a
         velocity motor (measured: a ±0.5 rad joint went to 3 rad), so the servo keeps its
         own: targets are clipped to the range and no step's velocity may cross a limit.
         """
-        position = self.joint_angles()
-        velocity = self.servo_law(np.clip(targets, self.lower, self.upper), position)
-        dt = self.servo_law.dt
-        velocity = np.clip(velocity, (self.lower - position) / dt, (self.upper - position) / dt)
+        if position is None:
+            position = self.joint_angles()
+        velocity = self.servo_law(self.clip_targets(targets), position)
+        rate = 1.0 / self.servo_law.dt
+        velocity = [
+            min(max(v, (lo - q) * rate), (hi - q) * rate)
+            for v, q, lo, hi in zip(velocity, position, self._lower, self._upper, strict=True)
+        ]
         pb.setJointMotorControlArray(
             self.body_id,
             self.joints,
             pb.VELOCITY_CONTROL,
-            targetVelocities=velocity.tolist(),
-            forces=self.max_force.tolist(),
+            targetVelocities=velocity,
+            forces=self._max_force,
             physicsClientId=self.client,
         )
 
@@ -80,29 +98,24 @@ class BuiltBody:
                 orientations.append(state[1])
         return np.asarray(positions), np.asarray(orientations)
 
-    def module_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Positions (N, 3), orientations (N, 4) and linear velocities (N, 3) of the modules."""
+    def module_states(self) -> list[tuple[tuple, tuple, tuple]]:
+        """(position, orientation xyzw, linear velocity) of every module's centre of mass,
+        as PyBullet's tuples: read every physics step by the friction model."""
         pos, orn = pb.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
         vel, _ = pb.getBaseVelocity(self.body_id, physicsClientId=self.client)
-        positions, orientations, velocities = [pos], [orn], [vel]
-        if len(self.links) > 1:
-            for state in pb.getLinkStates(
-                self.body_id, self.links[1:], computeLinkVelocity=1, physicsClientId=self.client
-            ):
-                positions.append(state[0])
-                orientations.append(state[1])
-                velocities.append(state[6])
-        return np.asarray(positions), np.asarray(orientations), np.asarray(velocities)
+        states = [(pos, orn, vel)]
+        for state in pb.getLinkStates(
+            self.body_id,
+            self._links_after_head,
+            computeLinkVelocity=1,
+            physicsClientId=self.client,
+        ):
+            states.append((state[0], state[1], state[6]))
+        return states
 
     def centre_of_mass(self) -> np.ndarray:
         positions, _ = self.module_poses()
         return (self.masses[:, None] * positions).sum(axis=0) / self.masses.sum()
-
-
-def module_axes(orientations: np.ndarray) -> np.ndarray:
-    """Each module's long axis (its local x) in world coordinates, from xyzw quaternions."""
-    x, y, z, w = orientations.T
-    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], axis=1)
 
 
 def build_body(
@@ -196,5 +209,5 @@ def build_body(
         lower=np.array([s.lower for s in servos]),
         upper=np.array([s.upper for s in servos]),
     )
-    built.drive(np.zeros(n_links))
+    built.drive([0.0] * n_links)
     return built

@@ -10,36 +10,40 @@ bounded physically and the joint limits stay hard.
 
 from __future__ import annotations
 
-import numpy as np
+from collections.abc import Sequence
+
+# Per physics step on a handful of joints, plain floats beat numpy's per-call overhead
+# several times over; this sits on the hot path of every simulation.
 
 
 class ServoLaw:
     def __init__(
         self,
-        p_gain: np.ndarray,
-        max_velocity: np.ndarray,
-        acceleration: np.ndarray,
+        p_gain: Sequence[float],
+        max_velocity: Sequence[float],
+        acceleration: Sequence[float],
         dt: float,
     ) -> None:
-        self.p_gain = np.asarray(p_gain, dtype=float)
-        self.max_velocity = np.asarray(max_velocity, dtype=float)
-        self.acceleration = np.asarray(acceleration, dtype=float)
+        self.p_gain = [float(v) for v in p_gain]
+        self.max_velocity = [float(v) for v in max_velocity]
+        self.acceleration = [float(v) for v in acceleration]
         self.dt = dt
-        self.previous = np.zeros_like(self.p_gain)
+        self.previous = [0.0] * len(self.p_gain)
 
     def reset(self) -> None:
-        self.previous[:] = 0.0
+        self.previous = [0.0] * len(self.p_gain)
 
-    def __call__(self, target: np.ndarray, position: np.ndarray) -> np.ndarray:
-        """The velocity command for this step, from targets and current positions."""
-        v = np.clip(self.p_gain * (target - position), -self.max_velocity, self.max_velocity)
-        limited = self.acceleration >= 0
-        if limited.any():
-            dv = np.clip(
-                v - self.previous,
-                -self.acceleration * self.dt,
-                self.acceleration * self.dt,
-            )
-            v = np.where(limited, self.previous + dv, v)
-        self.previous = v
-        return v
+    def __call__(self, target: Sequence[float], position: Sequence[float]) -> list[float]:
+        """The velocity command of every joint for this step (rad/s)."""
+        out = []
+        for i, (pt, pc) in enumerate(zip(target, position, strict=True)):
+            vmax = self.max_velocity[i]
+            v = min(max(self.p_gain[i] * (pt - pc), -vmax), vmax)
+            a = self.acceleration[i]
+            if a >= 0:
+                vp = self.previous[i]
+                step = a * self.dt
+                v = vp + min(max(v - vp, -step), step)
+            out.append(v)
+        self.previous = out
+        return out

@@ -12,12 +12,12 @@ motion needs low friction along a module and high friction across it (DESIGN.md,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-import numpy as np
 import pybullet as pb
 
-from selfrep_cli.body.build import BuiltBody, module_axes
+from selfrep_cli.body.build import BuiltBody
 from selfrep_cli.errors import UserError
 
 FRICTION_MODELS = ("lateral", "anisotropic", "isotropic")
@@ -66,17 +66,31 @@ class FrictionModel:
                 )
 
     def apply(self, body: BuiltBody) -> None:
-        """Per physics step: the explicit lateral force (the other models need nothing)."""
+        """Per physics step: the explicit lateral force (the other models need nothing).
+
+        Plain floats, not numpy: this runs every physics step for every module.
+        """
         if self.model != "lateral":
             return
-        positions, orientations, velocities = body.module_states()
-        axes = module_axes(orientations)
-        across = np.stack([-axes[:, 1], axes[:, 0], np.zeros(len(axes))], axis=1)
-        across /= np.linalg.norm(across, axis=1, keepdims=True)
-        v_lat = np.einsum("ij,ij->i", velocities, across)
-        magnitude = -self.lateral_mu * body.masses * GRAVITY * np.tanh(v_lat / self.v0)
-        forces = magnitude[:, None] * across
-        for link, force, pos in zip(body.links, forces.tolist(), positions.tolist(), strict=True):
+        scale = self.lateral_mu * GRAVITY
+        inv_v0 = 1.0 / self.v0
+        for link, mass, (pos, (x, y, z, w), vel) in zip(
+            body.links, body._masses, body.module_states(), strict=True
+        ):
+            # The module's long axis is its local x; "across" is that axis turned 90° in
+            # the ground plane.
+            ax = 1 - 2 * (y * y + z * z)
+            ay = 2 * (x * y + w * z)
+            norm = math.hypot(ax, ay)
+            if norm < 1e-9:
+                continue
+            cx, cy = -ay / norm, ax / norm
+            magnitude = -scale * mass * math.tanh((vel[0] * cx + vel[1] * cy) * inv_v0)
             pb.applyExternalForce(
-                body.body_id, link, force, pos, pb.WORLD_FRAME, physicsClientId=body.client
+                body.body_id,
+                link,
+                (magnitude * cx, magnitude * cy, 0.0),
+                pos,
+                pb.WORLD_FRAME,
+                physicsClientId=body.client,
             )
