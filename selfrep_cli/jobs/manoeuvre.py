@@ -9,7 +9,6 @@ degrees per 100 iterations beside the thesis's.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -18,11 +17,10 @@ from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_path
 from selfrep_cli.analysis.locomotion import locomotion_metrics
-from selfrep_cli.analysis.oscillation import measure_oscillation
 from selfrep_cli.behaviour import CpgController, DispatchPlan, ManoeuvrePlan, manoeuvre_plan
 from selfrep_cli.behaviour.loop import Sample, run_controller
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
-from selfrep_cli.brain import Genome, free_run, load_genome
+from selfrep_cli.brain import Genome, load_genome
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
@@ -33,7 +31,7 @@ from selfrep_cli.jobs.common import (
     run_metadata,
     write_json,
 )
-from selfrep_cli.jobs.train_cpg import CpgJobParts, parse_parts, train_genome
+from selfrep_cli.jobs.train_cpg import CpgJobParts, judge_free_run, parse_parts, train_genome
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder
 from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE, TRAIN_LOSS
@@ -80,6 +78,7 @@ class ManoeuvreParts:
     feedback: str
     lag_periods: float
     sample_every: int
+    genome_attempts: int
     genome: Genome | None
     cpg: CpgJobParts | None
 
@@ -140,6 +139,8 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
     if not cfg.record.rate_hz > 0:
         raise UserError(f"record.rate_hz must be positive, got {cfg.record.rate_hz}")
     sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
+    if not 1 <= cfg.genome_attempts <= 50:
+        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
         raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
 
@@ -173,9 +174,36 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
         c.feedback,
         lag_periods,
         sample_every,
+        cfg.genome_attempts,
         genome,
         cpg,
     )
+
+
+def select_genome(parts: ManoeuvreParts, on_epoch) -> tuple[Genome, list[dict[str, Any]]]:
+    """Train genomes from seed, seed+1, … and keep the first that holds its trained wave.
+
+    Whether a trained network keeps oscillating closed loop depends on its initial
+    weights (train-cpg's free runs show it), and the thesis tunes its circuits by
+    "initialising with different Gaussian samples". The test is the genome's own free run
+    against its own training wave, never the manoeuvre's outcome; every attempt is
+    reported, and if none holds, the last is used and the summary says so.
+    """
+    attempts = []
+    for k in range(parts.genome_attempts):
+        cpg = replace(parts.cpg, seed=parts.cpg.seed + k)
+        genome, _, trajectory = train_genome(cpg, on_epoch if k == 0 else None)
+        judged = judge_free_run(genome, cpg.wave, cpg.freerun_periods, trajectory)
+        attempts.append(
+            {
+                "seed": cpg.seed,
+                "verdict": judged.oscillation.verdict,
+                "holds_the_trained_wave": judged.holds_the_wave,
+            }
+        )
+        if judged.holds_the_wave:
+            break
+    return genome, attempts
 
 
 def _log_training(log: RunLog):
@@ -221,16 +249,14 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
             on_sample,
             advance,
         )
-    steps = math.ceil(FREE_RUN_PERIODS * period_ticks)
-    alone = measure_oscillation(
-        free_run(genome.numpy_brain(), seed_window, steps), servo_limit=genome.servo_limit
-    )
+    alone = judge_free_run(genome, wave, FREE_RUN_PERIODS)
     info = {
         "genome_free_run": {
             "periods": FREE_RUN_PERIODS,
-            "verdict": alone.verdict,
-            "amplitude_early": alone.amplitude_early,
-            "amplitude_late": alone.amplitude_late,
+            "verdict": alone.oscillation.verdict,
+            "holds_the_trained_wave": alone.holds_the_wave,
+            "amplitude_early": alone.oscillation.amplitude_early,
+            "amplitude_late": alone.oscillation.amplitude_late,
         },
         "period_ticks": period_ticks,
         "dispatch_lag_ticks": plan.lag_ticks,
@@ -269,6 +295,13 @@ def print_report(summary: dict[str, Any]) -> None:
     console.print(table)
     if ref:
         console.print(f"thesis: {ref['source']}")
+    alone = summary["dispatch"]["genome_free_run"]
+    tries = summary["genome"]["attempts"]
+    console.print(
+        f"genome alone, closed loop {alone['periods']} periods: {alone['verdict']}, "
+        f"{'holds' if alone['holds_the_trained_wave'] else 'does not hold'} its trained wave"
+        + (f" (seed {tries[-1]['seed']}, attempt {len(tries)})" if tries else "")
+    )
     console.print(
         f"dispatch order (thesis numbering, 1 = tail-end servo): "
         f"{summary['dispatch']['thesis_order']}"
@@ -287,9 +320,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     (run_dir / "figures").mkdir(parents=True, exist_ok=True)
     steps = parts.iterations * parts.tick_steps
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
-        genome = parts.genome
+        genome, attempts = parts.genome, []
         if genome is None:
-            genome, _, _ = train_genome(parts.cpg, _log_training(log))
+            genome, attempts = select_genome(parts, _log_training(log))
         genome.save(run_dir / "genome.json")
         with progress_bar(f"{parts.behaviour} ({parts.modules} modules)", steps) as advance:
             trace, info = drive(parts, genome, log, advance)
@@ -322,7 +355,12 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             "lag_periods": parts.lag_periods,
             **info,
         },
-        "genome": {"file": "genome.json", "trained_here": parts.genome is None, **genome.training},
+        "genome": {
+            "file": "genome.json",
+            "trained_here": parts.genome is None,
+            "attempts": attempts,
+            **genome.training,
+        },
         "metrics": metrics,
         "thesis": _thesis(parts, metrics),
         "run_directory": str(run_dir),

@@ -143,6 +143,8 @@ class ManoeuvreConfig(TrainCpgConfig):
     iterations: int = 100
     seed: int = 0
     genome: str | None = None
+    # Genomes trained (seeds seed, seed+1, …) until one holds its trained wave closed loop.
+    genome_attempts: int = 5
     # Constant pulse of the turning genomes (rad, before the sign of the turn).
     pulse_level: float = 0.3
     body: BodyConfig = field(default_factory=BodyConfig)

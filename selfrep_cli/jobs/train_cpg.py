@@ -223,19 +223,52 @@ def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None
             advance(1)
 
     genome, history, trajectory = train_genome(parts, on_epoch)
-    period = fundamental_period(parts.wave)
-    horizon = math.ceil(parts.freerun_periods * period)
-    seed_window = trajectory[: parts.topology.delays + 1]
-    generated = free_run(genome.numpy_brain(), seed_window, horizon)
-    target = generate(replace(parts.wave, noise=0.0), horizon)
-    for step in range(horizon):
+    judged = judge_free_run(genome, parts.wave, parts.freerun_periods, trajectory)
+    for step in range(len(judged.generated)):
         t = step * parts.dt
-        log.log_json("/cpg/target", {"step": step, "angles": target[step].tolist()}, t)
-        log.log_json("/cpg/generated", {"step": step, "angles": generated[step].tolist()}, t)
-    limit = parts.wave.servo_limit
+        log.log_json("/cpg/target", {"step": step, "angles": judged.target[step].tolist()}, t)
+        log.log_json("/cpg/generated", {"step": step, "angles": judged.generated[step].tolist()}, t)
     return CpgTraining(
         genome,
         history,
+        judged.period,
+        judged.target,
+        judged.generated,
+        judged.oscillation,
+        judged.target_oscillation,
+    )
+
+
+@dataclass
+class FreeRunJudgement:
+    period: float
+    target: np.ndarray
+    generated: np.ndarray
+    oscillation: OscillationReport
+    target_oscillation: OscillationReport
+
+    @property
+    def holds_the_wave(self) -> bool:
+        return bool(compare_to_target(self.oscillation, self.target_oscillation)["matches_target"])
+
+
+def judge_free_run(
+    genome: Genome, wave: WaveSpec, periods: float, trajectory: np.ndarray | None = None
+) -> FreeRunJudgement:
+    """Run a genome closed loop for `periods` from the wave's first samples and measure it.
+
+    The seed window is the start of the training `trajectory` if given, else of the
+    noise-free wave; the target is always the noise-free wave.
+    """
+    clean = replace(wave, noise=0.0)
+    period = fundamental_period(wave)
+    horizon = math.ceil(periods * period)
+    taps = genome.topology.delays + 1
+    seed_window = (trajectory if trajectory is not None else generate(clean, taps))[:taps]
+    generated = free_run(genome.numpy_brain(), seed_window, horizon)
+    target = generate(clean, horizon)
+    limit = wave.servo_limit
+    return FreeRunJudgement(
         period,
         target,
         generated,
