@@ -27,10 +27,14 @@ lint: setup
 bench: setup
 	$(PY) -m bench
 
-# The thesis's figures from fresh runs on defaults; each run writes runs/<command>/<stamp>/.
+# The thesis's figures from fresh runs on defaults; each run writes runs/<command>/<stamp>/,
+# each sweep a sweep.md table and figures/sweep.png in its directory.
 reproduce-figures: setup
-	$(VENV)/bin/selfrep train-cpg
-	$(VENV)/bin/selfrep train-cpg signal=mixture
+	$(VENV)/bin/selfrep train-cpg                      # fig. 5.1, fig. 5.2 (travelling wave)
+	$(VENV)/bin/selfrep train-cpg signal=mixture       # fig. 5.2 (eq. 5.1 mixture)
+	$(VENV)/bin/selfrep manoeuvre -m behaviour=forward,backward,clockwise,anticlockwise  # §5.3
+	$(VENV)/bin/selfrep manoeuvre -m modules=3,4,5,6   # §5.4: distance against length
+	$(VENV)/bin/selfrep manoeuvre -m world=lateral,anisotropic,isotropic  # friction models
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

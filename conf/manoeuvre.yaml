@@ -14,6 +14,9 @@ defaults:
 hydra:
   job:
     name: manoeuvre
+  callbacks:
+    sweep_summary:
+      _target_: selfrep_cli.jobs.sweep.ManoeuvreSweepSummary
 
 behaviour: forward
 modules: 4

@@ -128,3 +128,20 @@ def test_a_genome_for_the_wrong_number_of_servos_is_refused(selfrep, forward_run
         str(tmp_path / "x"),
     )
     assert code == 2 and "drives 3 servos" in err
+
+
+def test_a_sweep_gathers_its_runs_into_one_table_and_figure(selfrep, forward_run, tmp_path):
+    out = tmp_path / "sweep"
+    code, stdout, err = selfrep(
+        "manoeuvre",
+        "-m",
+        "--out",
+        str(out),
+        "iterations=10",
+        f"genome={forward_run / 'genome.json'}",
+        "behaviour=forward,backward",
+    )
+    assert code == 0, err
+    table = (out / "sweep.csv").read_text().splitlines()
+    assert len(table) == 3 and table[1].split(",")[1] == "forward"
+    assert (out / "figures" / "sweep.png").is_file() and (out / "sweep.md").is_file()

@@ -1,0 +1,61 @@
+"""A Hydra callback that gathers a sweep's runs into one table and one figure.
+
+When `selfrep manoeuvre -m modules=3,4,5,6` ends, every job's summary.json is read back
+and the sweep directory gets `sweep.csv`, `sweep.md` and `figures/sweep.png`: distance and
+turn per 100 iterations against the swept value, with the thesis's numbers where it has
+them (the §5.4 question: how does distance grow with length?).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+from hydra.experimental.callback import Callback
+from omegaconf import DictConfig
+
+from selfrep_cli.analysis.figures import plot_sweep
+from selfrep_cli.jobs.common import console
+
+COLUMNS = {
+    "displacement_per_100_iterations_m": "displacement / 100 it (m)",
+    "progress_per_100_iterations_m": "progress / 100 it (m)",
+    "heading_change_per_100_iterations_deg": "turn / 100 it (deg)",
+    "lateral_drift_m": "drift (m)",
+    "straightness": "straightness",
+}
+
+
+def sweep_table(sweep_dir: Path) -> pd.DataFrame:
+    rows: list[dict[str, Any]] = []
+    for path in sorted(sweep_dir.glob("*/summary.json"), key=lambda p: int(p.parent.name)):
+        s = json.loads(path.read_text())
+        thesis = s.get("thesis") or {}
+        row = {
+            "job": int(path.parent.name),
+            "behaviour": s["behaviour"],
+            "modules": s["modules"],
+            "friction": s["friction_model"],
+            **{label: s["metrics"][key] for key, label in COLUMNS.items()},
+            "thesis": thesis.get("value"),
+            "thesis metric": COLUMNS.get(thesis.get("metric", ""), ""),
+        }
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+class ManoeuvreSweepSummary(Callback):
+    def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
+        sweep_dir = Path(config.hydra.sweep.dir)
+        table = sweep_table(sweep_dir)
+        if table.empty:
+            return
+        table.to_csv(sweep_dir / "sweep.csv", index=False)
+        (sweep_dir / "sweep.md").write_text(table.to_markdown(index=False, floatfmt=".3f") + "\n")
+        varied = [c for c in ("modules", "behaviour", "friction") if table[c].nunique() > 1]
+        (sweep_dir / "figures").mkdir(exist_ok=True)
+        plot_sweep(table, varied[0] if varied else "job", sweep_dir / "figures" / "sweep.png")
+        console.print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
+        console.print(f"sweep table: {sweep_dir / 'sweep.md'}")
