@@ -132,7 +132,7 @@ def test_a_genome_for_the_wrong_number_of_servos_is_refused(selfrep, forward_run
 
 def test_a_sweep_gathers_its_runs_into_one_table_and_figure(selfrep, forward_run, tmp_path):
     out = tmp_path / "sweep"
-    code, stdout, err = selfrep(
+    code, _, err = selfrep(
         "manoeuvre",
         "-m",
         "--out",
