@@ -170,3 +170,10 @@ def test_sigint_during_training_leaves_a_readable_log(tmp_path: Path):
     counts = topic_counts(log)
     assert counts["/train/loss"] > 10
     assert sum(1 for _ in read_messages(log, ["/train/loss"])) == counts["/train/loss"]
+
+
+def test_a_sweep_with_one_bad_point_is_refused_before_any_job_runs(selfrep, tmp_path: Path):
+    out = tmp_path / "bad-sweep"
+    code, _, err = selfrep("train-cpg", "-m", "--out", str(out), "debug=tiny", "brain.hidden=5,-1")
+    assert code == 2 and "sweep job #1" in err and "brain.hidden" in err
+    assert not any(out.glob("*/log.mcap"))

@@ -9,7 +9,7 @@ from pathlib import Path
 import typer
 
 from selfrep_cli import __version__
-from selfrep_cli.cli.hydra_bridge import Task, quote_value, run_hydra
+from selfrep_cli.cli.hydra_bridge import Task, Validator, quote_value, run_hydra
 from selfrep_cli.errors import UserError
 
 CFG_CHOICES = ("job", "hydra", "all")
@@ -54,13 +54,14 @@ def _launch(
     overrides: list[str],
     multirun: bool,
     cfg: str | None,
+    validate: Validator | None = None,
 ) -> None:
     if cfg is not None and cfg not in CFG_CHOICES:
         raise UserError(f"--cfg must be one of {', '.join(CFG_CHOICES)}, got {cfg!r}")
     if cfg is not None and multirun:
         raise UserError("--cfg prints one composed config; drop -m/--multirun")
     try:
-        run_hydra(job_name, config_name, task, overrides, multirun, cfg)
+        run_hydra(job_name, config_name, task, overrides, multirun, cfg, validate)
     except KeyboardInterrupt:
         raise Interrupted from None
 
@@ -147,7 +148,7 @@ def train_cpg(
 
     overrides = list(ctx.args) + _out_override(out, multirun)
     overrides += _seed_override(seed, "train.seed", overrides)
-    _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg)
+    _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg, job.parse_parts)
 
 
 @app.command("manoeuvre", context_settings=HYDRA_ARGS)
@@ -188,7 +189,7 @@ def manoeuvre(
     if genome is not None:
         overrides.append(f"genome={quote_value(str(genome.resolve()))}")
     overrides += _seed_override(seed, "seed", overrides)
-    _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg)
+    _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg, job.parse_manoeuvre)
 
 
 def _terminate(signum: int, frame: object) -> None:

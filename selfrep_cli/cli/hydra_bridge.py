@@ -9,6 +9,7 @@ multi-line report, so that the CLI can turn config errors into one line.
 
 from __future__ import annotations
 
+import itertools
 import os
 import re
 import sys
@@ -17,6 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import hydra
+from hydra import compose, initialize_config_dir
+from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
 from omegaconf import DictConfig
 from omegaconf.errors import OmegaConfBaseException
@@ -25,6 +28,7 @@ from selfrep_cli.errors import UserError
 from selfrep_cli.jobs import schema
 
 Task = Callable[[DictConfig], Any]
+Validator = Callable[[DictConfig], Any]
 
 
 class _Escape(BaseException):
@@ -69,6 +73,36 @@ def quote_value(value: str) -> str:
     return "'" + value.replace("\\", "\\\\").replace("'", "\\'") + "'"
 
 
+def sweep_points(overrides: list[str]) -> list[list[str]]:
+    """Every job's overrides of a sweep (Hydra's basic sweeper: the cartesian product)."""
+    choices = []
+    for o in OverridesParser.create().parse_overrides(overrides):
+        if o.is_hydra_override():
+            continue
+        key = o.get_key_element()
+        if o.is_sweep_override():
+            choices.append([f"{key}={value}" for value in o.sweep_string_iterator()])
+        else:
+            choices.append([o.input_line])
+    return [list(point) for point in itertools.product(*choices)]
+
+
+def validate_sweep(config_name: str, overrides: list[str], validate: Validator) -> None:
+    """Compose and validate every job of a sweep before the first one starts.
+
+    A bad value in one job would otherwise stop the sweep halfway (and, under a parallel
+    launcher, kill the jobs running beside it mid-log).
+    """
+    points = sweep_points(overrides)
+    with initialize_config_dir(version_base="1.3", config_dir=str(config_dir())):
+        for number, point in enumerate(points):
+            cfg = compose(config_name, overrides=point)
+            try:
+                validate(cfg)
+            except UserError as exc:
+                raise UserError(f"sweep job #{number} ({' '.join(point)}): {exc}") from None
+
+
 def run_hydra(
     job_name: str,
     config_name: str,
@@ -76,14 +110,24 @@ def run_hydra(
     overrides: list[str],
     multirun: bool = False,
     show_cfg: str | None = None,
+    validate: Validator | None = None,
 ) -> None:
-    """Compose `conf/<config_name>.yaml` with `overrides` and run `task` through Hydra."""
+    """Compose `conf/<config_name>.yaml` with `overrides` and run `task` through Hydra.
+
+    With `multirun`, `validate` (the job's own config check) first runs on every point of
+    the sweep.
+    """
     for arg in overrides:
         if arg.startswith("-"):
             raise UserError(
                 f"unknown option {arg}; see --help (other knobs are overrides like key=value)"
             )
     schema.register()
+    if multirun and validate is not None:
+        try:
+            validate_sweep(config_name, overrides, validate)
+        except (HydraException, OmegaConfBaseException, ValueError) as exc:
+            raise UserError(describe_config_error(exc)) from None
 
     @hydra.main(version_base="1.3", config_path=str(config_dir()), config_name=config_name)
     def _entry(cfg: DictConfig) -> Any:
