@@ -31,10 +31,16 @@ from selfrep_cli.jobs.common import (
     run_metadata,
     write_json,
 )
-from selfrep_cli.jobs.train_cpg import CpgJobParts, judge_free_run, parse_parts, train_genome
+from selfrep_cli.jobs.train_cpg import (
+    CpgJobParts,
+    judge_free_run,
+    loss_logger,
+    parse_parts,
+    train_genome,
+)
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder
-from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE, TRAIN_LOSS
+from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE
 from selfrep_cli.signals import fundamental_period, generate, wave_from_dict
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
@@ -206,19 +212,6 @@ def select_genome(parts: ManoeuvreParts, on_epoch) -> tuple[Genome, list[dict[st
     return genome, attempts
 
 
-def _log_training(log: RunLog):
-    log.json_channel("/train/loss", TRAIN_LOSS)
-
-    def on_epoch(rep) -> None:
-        log.log_json(
-            "/train/loss",
-            {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
-            time_s=float(rep.epoch),
-        )
-
-    return on_epoch
-
-
 def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[Any, dict]:
     """Build the world and body, run the controller loop, and log it at the record rate."""
     wave = replace(wave_from_dict(genome.signal), noise=0.0)
@@ -322,7 +315,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
         genome, attempts = parts.genome, []
         if genome is None:
-            genome, attempts = select_genome(parts, _log_training(log))
+            genome, attempts = select_genome(parts, loss_logger(log))
         genome.save(run_dir / "genome.json")
         with progress_bar(f"{parts.behaviour} ({parts.modules} modules)", steps) as advance:
             trace, info = drive(parts, genome, log, advance)

@@ -207,11 +207,11 @@ def train_genome(
     return genome, history, trajectory
 
 
-def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:
-    """Train, free-run and measure, logging every epoch and step to `log`."""
+def loss_logger(
+    log: RunLog, advance: Callable[[int], None] | None = None
+) -> Callable[[EpochReport], None]:
+    """An epoch callback that logs `/train/loss` (log time: the epoch, in seconds)."""
     log.json_channel("/train/loss", TRAIN_LOSS)
-    log.json_channel("/cpg/target", SERVO_ANGLES)
-    log.json_channel("/cpg/generated", SERVO_ANGLES)
 
     def on_epoch(rep: EpochReport) -> None:
         log.log_json(
@@ -219,8 +219,17 @@ def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None
             {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
             time_s=float(rep.epoch),
         )
-        if rep.epoch:
+        if rep.epoch and advance is not None:
             advance(1)
+
+    return on_epoch
+
+
+def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:
+    """Train, free-run and measure, logging every epoch and step to `log`."""
+    on_epoch = loss_logger(log, advance)
+    log.json_channel("/cpg/target", SERVO_ANGLES)
+    log.json_channel("/cpg/generated", SERVO_ANGLES)
 
     genome, history, trajectory = train_genome(parts, on_epoch)
     judged = judge_free_run(genome, parts.wave, parts.freerun_periods, trajectory)
