@@ -149,3 +149,80 @@ def plot_sweep(table, by: str, path: Path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+NETWORK_COLOURS = {"ftdnn": "tab:red", "mlp": "tab:blue", "lrn": "tab:green"}
+
+
+def plot_compare_traces(dataset: str, traces: dict, seed: int, path: Path) -> Path:
+    """Servo 1's free run per network against the wave, start and end (fig. 5.3 analogue)."""
+    networks = list(traces)
+    fig, axes = plt.subplots(
+        max(len(networks), 1),
+        2,
+        figsize=(10, 2.0 * max(len(networks), 1) + 1.0),
+        squeeze=False,
+        sharey="row",
+        constrained_layout=True,
+    )
+    for row, network in enumerate(networks):
+        trace = traces[network]
+        target, generated = np.asarray(trace["target"]), np.asarray(trace["generated"])
+        span = min(len(target) // 2, max(round(4 * trace["period"]), 10))
+        for col, win in enumerate((slice(0, span), slice(len(target) - span, len(target)))):
+            ax = axes[row, col]
+            steps = np.arange(len(target))[win]
+            ax.plot(steps, target[win, 0], color="0.6", lw=2.0, label="training wave")
+            ax.plot(
+                steps,
+                generated[win, 0],
+                color=NETWORK_COLOURS.get(network, "k"),
+                lw=1.1,
+                label=f"{network}, closed loop",
+            )
+            ax.set_ylabel("servo 1 (rad)")
+            ax.legend(loc="upper right", fontsize="x-small")
+            if row == 0:
+                ax.set_title("start of free run" if col == 0 else "end of free run")
+            if row == len(networks) - 1:
+                ax.set_xlabel("control step")
+    fig.suptitle(f"free runs on the {dataset} dataset (seed {seed})")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_sustained_rates(table, path: Path) -> Path:
+    """Share of seeds whose free run is sustained, and the share that is the trained wave."""
+    datasets = list(dict.fromkeys(table["dataset"]))
+    networks = list(dict.fromkeys(table["network"]))
+    width = 0.8 / max(len(networks), 1)
+    fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
+    x = np.arange(len(datasets))
+    for i, network in enumerate(networks):
+        rows = table[table["network"] == network].set_index("dataset").reindex(datasets)
+        colour = NETWORK_COLOURS.get(network, "k")
+        ax.bar(
+            x + i * width,
+            rows["sustained"],
+            width,
+            color=colour,
+            alpha=0.35,
+            label=f"{network}: sustained",
+        )
+        ax.bar(
+            x + i * width,
+            rows["trained wave"],
+            width * 0.5,
+            color=colour,
+            label=f"{network}: the trained wave",
+        )
+    ax.set_xticks(x + width * (len(networks) - 1) / 2, datasets)
+    ax.set_ylim(0, 1.05)
+    ax.set_ylabel("share of seeds")
+    ax.set_title("closed-loop free runs that keep oscillating")
+    ax.legend(fontsize="x-small", ncol=len(networks))
+    ax.grid(True, axis="y", alpha=0.3)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

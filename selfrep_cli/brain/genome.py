@@ -16,18 +16,21 @@ from typing import Any
 import numpy as np
 
 from selfrep_cli.brain.ftdnn import FocusedTDNN, FtdnnTopology, NumpyFtdnn
+from selfrep_cli.brain.lrn import LayeredRecurrent, LrnTopology, NumpyLrn, lrn_weight_shapes
 from selfrep_cli.brain.scaling import MinMaxScaling
 from selfrep_cli.errors import UserError
 
 FORMAT = "selfrep-genome"
 VERSION = 1
-KINDS = ("ftdnn",)
+# "mlp" is the FTDNN with no delays: current angles in, next angles out (thesis §5.2).
+KINDS = ("ftdnn", "mlp", "lrn")
+Topology = FtdnnTopology | LrnTopology
 
 
 @dataclass
 class Genome:
     kind: str
-    topology: FtdnnTopology
+    topology: Topology
     weights: dict[str, np.ndarray]
     scaling: MinMaxScaling
     servo_limit: float
@@ -37,21 +40,29 @@ class Genome:
     @classmethod
     def from_model(
         cls,
-        model: FocusedTDNN,
+        model: FocusedTDNN | LayeredRecurrent,
         scaling: MinMaxScaling,
         servo_limit: float,
         signal: dict[str, Any],
         training: dict[str, Any],
     ) -> Genome:
-        return cls("ftdnn", model.topology, model.weights(), scaling, servo_limit, signal, training)
+        if isinstance(model, LayeredRecurrent):
+            kind = "lrn"
+        else:
+            kind = "mlp" if model.topology.delays == 0 else "ftdnn"
+        return cls(kind, model.topology, model.weights(), scaling, servo_limit, signal, training)
 
-    def numpy_brain(self) -> NumpyFtdnn:
+    def numpy_brain(self) -> NumpyFtdnn | NumpyLrn:
+        """A fresh controller-rate brain (an LRN's hidden state starts at zero)."""
+        if self.kind == "lrn":
+            return NumpyLrn(self.topology, self.weights, self.scaling)
         return NumpyFtdnn(self.topology, self.weights, self.scaling)
 
-    def torch_model(self) -> FocusedTDNN:
+    def torch_model(self) -> FocusedTDNN | LayeredRecurrent:
         import torch
 
-        model = FocusedTDNN(self.topology).to(torch.float64)
+        model_type = LayeredRecurrent if self.kind == "lrn" else FocusedTDNN
+        model = model_type(self.topology).to(torch.float64)
         model.load_weights(self.weights)
         return model
 
@@ -80,14 +91,21 @@ def genome_from_dict(doc: dict[str, Any]) -> Genome:
         raise ValueError(f"genome version {doc.get('version')} is not {VERSION}")
     if doc["kind"] not in KINDS:
         raise ValueError(f"unknown network kind {doc['kind']!r}")
-    topology = FtdnnTopology(**{k: int(v) for k, v in doc["topology"].items()})
+    sizes = {k: int(v) for k, v in doc["topology"].items()}
     weights = {k: np.asarray(v, dtype=float) for k, v in doc["weights"].items()}
-    expected = {
-        "W1": (topology.hidden, topology.inputs),
-        "b1": (topology.hidden,),
-        "W2": (topology.servos, topology.hidden),
-        "b2": (topology.servos,),
-    }
+    if doc["kind"] == "lrn":
+        topology: Topology = LrnTopology(**sizes)
+        expected = lrn_weight_shapes(topology)
+    else:
+        topology = FtdnnTopology(**sizes)
+        if (doc["kind"] == "mlp") != (topology.delays == 0):
+            raise ValueError("an mlp genome has no delays, an ftdnn genome has some")
+        expected = {
+            "W1": (topology.hidden, topology.inputs),
+            "b1": (topology.hidden,),
+            "W2": (topology.servos, topology.hidden),
+            "b2": (topology.servos,),
+        }
     for name, shape in expected.items():
         if weights[name].shape != shape:
             raise ValueError(f"weight {name} has shape {weights[name].shape}, expected {shape}")

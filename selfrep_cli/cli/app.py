@@ -192,6 +192,37 @@ def manoeuvre(
     _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg, job.parse_manoeuvre)
 
 
+@app.command("compare-lrn-mlp", context_settings=HYDRA_ARGS)
+def compare_lrn_mlp(
+    ctx: typer.Context,
+    seed: int | None = SeedOption,
+    out: Path | None = OutOption,
+    multirun: bool = MultirunOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Does the FTDNN keep oscillating where an MLP and a recurrent network do not? (§5.2)
+
+    Trains the FTDNN, an MLP (no delay line) and a layered recurrent network (8 hidden,
+    Bayesian regularisation, 50 epochs) on a single-servo wave, travelling waves for 2 and
+    3 servos and the eq. 5.1 mixture, over 10 seeds; runs each closed loop for 60 periods
+    and judges it with train-cpg's measure; drives the 4-module body with each 3-servo
+    controller. Writes table.md/table.csv, runs.csv, figures/ and log.mcap.
+
+      selfrep compare-lrn-mlp
+
+      selfrep compare-lrn-mlp compare.seeds=3 compare.datasets=[mixture]
+
+      selfrep compare-lrn-mlp compare.networks=[ftdnn,lrn] compare.physics=false
+    """
+    from selfrep_cli.jobs import compare_lrn_mlp as job
+
+    overrides = list(ctx.args) + _out_override(out, multirun)
+    overrides += _seed_override(seed, "train.seed", overrides)
+    _launch(
+        "compare-lrn-mlp", "compare_lrn_mlp", job.main, overrides, multirun, cfg, job.parse_compare
+    )
+
+
 def _terminate(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 

@@ -125,3 +125,11 @@ def progress_bar(description: str, total: int):
     ) as progress:
         task = progress.add_task(description, total=total)
         yield lambda n=1: progress.advance(task, n)
+
+
+def single_threaded_torch() -> None:
+    """Our networks have tens of weights: torch's thread pool only adds overhead (a 106×106
+    inverse took 18 ms on two threads), and one thread keeps runs deterministic."""
+    import torch
+
+    torch.set_num_threads(1)

@@ -29,6 +29,7 @@ from selfrep_cli.jobs.common import (
     require_finite,
     run_directory,
     run_metadata,
+    single_threaded_torch,
     write_json,
 )
 from selfrep_cli.jobs.train_cpg import (
@@ -304,6 +305,7 @@ def print_report(summary: dict[str, Any]) -> None:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep manoeuvre`."""
+    single_threaded_torch()
     run_dir = run_directory()
     try:
         parts = parse_manoeuvre(cfg)

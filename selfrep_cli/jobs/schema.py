@@ -153,8 +153,37 @@ class ManoeuvreConfig(TrainCpgConfig):
     record: RecordConfig = field(default_factory=RecordConfig)
 
 
+@dataclass
+class CompareSettings:
+    seeds: int = 10
+    networks: list[str] = field(default_factory=lambda: ["ftdnn", "mlp", "lrn"])
+    datasets: list[str] = field(
+        default_factory=lambda: ["single", "travelling2", "travelling3", "mixture"]
+    )
+    # The MLP: the FTDNN's hidden layer with no delay line.
+    mlp_hidden: int = 5
+    # The layered recurrent network of §5.2: 8 hidden units, Bayesian regularisation.
+    lrn_hidden: int = 8
+    lrn_method: str = "br"
+    lrn_epochs: int = 50
+    # Drive the 4-module body with each 3-servo controller and record the distance.
+    physics: bool = True
+    physics_iterations: int = 100
+    # Worker processes for the runs (each runs single-threaded).
+    workers: int = 2
+
+
+@dataclass
+class CompareConfig(TrainCpgConfig):
+    """train-cpg's signal (the shared wave shape), train (FTDNN and MLP training) and
+    freerun settings, plus what to compare."""
+
+    compare: CompareSettings = field(default_factory=CompareSettings)
+
+
 def register() -> None:
     """Make the schemas known to Hydra; safe to call more than once."""
     cs = ConfigStore.instance()
     cs.store(name="train_cpg_schema", node=TrainCpgConfig)
     cs.store(name="manoeuvre_schema", node=ManoeuvreConfig)
+    cs.store(name="compare_schema", node=CompareConfig)

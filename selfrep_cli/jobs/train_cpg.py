@@ -30,6 +30,8 @@ from selfrep_cli.brain import (
     FocusedTDNN,
     FtdnnTopology,
     Genome,
+    LayeredRecurrent,
+    LrnTopology,
     MinMaxScaling,
     TrainSettings,
     free_run,
@@ -44,6 +46,7 @@ from selfrep_cli.jobs.common import (
     require_finite,
     run_directory,
     run_metadata,
+    single_threaded_torch,
     write_json,
 )
 from selfrep_cli.record import RunLog
@@ -68,7 +71,7 @@ class CpgJobParts:
     """The validated pieces of a train-cpg config."""
 
     wave: WaveSpec
-    topology: FtdnnTopology
+    topology: FtdnnTopology | LrnTopology
     settings: TrainSettings
     seed: int
     val_fraction: float
@@ -169,7 +172,12 @@ def train_genome(
     trajectory = generate(parts.wave, steps, seed=parts.seed)
     scaling = MinMaxScaling.fit(trajectory)
 
+    recurrent = isinstance(topo, LrnTopology)
+
     def samples(traj: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
+        if recurrent:  # the whole sequence in, the sequence one step later out
+            scaled = _tensor(scaling.scale(traj))
+            return scaled[:-1], scaled[1:]
         taps, targets = tapped_delay_samples(traj, topo.delays)
         return _tensor(scaling.scale(taps, servo_axis=1)), _tensor(scaling.scale(targets))
 
@@ -183,7 +191,7 @@ def train_genome(
         else None
     )
 
-    model = FocusedTDNN(topo).to(torch.float64)
+    model = (LayeredRecurrent(topo) if recurrent else FocusedTDNN(topo)).to(torch.float64)
     history = train_network(model, train, val, parts.settings, on_epoch)
     final = history[-1]
     if not math.isfinite(final.train_mse):
@@ -381,6 +389,7 @@ def print_report(summary: dict[str, Any], run_dir: Path) -> None:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep train-cpg`."""
+    single_threaded_torch()
     run_dir = run_directory()
     try:
         parts = parse_parts(cfg)

@@ -52,3 +52,22 @@ JOINTS: JsonSchema = {
     },
     "required": ["angle", "target"],
 }
+
+COMPARE_RESULT: JsonSchema = {
+    "title": "selfrep.CompareResult",
+    "description": "One network × dataset × seed of compare-lrn-mlp: how its free run ended.",
+    "type": "object",
+    "properties": {
+        "network": {"type": "string"},
+        "dataset": {"type": "string"},
+        "seed": {"type": "integer"},
+        "verdict": {"type": "string"},
+        "matches_target": {"type": "boolean"},
+        "amplitude_ratio": {"type": ["number", "null"]},
+        "period_error": {"type": ["number", "null"]},
+        "saturated_fraction": {"type": ["number", "null"]},
+        "early_mse_rad2": {"type": ["number", "null"]},
+        "distance_m": {"type": ["number", "null"]},
+    },
+    "required": ["network", "dataset", "seed", "verdict"],
+}

@@ -1,0 +1,250 @@
+"""`selfrep compare-lrn-mlp`: does the FTDNN keep oscillating where an MLP and an LRN do not?
+
+The thesis (§3.3, §5.2, fig. 5.3) says a feedforward network trained on the CPG data falls
+to ±1 and stops, and a layered recurrent network (8 hidden units, Bayesian regularisation,
+50 epochs) oscillates at first and then settles into an attractor, while the FTDNN holds a
+limit cycle. Here every network × dataset × seed is trained on the same data, run closed
+loop for a long free run and judged by the same measure as train-cpg; optionally each
+3-servo controller also drives the 4-module body. The table is what was measured.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig, OmegaConf
+
+from selfrep_cli.analysis.compare import comparison_table
+from selfrep_cli.analysis.figures import plot_compare_traces, plot_sustained_rates
+from selfrep_cli.analysis.locomotion import locomotion_metrics
+from selfrep_cli.analysis.oscillation import compare_to_target
+from selfrep_cli.behaviour import CpgController, DispatchPlan
+from selfrep_cli.behaviour.loop import run_controller
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.brain import FtdnnTopology, Genome, LrnTopology
+from selfrep_cli.errors import UserError
+from selfrep_cli.jobs.common import (
+    console,
+    discard_unstarted_run,
+    progress_bar,
+    run_directory,
+    run_metadata,
+    single_threaded_torch,
+    write_json,
+)
+from selfrep_cli.jobs.train_cpg import CpgJobParts, judge_free_run, parse_parts, train_genome
+from selfrep_cli.record import RunLog
+from selfrep_cli.record.schemas import COMPARE_RESULT
+from selfrep_cli.signals import WaveSpec, generate
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+
+COMMAND = "compare-lrn-mlp"
+NETWORKS = ("ftdnn", "mlp", "lrn")
+# Datasets of the comparison: changes to the configured wave (signal.*).
+DATASETS: dict[str, dict[str, Any]] = {
+    "single": {"servos": 1, "shape": "sine"},
+    "travelling2": {"servos": 2, "shape": "sine"},
+    "travelling3": {"servos": 3, "shape": "sine"},
+    "mixture": {"servos": 2, "shape": "mixture"},
+}
+# Scaled outputs this close to ±1 count as saturated (the thesis's "settles at ±1").
+SATURATION = 0.95
+TICK_STEPS = 24  # 0.1 s iterations at 1/240 s, as manoeuvre's default
+
+
+@dataclass(frozen=True)
+class Task:
+    network: str
+    dataset: str
+    seed: int
+    parts: CpgJobParts
+    physics_iterations: int  # 0: no physics
+    keep_trace: bool  # the first seed's free run goes on the traces figure
+
+
+def _network_parts(base: CpgJobParts, network: str, cmp: DictConfig) -> CpgJobParts:
+    servos = base.wave.servos
+    if network == "ftdnn":
+        return base
+    if network == "mlp":
+        return replace(base, topology=FtdnnTopology(servos, delays=0, hidden=cmp.mlp_hidden))
+    settings = replace(base.settings, method=cmp.lrn_method, epochs=cmp.lrn_epochs)
+    settings.validate()
+    return replace(base, topology=LrnTopology(servos, hidden=cmp.lrn_hidden), settings=settings)
+
+
+def parse_compare(cfg: DictConfig) -> list[Task]:
+    """Every run of the comparison, validated before any starts."""
+    cmp = cfg.compare
+    if cmp.seeds < 1:
+        raise UserError(f"compare.seeds must be at least 1, got {cmp.seeds}")
+    for name, allowed, what in (
+        (cmp.networks, NETWORKS, "network"),
+        (cmp.datasets, tuple(DATASETS), "dataset"),
+    ):
+        bad = [n for n in name if n not in allowed]
+        if bad or not name:
+            raise UserError(
+                f"compare.{what}s must name at least one of {', '.join(allowed)}; "
+                f"unknown: {', '.join(bad) or '(none given)'}"
+            )
+    if cmp.lrn_hidden < 1 or cmp.mlp_hidden < 1:
+        raise UserError("compare.lrn_hidden and compare.mlp_hidden must be at least 1")
+    if cmp.lrn_epochs < 1 or cmp.physics_iterations < 1 or cmp.workers < 1:
+        raise UserError("compare.lrn_epochs, physics_iterations and workers must be ≥ 1")
+    tasks = []
+    for dataset in cmp.datasets:
+        dcfg = OmegaConf.structured(OmegaConf.to_object(cfg))
+        for key, value in DATASETS[dataset].items():
+            dcfg.signal[key] = value
+        dcfg.signal.name = dataset
+        base = parse_parts(dcfg)
+        for network in cmp.networks:
+            parts = _network_parts(base, network, cmp)
+            for k in range(cmp.seeds):
+                physics = cmp.physics_iterations if cmp.physics and dataset == "travelling3" else 0
+                seed = cfg.train.seed + k
+                tasks.append(
+                    Task(network, dataset, seed, replace(parts, seed=seed), physics, k == 0)
+                )
+    return tasks
+
+
+def drive_forward(genome: Genome, wave: WaveSpec, iterations: int) -> float:
+    """Progress (m) of the 4-module body driven by a 3-servo controller for `iterations`.
+
+    The dataset's own lag makes the travelling wave, so the outputs are dispatched in
+    servo order with no extra lag; the wave runs head to tail and the body goes head first.
+    """
+    seed_window = generate(replace(wave, noise=0.0), genome.topology.delays + 1)
+    controller = CpgController(
+        genome.numpy_brain(), seed_window, DispatchPlan((0, 1, 2), 0.0), TICK_STEPS
+    )
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        body = world.add_body(BodyGenotype.chain(4, ModuleGene(), ServoGene()))
+        trace = run_controller(world, body, controller, iterations * TICK_STEPS, TICK_STEPS)
+    metrics = locomotion_metrics(
+        trace.array("time"),
+        trace.array("com")[:, :2],
+        trace.array("heading"),
+        iterations,
+        averaging_window_s=wave.period * TICK_STEPS / 240.0,
+    )
+    return metrics["progress_along_heading_m"]
+
+
+def run_task(task: Task) -> dict[str, Any]:
+    """Train, free-run and measure one network on one dataset with one seed."""
+    single_threaded_torch()
+    genome, history, trajectory = train_genome(task.parts)
+    judged = judge_free_run(genome, task.parts.wave, task.parts.freerun_periods, trajectory)
+    osc, target = judged.oscillation, judged.target_oscillation
+    match = compare_to_target(osc, target)
+    scaled = genome.scaling.scale(judged.generated)
+    finite = np.isfinite(scaled).all()
+    window = max(2, round(2 * judged.period))
+    early_mse = float(np.mean((judged.generated[:window] - judged.target[:window]) ** 2))
+    ratios = [r for r in osc.amplitude_ratio if r is not None]
+    result = {
+        "network": task.network,
+        "dataset": task.dataset,
+        "seed": task.seed,
+        "train_mse": history[-1].train_mse,
+        "verdict": osc.verdict,
+        "fixed_point": osc.fixed_point,
+        "matches_target": match["matches_target"],
+        "amplitude_ratio": max(ratios) if ratios else None,
+        "period_error": match["period_error"],
+        "saturated_fraction": float(np.mean(np.abs(scaled) >= SATURATION)) if finite else None,
+        "early_mse_rad2": early_mse if math.isfinite(early_mse) else None,
+        "within_limit": osc.within_limit,
+        "distance_m": (
+            drive_forward(genome, task.parts.wave, task.physics_iterations)
+            if task.physics_iterations
+            else None
+        ),
+    }
+    if task.keep_trace:
+        result["trace"] = {
+            "target": judged.target.tolist(),
+            "generated": judged.generated.tolist(),
+            "period": judged.period,
+        }
+    return result
+
+
+def main(cfg: DictConfig) -> dict[str, Any]:
+    """The Hydra task of `selfrep compare-lrn-mlp`."""
+    single_threaded_torch()
+    run_dir = run_directory()
+    try:
+        tasks = parse_compare(cfg)
+    except UserError:
+        discard_unstarted_run(run_dir)
+        raise
+    first_seed = cfg.train.seed
+    figures = run_dir / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    results: list[dict[str, Any]] = []
+    with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, first_seed)) as log:
+        log.json_channel("/compare/result", COMPARE_RESULT)
+        with progress_bar("compare", len(tasks)) as advance:
+            workers = min(cfg.compare.workers, len(tasks))
+            if workers > 1:
+                with ProcessPoolExecutor(workers) as pool:
+                    outcomes = pool.map(run_task, tasks)
+                    for result in outcomes:
+                        results.append(result)
+                        advance(1)
+            else:
+                for task in tasks:
+                    results.append(run_task(task))
+                    advance(1)
+        for index, result in enumerate(results):
+            log.log_json(
+                "/compare/result", {k: v for k, v in result.items() if k != "trace"}, float(index)
+            )
+
+    runs = pd.DataFrame([{k: v for k, v in r.items() if k != "trace"} for r in results])
+    runs.to_csv(run_dir / "runs.csv", index=False)
+    table = comparison_table(runs)
+    table.to_csv(run_dir / "table.csv", index=False)
+    markdown = table.to_markdown(index=False)
+    (run_dir / "table.md").write_text(markdown + "\n")
+    for dataset in cfg.compare.datasets:
+        traces = {
+            r["network"]: r["trace"] for r in results if r["dataset"] == dataset and "trace" in r
+        }
+        plot_compare_traces(dataset, traces, first_seed, figures / f"traces_{dataset}.png")
+    plot_sustained_rates(table, figures / "sustained_rate.png")
+    summary = {
+        "command": COMMAND,
+        "seeds": cfg.compare.seeds,
+        "networks": list(cfg.compare.networks),
+        "datasets": list(cfg.compare.datasets),
+        "rows": table.to_dict(orient="records"),
+        "files": {
+            "log": "log.mcap",
+            "table": "table.md",
+            "runs": "runs.csv",
+            "figures": sorted(p.name for p in figures.glob("*.png")),
+        },
+    }
+    write_json(run_dir / "summary.json", summary)
+    brief = [
+        "dataset",
+        "network",
+        "sustained",
+        "trained wave",
+        "fixed point",
+        "late/early amplitude",
+        "forward distance (m)",
+    ]
+    console.print(table[brief].to_string(index=False))
+    console.print(f"full table: {run_dir / 'table.md'}")
+    return summary
