@@ -31,7 +31,9 @@ def comparison_table(runs: pd.DataFrame) -> pd.DataFrame:
                 "inside ±limit": float(group["within_limit"].astype(bool).mean()),
                 "late/early amplitude": _median_iqr(group["amplitude_ratio"]),
                 "period error": _median_iqr(group["period_error"].abs()),
-                "saturated": _median_iqr(group["saturated_fraction"]),
+                "fixed at ±1": float(group["fixed_at_limit"].astype(bool).mean()),
+                "saturated, late half": _median_iqr(group["saturated_fraction"]),
+                "wave's own saturated": f"{group['wave_saturated_fraction'].median():.3g}",
                 "MSE first 2 periods (rad²)": _median_iqr(group["early_mse_rad2"]),
                 "fixed points (first)": (
                     "[" + ", ".join(f"{v:+.2f}" for v in fixed.iloc[0]) + "]" if len(fixed) else "—"

@@ -221,7 +221,9 @@ def plot_sustained_rates(table, path: Path) -> Path:
     ax.set_ylim(0, 1.05)
     ax.set_ylabel("share of seeds")
     ax.set_title("closed-loop free runs that keep oscillating")
-    ax.legend(fontsize="x-small", ncol=len(networks))
+    ax.legend(
+        fontsize="x-small", ncol=len(networks), loc="upper center", bbox_to_anchor=(0.5, -0.1)
+    )
     ax.grid(True, axis="y", alpha=0.3)
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -145,8 +145,14 @@ def run_task(task: Task) -> dict[str, Any]:
     judged = judge_free_run(genome, task.parts.wave, task.parts.freerun_periods, trajectory)
     osc, target = judged.oscillation, judged.target_oscillation
     match = compare_to_target(osc, target)
-    scaled = genome.scaling.scale(judged.generated)
+    half = len(judged.generated) // 2
+    scaled = genome.scaling.scale(judged.generated[half:])
     finite = np.isfinite(scaled).all()
+    # The wave itself touches ±1 at its peaks (scaling maps its range onto [-1, 1]), so the
+    # network's share of saturated outputs is only meaningful beside the wave's own.
+    wave_saturated = float(
+        np.mean(np.abs(genome.scaling.scale(judged.target[half:])) >= SATURATION)
+    )
     window = max(2, round(2 * judged.period))
     early_mse = float(np.mean((judged.generated[:window] - judged.target[:window]) ** 2))
     ratios = [r for r in osc.amplitude_ratio if r is not None]
@@ -161,6 +167,11 @@ def run_task(task: Task) -> dict[str, Any]:
         "amplitude_ratio": max(ratios) if ratios else None,
         "period_error": match["period_error"],
         "saturated_fraction": float(np.mean(np.abs(scaled) >= SATURATION)) if finite else None,
+        "wave_saturated_fraction": wave_saturated,
+        "fixed_at_limit": bool(
+            osc.fixed_point is not None
+            and np.max(np.abs(genome.scaling.scale(np.asarray(osc.fixed_point)))) >= SATURATION
+        ),
         "early_mse_rad2": early_mse if math.isfinite(early_mse) else None,
         "within_limit": osc.within_limit,
         "distance_m": (

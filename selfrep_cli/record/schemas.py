@@ -66,6 +66,8 @@ COMPARE_RESULT: JsonSchema = {
         "amplitude_ratio": {"type": ["number", "null"]},
         "period_error": {"type": ["number", "null"]},
         "saturated_fraction": {"type": ["number", "null"]},
+        "wave_saturated_fraction": {"type": "number"},
+        "fixed_at_limit": {"type": "boolean"},
         "early_mse_rad2": {"type": ["number", "null"]},
         "distance_m": {"type": ["number", "null"]},
     },
