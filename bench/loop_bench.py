@@ -13,12 +13,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pybullet as pb
 import torch
 
 from selfrep_cli.behaviour import CpgController, DispatchPlan, manoeuvre_plan
 from selfrep_cli.behaviour.loop import run_controller
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.brain import FocusedTDNN, FtdnnTopology, Genome, MinMaxScaling
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder

@@ -95,3 +95,26 @@ def test_the_acceleration_limit_ramps_the_velocity_command():
 def test_bad_bodies_name_the_problem(make, word):
     with pytest.raises(UserError, match=word):
         make()
+
+
+def test_heading_change_keeps_whole_turns():
+    from selfrep_cli.analysis.locomotion import locomotion_metrics
+
+    time = np.linspace(0, 10, 301)
+    heading = np.angle(np.exp(1j * np.radians(270) * time / 10))  # wrapped to (-π, π]
+    com = np.zeros((301, 2))
+    metrics = locomotion_metrics(time, com, heading, 100, averaging_window_s=0.1)
+    assert metrics["heading_change_deg"] == pytest.approx(270, abs=3)
+
+
+def test_a_servo_holds_its_first_target_until_its_first_dispatch():
+    from selfrep_cli.behaviour import CpgController, DispatchPlan
+
+    seed = np.array([[0.1, 0.2], [0.15, 0.25], [0.2, 0.3]])
+    plan = DispatchPlan((0, 1), 4.0)  # servo 1 gets its targets 4 ticks (16 steps) late
+    controller = CpgController(lambda taps: taps[:, 0] + 0.05, seed, plan, tick_steps=4)
+    targets = [controller.control(step, [0.0, 0.0])[1] for step in range(12)]
+    # Before its seed history begins it holds the first value (no ramp and snap back), then
+    # it replays the seed: 0.2 → 0.25 over one tick.
+    assert targets[:8] == [0.2] * 8
+    assert targets[8:12] == pytest.approx([0.2, 0.2125, 0.225, 0.2375])

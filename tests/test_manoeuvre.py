@@ -145,3 +145,28 @@ def test_a_sweep_gathers_its_runs_into_one_table_and_figure(selfrep, forward_run
     table = (out / "sweep.csv").read_text().splitlines()
     assert len(table) == 3 and table[1].split(",")[1] == "forward"
     assert (out / "figures" / "sweep.png").is_file() and (out / "sweep.md").is_file()
+
+
+def test_genomes_that_contradict_the_manoeuvre_are_refused(
+    selfrep, forward_run, tiny_run, tmp_path
+):
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--modules",
+        "3",
+        "--genome",
+        str(tiny_run / "genome.json"),
+        "--out",
+        str(tmp_path / "lagged"),
+    )
+    assert code == 2 and "signal.lag=0" in err
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--behaviour",
+        "clockwise",
+        "--genome",
+        str(forward_run / "genome.json"),
+        "--out",
+        str(tmp_path / "turn"),
+    )
+    assert code == 2 and "clockwise needs" in err

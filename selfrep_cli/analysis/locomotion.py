@@ -20,14 +20,16 @@ def locomotion_metrics(
 ) -> dict[str, float]:
     """Displacement, signed progress, drift, straightness and turn of one run.
 
-    The heading swings with every wave, so the start and end headings are circular means
-    over `averaging_window_s` (one wave period) at each end; progress and drift are measured
+    The heading swings with every wave, so the start and end headings are means of the
+    unwrapped heading over `averaging_window_s` (one wave period, at most half the run) at
+    each end; progress and drift are measured
     along and across that start heading. Per-100-iteration figures scale the totals.
     """
     window = max(1, int(np.searchsorted(time, time[0] + averaging_window_s)))
+    window = min(window, max(1, len(time) // 2))
+    unwrapped = np.unwrap(heading)  # keeps whole turns: 270° is not −90°
     h0 = _circular_mean(heading[:window])
-    h1 = _circular_mean(heading[-window:])
-    turn = math.degrees(math.atan2(math.sin(h1 - h0), math.cos(h1 - h0)))
+    turn = math.degrees(float(np.mean(unwrapped[-window:]) - np.mean(unwrapped[:window])))
     delta = com_xy[-1] - com_xy[0]
     along = np.array([math.cos(h0), math.sin(h0)])
     across = np.array([-along[1], along[0]])

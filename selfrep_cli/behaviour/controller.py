@@ -90,7 +90,10 @@ class CpgController:
         for servo, delay in enumerate(self._delay_steps):
             u = (step - delay) / self.tick_steps
             j = math.floor(u)
-            a_idx = min(max(j + offset, 0), last)
+            if j + offset < 0:  # not yet dispatched: hold the first value, no ramp
+                out.append(history[0][servo])
+                continue
+            a_idx = min(j + offset, last)
             b_idx = min(a_idx + 1, last)
             a = history[a_idx][servo]
             out.append(a + (history[b_idx][servo] - a) * (u - j))

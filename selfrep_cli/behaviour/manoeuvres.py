@@ -42,8 +42,12 @@ class ManoeuvrePlan:
     thesis_order: str  # the order as the thesis writes it (1 = tail-end servo)
 
 
-def manoeuvre_plan(behaviour: str, servos: int) -> ManoeuvrePlan:
-    """The dispatch order (thesis numbering, 1 = tail-end servo) of a behaviour."""
+def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 1) -> ManoeuvrePlan:
+    """The dispatch order (thesis numbering, 1 = tail-end servo) of a behaviour.
+
+    `pulse_servo` (thesis numbering) is the servo a turn holds at its pulse: 1 as in §5.3,
+    or another, to ask which bend steers the body.
+    """
     if behaviour not in BEHAVIOURS:
         raise UserError(f"behaviour must be one of {', '.join(BEHAVIOURS)}, got {behaviour!r}")
     if servos < 2:
@@ -61,10 +65,14 @@ def manoeuvre_plan(behaviour: str, servos: int) -> ManoeuvrePlan:
         raise UserError(
             f"{behaviour} turns are defined for the 4-module (3-servo) body, got {n + 1} modules"
         )
+    if not 1 <= pulse_servo <= n:
+        raise UserError(f"pulse_servo must be a servo 1..{n} (1 = tail end), got {pulse_servo}")
     thesis = (2, 1, 3)
-    sign = 1.0 if behaviour == "anticlockwise" else -1.0
+    # A positive joint angle turns the tail side anticlockwise against the head side, so
+    # the front points clockwise: an anticlockwise turn holds a negative pulse.
+    sign = -1.0 if behaviour == "anticlockwise" else 1.0
     return ManoeuvrePlan(
-        behaviour, _internal(thesis, n), _internal((1,), n), sign, _written(thesis)
+        behaviour, _internal(thesis, n), _internal((pulse_servo,), n), sign, _written(thesis)
     )
 
 

@@ -13,9 +13,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as pb
 
 from selfrep_cli.body.genotype import BodyGenotype
+from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.body.servo import ServoLaw
 
 # A cylinder primitive lies along its local z axis: turn it to lie along the chain (x).
@@ -67,7 +67,8 @@ class BuiltBody:
         `position` is this step's joint angles if the caller has read them already.
         PyBullet does not enforce the limits of a createMultiBody joint driven by a
         velocity motor (measured: a ±0.5 rad joint went to 3 rad), so the servo keeps its
-        own: targets are clipped to the range and no step's velocity may cross a limit.
+        own: targets are clipped to the range and no step's velocity may cross a limit;
+        the joint-limit force set at build time is only a backstop against outside loads.
         """
         if position is None:
             position = self.joint_angles()
@@ -185,6 +186,16 @@ def build_body(
             restitution=module.restitution,
             linearDamping=0.0,
             angularDamping=0.0,
+            physicsClientId=client,
+        )
+    # A backstop under external load; the servo's own clamp (drive) does the everyday work.
+    for joint, edge in zip(joints, genotype.edges, strict=True):
+        pb.changeDynamics(
+            body,
+            joint,
+            jointLowerLimit=edge.servo.lower,
+            jointUpperLimit=edge.servo.upper,
+            jointLimitForce=100.0 * edge.servo.max_force,
             physicsClientId=client,
         )
     # Neighbours overlap at their corners when a joint bends; they are hinged, not colliding.

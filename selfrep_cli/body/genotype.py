@@ -57,8 +57,10 @@ class ServoGene:
             )
         if not self.max_velocity > 0 or not self.max_force > 0 or not self.p_gain > 0:
             raise UserError(f"{where}.max_velocity, max_force and p_gain must be positive")
-        if math.hypot(*self.axis) == 0:
-            raise UserError(f"{where}.axis must not be the zero vector")
+        if len(self.axis) != 3 or math.hypot(*self.axis) == 0:
+            raise UserError(f"{where}.axis must be three numbers, not the zero vector")
+        if self.acceleration == 0:
+            raise UserError(f"{where}.acceleration must be positive, or negative for infinite")
 
 
 @dataclass(frozen=True)

@@ -109,12 +109,16 @@ def genome_from_dict(doc: dict[str, Any]) -> Genome:
     for name, shape in expected.items():
         if weights[name].shape != shape:
             raise ValueError(f"weight {name} has shape {weights[name].shape}, expected {shape}")
+        if not np.all(np.isfinite(weights[name])):
+            raise ValueError(f"weight {name} holds NaN or infinite values")
     scaling = MinMaxScaling(
         lo=np.asarray(doc["scaling"]["lo"], dtype=float),
         hi=np.asarray(doc["scaling"]["hi"], dtype=float),
     )
     if scaling.lo.shape != (topology.servos,) or scaling.hi.shape != (topology.servos,):
         raise ValueError("scaling does not have one range per servo")
+    if not (np.all(np.isfinite(scaling.lo)) and np.all(scaling.hi >= scaling.lo)):
+        raise ValueError("scaling ranges must be finite with hi ≥ lo")
     return Genome(
         kind=doc["kind"],
         topology=topology,

@@ -9,6 +9,7 @@ degrees per 100 iterations beside the thesis's.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -47,6 +48,8 @@ from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 COMMAND = "manoeuvre"
 MAX_ITERATIONS = 100_000
+MAX_STEPS = 20_000_000
+MIN_RECORD_HZ = 30.0
 # The genome's own closed-loop free run, outside physics, reported beside the manoeuvre.
 FREE_RUN_PERIODS = 60
 
@@ -118,7 +121,7 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
     require_finite(cfg)
     genotype = _genotype(cfg)
     servos = genotype.servo_count
-    plan = manoeuvre_plan(cfg.behaviour, servos)
+    plan = manoeuvre_plan(cfg.behaviour, servos, cfg.pulse_servo)
     w = cfg.world
     physics = PhysicsSettings(dt=w.dt, solver_iterations=w.solver_iterations, gui=w.gui)
     physics.validate()
@@ -143,8 +146,15 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
     lag_periods = 1.0 / max(servos, 3) if c.lag_periods is None else c.lag_periods
     if not 0 <= lag_periods <= 1:
         raise UserError(f"controller.lag_periods must be in [0, 1], got {lag_periods}")
-    if not cfg.record.rate_hz > 0:
-        raise UserError(f"record.rate_hz must be positive, got {cfg.record.rate_hz}")
+    if not MIN_RECORD_HZ <= cfg.record.rate_hz <= 1.0 / w.dt:
+        raise UserError(
+            f"record.rate_hz must be {MIN_RECORD_HZ:g} to {1.0 / w.dt:g} (the physics rate), "
+            f"got {cfg.record.rate_hz}"
+        )
+    if cfg.iterations * tick_steps > MAX_STEPS:
+        raise UserError(
+            f"iterations × controller.tick asks for more than {MAX_STEPS} physics steps"
+        )
     sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
     if not 1 <= cfg.genome_attempts <= 50:
         raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
@@ -159,6 +169,7 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
                 f"genome {cfg.genome} drives {genome.topology.servos} servos, but a "
                 f"{cfg.modules}-module body has {servos}"
             )
+        check_genome_fits(genome, plan, cfg.genome)
     else:
         trained = OmegaConf.structured(OmegaConf.to_object(cfg))
         trained.signal.servos = servos
@@ -185,6 +196,39 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
         genome,
         cpg,
     )
+
+
+def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
+    """Refuse a genome whose training wave contradicts the manoeuvre's dispatch.
+
+    The dispatch makes the travelling wave, so a genome trained with its own lag would get
+    the lag twice (forward then ran backwards, silently); and a turn needs the pulse it
+    was trained with, or it is just the forward gait.
+    """
+    try:
+        wave = wave_from_dict(genome.signal)
+        wave.validate()
+    except (TypeError, ValueError, UserError) as exc:
+        raise UserError(f"genome {path} has no usable training signal: {exc}") from None
+    if wave.servos != genome.topology.servos:
+        raise UserError(
+            f"genome {path}: its signal has {wave.servos} servos, its network "
+            f"{genome.topology.servos}"
+        )
+    if wave.lag != 0:
+        raise UserError(
+            f"genome {path} was trained on a wave with lag {wave.lag:g}; manoeuvres dispatch "
+            f"the lag themselves, so train one with signal.lag=0 (as manoeuvre does)"
+        )
+    if tuple(sorted(wave.pulse_servos)) != tuple(sorted(plan.pulse_servos)) or (
+        plan.pulse_servos and math.copysign(1.0, wave.pulse_level) != plan.pulse_sign
+    ):
+        raise UserError(
+            f"genome {path} holds pulses on servos {list(wave.pulse_servos)} "
+            f"(level {wave.pulse_level:+g}); {plan.behaviour} needs "
+            f"{list(plan.pulse_servos) or 'none'}"
+            + (f" with a {'+' if plan.pulse_sign > 0 else '-'} level" if plan.pulse_servos else "")
+        )
 
 
 def select_genome(parts: ManoeuvreParts, on_epoch) -> tuple[Genome, list[dict[str, Any]]]:

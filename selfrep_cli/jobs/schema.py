@@ -145,8 +145,10 @@ class ManoeuvreConfig(TrainCpgConfig):
     genome: str | None = None
     # Genomes trained (seeds seed, seed+1, …) until one holds its trained wave closed loop.
     genome_attempts: int = 5
-    # Constant pulse of the turning genomes (rad, before the sign of the turn).
+    # Constant pulse of the turning genomes (rad, before the sign of the turn) and the servo
+    # that holds it (thesis numbering, 1 = tail end, as §5.3).
     pulse_level: float = 0.3
+    pulse_servo: int = 1
     body: BodyConfig = field(default_factory=BodyConfig)
     world: WorldConfig = field(default_factory=WorldConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)

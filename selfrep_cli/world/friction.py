@@ -15,9 +15,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import pybullet as pb
-
 from selfrep_cli.body.build import BuiltBody
+from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
 
 FRICTION_MODELS = ("lateral", "anisotropic", "isotropic")

@@ -6,12 +6,12 @@ driven by explicit calls (`add_body`, `step`), so a notebook can drive it as the
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from types import TracebackType
 
-import pybullet as pb
-
 from selfrep_cli.body import BodyGenotype, BuiltBody, build_body
+from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
 from selfrep_cli.world.friction import GRAVITY, FrictionModel
 
@@ -29,6 +29,8 @@ class PhysicsSettings:
             raise UserError(f"world.dt must be in (0, 0.05] seconds, got {self.dt}")
         if self.solver_iterations < 1:
             raise UserError("world.solver_iterations must be at least 1")
+        if self.gui and not os.environ.get("DISPLAY"):
+            raise UserError("world.gui=true needs a display (DISPLAY is not set)")
 
 
 class World:
