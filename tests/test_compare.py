@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import torch
+from mcap.reader import make_reader
 from torch.func import functional_call, jacfwd
 
 from selfrep_cli.brain import (
@@ -23,6 +24,7 @@ from selfrep_cli.brain import (
     train_network,
 )
 from selfrep_cli.brain.training import BayesianState
+from selfrep_cli.record import topic_counts
 from selfrep_cli.signals import WaveSpec, generate
 
 
@@ -116,6 +118,11 @@ def test_a_tiny_comparison_has_every_row(selfrep, tmp_path: Path):
     assert runs[runs["dataset"] == "single"]["distance_m"].isna().all()
     for name in ("traces_single.png", "traces_travelling3.png", "sustained_rate.png"):
         assert (out / "figures" / name).is_file()
+    counts = topic_counts(out / "log.mcap")
+    assert counts["/compare/result"] == 12 and counts["/compare/trace"] > 0
+    with (out / "log.mcap").open("rb") as f:
+        names = {a.name for a in make_reader(f).iter_attachments()}
+    assert {"table.md", "runs.csv", "figures/sustained_rate.png"} <= names
     summary = json.loads((out / "summary.json").read_text())
     assert len(summary["rows"]) == 6 and "trained wave" in stdout
 

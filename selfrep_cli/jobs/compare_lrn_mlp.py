@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import math
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -39,7 +41,7 @@ from selfrep_cli.jobs.common import (
 )
 from selfrep_cli.jobs.train_cpg import CpgJobParts, judge_free_run, parse_parts, train_genome
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.schemas import COMPARE_RESULT
+from selfrep_cli.record.schemas import COMPARE_RESULT, COMPARE_TRACE
 from selfrep_cli.signals import WaveSpec, generate
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
@@ -199,28 +201,56 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         discard_unstarted_run(run_dir)
         raise
     first_seed = cfg.train.seed
-    figures = run_dir / "figures"
-    figures.mkdir(parents=True, exist_ok=True)
+    (run_dir / "figures").mkdir(parents=True, exist_ok=True)
     results: list[dict[str, Any]] = []
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, first_seed)) as log:
         log.json_channel("/compare/result", COMPARE_RESULT)
+        log.json_channel("/compare/trace", COMPARE_TRACE)
         with progress_bar("compare", len(tasks)) as advance:
             workers = min(cfg.compare.workers, len(tasks))
-            if workers > 1:
-                with ProcessPoolExecutor(workers) as pool:
-                    outcomes = pool.map(run_task, tasks)
-                    for result in outcomes:
-                        results.append(result)
-                        advance(1)
-            else:
-                for task in tasks:
-                    results.append(run_task(task))
+            with ProcessPoolExecutor(workers) if workers > 1 else nullcontext() as pool:
+                outcomes = pool.map(run_task, tasks) if pool else map(run_task, tasks)
+                # Each run is logged as it arrives, so a stopped comparison keeps its runs.
+                for index, result in enumerate(outcomes):
+                    results.append(result)
+                    log.log_json(
+                        "/compare/result",
+                        {k: v for k, v in result.items() if k != "trace"},
+                        float(index),
+                    )
                     advance(1)
-        for index, result in enumerate(results):
+        log_traces(log, results)
+        summary = write_outputs(cfg, run_dir, results, first_seed, log)
+    return summary
+
+
+def log_traces(log: RunLog, results: list[dict[str, Any]]) -> None:
+    """The first seed's free runs, one message per step (log time: step × 0.1 s)."""
+    for result in results:
+        trace = result.get("trace")
+        if trace is None:
+            continue
+        for step, (target, generated) in enumerate(
+            zip(trace["target"], trace["generated"], strict=True)
+        ):
             log.log_json(
-                "/compare/result", {k: v for k, v in result.items() if k != "trace"}, float(index)
+                "/compare/trace",
+                {
+                    "network": result["network"],
+                    "dataset": result["dataset"],
+                    "step": step,
+                    "target": target,
+                    "generated": generated,
+                },
+                step * 0.1,
             )
 
+
+def write_outputs(
+    cfg: DictConfig, run_dir: Path, results: list[dict[str, Any]], first_seed: int, log: RunLog
+) -> dict[str, Any]:
+    """Table, per-run CSV, figures and summary, each also attached to the log."""
+    figures = run_dir / "figures"
     runs = pd.DataFrame([{k: v for k, v in r.items() if k != "trace"} for r in results])
     runs.to_csv(run_dir / "runs.csv", index=False)
     table = comparison_table(runs)
@@ -247,6 +277,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         },
     }
     write_json(run_dir / "summary.json", summary)
+    for path in [run_dir / "table.md", run_dir / "runs.csv", *sorted(figures.glob("*.png"))]:
+        media = "image/png" if path.suffix == ".png" else "text/plain"
+        log.attach(str(path.relative_to(run_dir)), media, path.read_bytes())
     brief = [
         "dataset",
         "network",

@@ -73,3 +73,18 @@ COMPARE_RESULT: JsonSchema = {
     },
     "required": ["network", "dataset", "seed", "verdict"],
 }
+
+COMPARE_TRACE: JsonSchema = {
+    "title": "selfrep.CompareTrace",
+    "description": "One step of a network's closed-loop free run beside the training wave "
+    "(rad, one value per servo).",
+    "type": "object",
+    "properties": {
+        "network": {"type": "string"},
+        "dataset": {"type": "string"},
+        "step": {"type": "integer"},
+        "target": {"type": "array", "items": {"type": "number"}},
+        "generated": {"type": "array", "items": {"type": "number"}},
+    },
+    "required": ["network", "dataset", "step", "target", "generated"],
+}

@@ -51,6 +51,13 @@ class RunLog:
 
     log_json = log
 
+    def attach(self, name: str, media_type: str, data: bytes, time_s: float = 0.0) -> None:
+        """Store a file (a table, a figure) inside the log, beside the messages."""
+        stamp = round(time_s * NANOSECONDS)
+        self._writer.attach(
+            log_time=stamp, create_time=stamp, name=name, media_type=media_type, data=data
+        )
+
     def close(self) -> None:
         if not self._closed:
             self._closed = True
