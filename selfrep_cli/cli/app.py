@@ -178,7 +178,9 @@ def manoeuvre(
 
       selfrep manoeuvre world=isotropic             (world: lateral | anisotropic | isotropic)
 
-      selfrep manoeuvre --genome runs/train-cpg/<stamp>/genome.json --modules 3
+      selfrep manoeuvre --genome runs/manoeuvre/<stamp>/genome.json --behaviour backward
+
+      selfrep manoeuvre --behaviour anticlockwise pulse_servo=3   (pulse on the head joint)
     """
     from selfrep_cli.jobs import manoeuvre as job
 
