@@ -361,7 +361,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
         genome, attempts = parts.genome, []
         if genome is None:
-            genome, attempts = select_genome(parts, loss_logger(log))
+            genome, attempts = select_genome(parts, loss_logger(log, epoch_seconds=0.0))
         genome.save(run_dir / "genome.json")
         with progress_bar(f"{parts.behaviour} ({parts.modules} modules)", steps) as advance:
             trace, info = drive(parts, genome, log, advance)

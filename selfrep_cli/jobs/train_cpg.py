@@ -216,16 +216,23 @@ def train_genome(
 
 
 def loss_logger(
-    log: RunLog, advance: Callable[[int], None] | None = None
+    log: RunLog,
+    advance: Callable[[int], None] | None = None,
+    epoch_seconds: float = 1.0,
 ) -> Callable[[EpochReport], None]:
-    """An epoch callback that logs `/train/loss` (log time: the epoch, in seconds)."""
+    """An epoch callback that logs `/train/loss` at log time epoch × `epoch_seconds`.
+
+    train-cpg has no simulated time and spreads the epochs one second apart; a job that
+    also simulates passes 0, so that training sits at the start and does not stretch the
+    log's timeline (the epoch is in every message).
+    """
     log.json_channel("/train/loss", TRAIN_LOSS)
 
     def on_epoch(rep: EpochReport) -> None:
         log.log_json(
             "/train/loss",
             {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
-            time_s=float(rep.epoch),
+            time_s=rep.epoch * epoch_seconds,
         )
         if rep.epoch and advance is not None:
             advance(1)
