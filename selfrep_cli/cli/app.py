@@ -225,6 +225,35 @@ def compare_lrn_mlp(
     )
 
 
+@app.command("train-vision", context_settings=HYDRA_ARGS)
+def train_vision(
+    ctx: typer.Context,
+    seed: int | None = ManoeuvreSeedOption,
+    out: Path | None = OutOption,
+    multirun: bool = MultirunOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Train the head camera's recognition of self (thesis §3.2): render, segment, classify.
+
+    Renders scenes of a spare module, distractors and nothing from the head camera,
+    segments them (grey, smoothed histogram, threshold, largest region), describes the
+    region (compactness, central, normalised and Hu moments) and fits a Gaussian Bayes
+    classifier. Writes classifier.json, figures/confusion.png, figures/samples.png,
+    summary.json (held-out accuracy, bearing error) and log.mcap.
+
+      selfrep train-vision
+
+      selfrep train-vision camera.width=128 camera.height=128 vision.scenes_per_class=400
+
+      selfrep train-vision vision.threshold=otsu     (below-background | otsu | adaptive)
+    """
+    from selfrep_cli.jobs import train_vision as job
+
+    overrides = list(ctx.args) + _out_override(out, multirun)
+    overrides += _seed_override(seed, "seed", overrides)
+    _launch("train-vision", "train_vision", job.main, overrides, multirun, cfg, job.parse)
+
+
 def _terminate(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 

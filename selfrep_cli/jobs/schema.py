@@ -183,9 +183,37 @@ class CompareConfig(TrainCpgConfig):
     compare: CompareSettings = field(default_factory=CompareSettings)
 
 
+@dataclass
+class CameraConfig:
+    width: int = 64
+    height: int = 64
+    fov_deg: float = 60.0
+    near: float = 0.02
+    far: float = 5.0
+    mount_height: float = 0.05
+
+
+@dataclass
+class VisionSettings:
+    threshold: str = "below-background"
+    scenes_per_class: int = 200
+    held_out: float = 0.3
+    ridge: float = 1e-3
+    min_distance: float = 0.3
+    max_distance: float = 1.5
+
+
+@dataclass
+class TrainVisionConfig:
+    seed: int = 0
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    vision: VisionSettings = field(default_factory=VisionSettings)
+
+
 def register() -> None:
     """Make the schemas known to Hydra; safe to call more than once."""
     cs = ConfigStore.instance()
     cs.store(name="train_cpg_schema", node=TrainCpgConfig)
     cs.store(name="manoeuvre_schema", node=ManoeuvreConfig)
     cs.store(name="compare_schema", node=CompareConfig)
+    cs.store(name="train_vision_schema", node=TrainVisionConfig)

@@ -88,3 +88,19 @@ COMPARE_TRACE: JsonSchema = {
     },
     "required": ["network", "dataset", "step", "target", "generated"],
 }
+
+VISION_SAMPLE: JsonSchema = {
+    "title": "selfrep.VisionSample",
+    "description": "One held-out rendered scene: true and predicted class, posterior, bearing.",
+    "type": "object",
+    "properties": {
+        "label": {"type": "string"},
+        "predicted": {"type": "string"},
+        "posterior": {"type": "object"},
+        "bearing": {"type": ["number", "null"]},
+        "bearing_estimate": {"type": ["number", "null"]},
+        "distance": {"type": ["number", "null"]},
+        "iou": {"type": ["number", "null"]},
+    },
+    "required": ["label", "predicted", "posterior"],
+}

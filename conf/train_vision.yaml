@@ -1,0 +1,20 @@
+# selfrep train-vision: the head camera's recognition of self (thesis §3.2, fig. 3.4–3.5).
+defaults:
+  - train_vision_schema
+  - common/run_dirs
+  - _self_
+  - override hydra/job_logging: none
+
+hydra:
+  job:
+    name: train-vision
+
+seed: 0
+camera:
+  width: 64
+  height: 64
+  fov_deg: 60.0
+vision:
+  threshold: below-background
+  scenes_per_class: 200
+  held_out: 0.3

@@ -1,0 +1,66 @@
+"""A camera on the head module: PyBullet's TinyRenderer, which works in DIRECT mode."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from selfrep_cli.body.pybullet_quiet import pb
+from selfrep_cli.errors import UserError
+
+
+@dataclass(frozen=True)
+class CameraSpec:
+    width: int = 64
+    height: int = 64
+    fov_deg: float = 60.0
+    near: float = 0.02
+    far: float = 5.0
+    # Height of the lens above the ground (the head module's top, about).
+    mount_height: float = 0.05
+
+    def validate(self) -> None:
+        if self.width < 8 or self.height < 8 or self.width > 1024 or self.height > 1024:
+            raise UserError(
+                f"camera resolution must be 8 to 1024 px, got {self.width}×{self.height}"
+            )
+        if not 0 < self.fov_deg < 180:
+            raise UserError(f"camera fov must be in (0, 180) degrees, got {self.fov_deg}")
+        if not 0 < self.near < self.far:
+            raise UserError(
+                f"camera planes must satisfy 0 < near < far, got {self.near}, {self.far}"
+            )
+
+    def bearing_of_column(self, column: float) -> float:
+        """Angle (rad, anticlockwise positive: left of centre) of an image column."""
+        half = self.width / 2
+        return math.atan((half - column) / half * math.tan(math.radians(self.fov_deg) / 2))
+
+
+def render(
+    client: int,
+    spec: CameraSpec,
+    eye: tuple[float, float, float],
+    yaw: float,
+    light_direction: tuple[float, float, float] = (1.0, 1.0, 3.0),
+) -> tuple[np.ndarray, np.ndarray]:
+    """RGB image (H, W, 3) uint8 and the segmentation mask (body id per pixel, -1 = none)."""
+    target = (eye[0] + math.cos(yaw), eye[1] + math.sin(yaw), eye[2])
+    view = pb.computeViewMatrix(eye, target, [0, 0, 1], physicsClientId=client)
+    proj = pb.computeProjectionMatrixFOV(
+        spec.fov_deg, spec.width / spec.height, spec.near, spec.far, physicsClientId=client
+    )
+    _, _, rgba, _, seg = pb.getCameraImage(
+        spec.width,
+        spec.height,
+        view,
+        proj,
+        renderer=pb.ER_TINY_RENDERER,
+        lightDirection=list(light_direction),
+        shadow=0,
+        physicsClientId=client,
+    )
+    rgb = np.asarray(rgba, dtype=np.uint8).reshape(spec.height, spec.width, 4)[:, :, :3]
+    return rgb, np.asarray(seg).reshape(spec.height, spec.width)

@@ -1,0 +1,120 @@
+"""Rendered training scenes: a spare module, distractors or nothing, seen by the head camera.
+
+A uniform floor (a checkered one defeats every global threshold: notes/vision.md), random
+distance (up to 1.5 m), bearing inside the view, yaw and light direction.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from selfrep_cli.body.pybullet_quiet import pb
+from selfrep_cli.vision.camera import CameraSpec, render
+
+CLASSES = ("module", "box", "sphere", "pole", "nothing")
+GROUPS = {
+    "module": "module",
+    "box": "other",
+    "sphere": "other",
+    "pole": "other",
+    "nothing": "nothing",
+}
+_ALONG_X = pb.getQuaternionFromEuler([0.0, math.pi / 2, 0.0])
+
+
+@dataclass(frozen=True)
+class Scene:
+    label: str
+    rgb: np.ndarray
+    truth: np.ndarray  # object mask from the renderer
+    bearing: float | None  # rad, anticlockwise positive
+    distance: float | None
+
+
+class SceneMaker:
+    """A render-only PyBullet client with a uniform floor."""
+
+    def __init__(
+        self,
+        camera: CameraSpec,
+        rng: np.random.Generator,
+        min_distance: float = 0.3,
+        max_distance: float = 1.5,
+    ) -> None:
+        camera.validate()
+        self.camera = camera
+        self.rng = rng
+        self.min_distance, self.max_distance = min_distance, max_distance
+        self.client = pb.connect(pb.DIRECT)
+        floor = pb.createVisualShape(
+            pb.GEOM_BOX,
+            halfExtents=[30, 30, 0.0005],
+            rgbaColor=[0.72, 0.72, 0.68, 1],
+            physicsClientId=self.client,
+        )
+        pb.createMultiBody(0, -1, floor, [0, 0, -0.0005], physicsClientId=self.client)
+
+    def _object(self, label: str, x: float, y: float, yaw: float) -> int:
+        c = self.client
+        if label == "module":
+            shape = pb.createVisualShape(
+                pb.GEOM_CYLINDER,
+                radius=0.03,
+                length=0.1,
+                rgbaColor=[0.85, 0.55, 0.15, 1],
+                visualFrameOrientation=_ALONG_X,
+                physicsClientId=c,
+            )
+            z = 0.03
+        elif label == "box":
+            shape = pb.createVisualShape(
+                pb.GEOM_BOX,
+                halfExtents=[0.04] * 3,
+                rgbaColor=[0.2, 0.35, 0.7, 1],
+                physicsClientId=c,
+            )
+            z = 0.04
+        elif label == "sphere":
+            shape = pb.createVisualShape(
+                pb.GEOM_SPHERE, radius=0.02, rgbaColor=[0.7, 0.2, 0.2, 1], physicsClientId=c
+            )
+            z = 0.02
+        else:  # pole: an upright 20 cm cylinder
+            shape = pb.createVisualShape(
+                pb.GEOM_CYLINDER,
+                radius=0.02,
+                length=0.2,
+                rgbaColor=[0.3, 0.6, 0.3, 1],
+                physicsClientId=c,
+            )
+            z = 0.1
+        return pb.createMultiBody(
+            0, -1, shape, [x, y, z], pb.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=c
+        )
+
+    def scene(self, label: str) -> Scene:
+        rng, cam = self.rng, self.camera
+        light = (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(1, 3)))
+        eye = (0.0, 0.0, cam.mount_height)
+        if label == "nothing":
+            rgb, seg = render(self.client, cam, eye, 0.0, light)
+            return Scene(label, rgb, np.zeros_like(seg, dtype=bool), None, None)
+        half_fov = math.radians(cam.fov_deg) / 2 * cam.width / max(cam.width, cam.height)
+        distance = float(rng.uniform(self.min_distance, self.max_distance))
+        bearing = float(rng.uniform(-0.8, 0.8) * half_fov)
+        body = self._object(
+            label,
+            distance * math.cos(bearing),
+            distance * math.sin(bearing),
+            float(rng.uniform(0, 2 * math.pi)),
+        )
+        rgb, seg = render(self.client, cam, eye, 0.0, light)
+        pb.removeBody(body, physicsClientId=self.client)
+        return Scene(label, rgb, seg == body, bearing, distance)
+
+    def close(self) -> None:
+        if pb.isConnected(self.client):
+            pb.disconnect(self.client)

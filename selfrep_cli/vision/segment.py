@@ -1,0 +1,65 @@
+"""Greyscale → histogram → Gaussian-smoothed histogram → threshold → largest region (§3.2).
+
+The default threshold rule follows the measured note (notes/vision.md): from a camera 5 cm
+above the floor the two big histogram modes are sky and floor, so a valley or Otsu
+threshold splits sky from floor. Objects are darker than both, so the threshold sits just
+below the darkest large mode of the smoothed histogram. Otsu and adaptive thresholding are
+there to show the difference.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from selfrep_cli.errors import UserError
+
+THRESHOLDS = ("below-background", "otsu", "adaptive")
+
+
+def smoothed_histogram(grey: np.ndarray, sigma: float = 3.0) -> np.ndarray:
+    hist = np.bincount(grey.reshape(-1), minlength=256).astype(float)
+    radius = max(1, int(3 * sigma))
+    kernel = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
+    return np.convolve(hist, kernel / kernel.sum(), mode="same")
+
+
+def below_background_threshold(grey: np.ndarray, sigma: float = 3.0, share: float = 0.1) -> int:
+    """Just below the darkest mode holding at least `share` of the pixels."""
+    hist = smoothed_histogram(grey, sigma)
+    total = hist.sum()
+    peaks = [i for i in range(1, 255) if hist[i] >= hist[i - 1] and hist[i] >= hist[i + 1]]
+    big = [p for p in peaks if hist[max(0, p - 8) : p + 9].sum() >= share * total]
+    mode = min(big) if big else int(np.argmax(hist))
+    # Walk down the mode's dark flank to where it falls below 5 % of its height.
+    level = mode
+    while level > 0 and hist[level] > 0.05 * hist[mode]:
+        level -= 1
+    return max(level - 1, 0)
+
+
+def segment(grey: np.ndarray, method: str = "below-background") -> np.ndarray:
+    """Binary mask (uint8 0/1) of pixels taken as object."""
+    if method == "below-background":
+        return (grey <= below_background_threshold(grey)).astype(np.uint8)
+    if method == "otsu":
+        _, mask = cv2.threshold(grey, 0, 1, cv2.THRESH_BINARY_INV + cv2.THRESH_OTSU)
+        return mask
+    if method == "adaptive":
+        return cv2.adaptiveThreshold(
+            grey, 1, cv2.ADAPTIVE_THRESH_GAUSSIAN_C, cv2.THRESH_BINARY_INV, 11, 5
+        )
+    raise UserError(f"vision.threshold must be one of {', '.join(THRESHOLDS)}, got {method!r}")
+
+
+def largest_region(mask: np.ndarray) -> np.ndarray | None:
+    """The largest 8-connected region of a binary mask, or None if the mask is empty."""
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    if count <= 1:
+        return None
+    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+    return (labels == best).astype(np.uint8)
+
+
+def greyscale(rgb: np.ndarray) -> np.ndarray:
+    return cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)

@@ -1,0 +1,100 @@
+"""The head camera's recognition of self: segmentation, features, classifier, train-vision."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+from selfrep_cli.errors import UserError
+from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
+from selfrep_cli.vision.features import region_features
+from selfrep_cli.vision.scenes import SceneMaker
+from selfrep_cli.vision.segment import greyscale, largest_region, segment
+
+
+@pytest.fixture(scope="module")
+def maker():
+    m = SceneMaker(CameraSpec(), np.random.default_rng(0))
+    yield m
+    m.close()
+
+
+def test_segmentation_finds_the_module_in_a_rendered_view(maker):
+    for _ in range(5):
+        scene = maker.scene("module")
+        region = largest_region(segment(greyscale(scene.rgb))).astype(bool)
+        iou = (region & scene.truth).sum() / (region | scene.truth).sum()
+        assert iou > 0.8
+
+
+def test_hu_moments_are_invariant_to_rotating_the_image():
+    image = np.zeros((200, 200), np.uint8)
+    # An irregular triangle: no symmetry, so no Hu moment is a near-zero rounding artefact.
+    cv2.fillPoly(image, [np.array([[40, 60], [170, 90], [70, 160]], np.int32)], 1)
+    turned = cv2.warpAffine(
+        image, cv2.getRotationMatrix2D((100, 100), 37, 1.0), (200, 200), flags=cv2.INTER_NEAREST
+    )
+    a, b = region_features(image).vector, region_features(turned).vector
+    hu = slice(15, 22)  # log-scaled Hu moments
+    np.testing.assert_allclose(a[hu][:4], b[hu][:4], rtol=0.03)
+    # Compactness is not on this list: a pixel contour's perimeter changes with rotation
+    # (0.53 against 0.44 here), one reason it separates the classes less well than moments.
+
+
+def test_bearing_has_the_right_sign_left_and_right_of_centre():
+    cam = CameraSpec(width=64, fov_deg=60)
+    assert cam.bearing_of_column(10) > 0 > cam.bearing_of_column(54)
+    assert cam.bearing_of_column(32) == 0
+    assert cam.bearing_of_column(0) == pytest.approx(math.radians(30))
+
+
+def test_the_posterior_sums_to_one():
+    rng = np.random.default_rng(1)
+    x = np.vstack([rng.normal(0, 1, (30, 3)), rng.normal(3, 1, (30, 3))])
+    model = GaussianBayes.fit(x, ["a"] * 30 + ["b"] * 30)
+    post = model.posterior(rng.normal(1.5, 2, (10, 3)))
+    np.testing.assert_allclose(post.sum(axis=1), 1.0)
+    assert model.predict(np.array([[0, 0, 0], [3, 3, 3]])) == ["a", "b"]
+
+
+def test_train_vision_beats_chance_by_a_wide_margin(selfrep, tmp_path: Path):
+    out = tmp_path / "vision"
+    code, _, err = selfrep("train-vision", "--out", str(out), "vision.scenes_per_class=30")
+    assert code == 0, err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["accuracy_5_classes"] > 0.5  # chance is 0.2
+    assert summary["bearing_error_deg"]["median"] < 3
+    model = load_classifier(out / "classifier.json")
+    assert model.classes == sorted(["module", "box", "sphere", "pole", "nothing"])
+    for name in ("confusion.png", "samples.png"):
+        assert (out / "figures" / name).is_file()
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["camera.width=0"], "resolution"),
+        (["camera.fov_deg=200"], "fov"),
+        (["camera.fov_deg=0"], "fov"),
+    ],
+)
+def test_bad_camera_values_are_one_line_and_exit_2(selfrep, tmp_path, monkeypatch, args, words):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = selfrep("train-vision", *args)
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and words in lines[0]
+
+
+def test_an_unreadable_classifier_file_is_a_user_error(tmp_path):
+    bad = tmp_path / "classifier.json"
+    bad.write_text("{oops")
+    with pytest.raises(UserError, match="unreadable"):
+        load_classifier(bad)
+    with pytest.raises(UserError, match="does not exist"):
+        load_classifier(tmp_path / "none.json")
