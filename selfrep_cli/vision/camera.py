@@ -64,3 +64,18 @@ def render(
     )
     rgb = np.asarray(rgba, dtype=np.uint8).reshape(spec.height, spec.width, 4)[:, :, :3]
     return rgb, np.asarray(seg).reshape(spec.height, spec.width)
+
+
+def head_pose(body) -> tuple[tuple[float, float, float], float]:
+    """Eye position and yaw of a camera on a built body's head, looking along the chain.
+
+    The lens sits on the head module's front end, at the top of the cylinder; the view
+    points the way the head points.
+    """
+    positions, orientations = body.module_poses()
+    x, y, z, w = orientations[0]
+    ax, ay = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z)
+    yaw = math.atan2(ay, ax)
+    head = body.genotype.modules[0]
+    front = positions[0][:2] + (head.length / 2 + 0.005) * np.array([math.cos(yaw), math.sin(yaw)])
+    return (float(front[0]), float(front[1]), float(positions[0][2] + head.radius)), yaw
