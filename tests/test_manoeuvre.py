@@ -49,6 +49,9 @@ def test_the_log_replays_in_foxglove(forward_run: Path):
     log = forward_run / "log.mcap"
     counts = topic_counts(log)
     assert {"/scene", "/tf", "/organism/pose", "/joints", "/train/loss"} <= set(counts)
+    # The head camera at its own 5 Hz: 40 iterations of 0.1 s.
+    assert counts["/camera/image"] == 20
+    assert next(read_messages(log, ["/camera/image"])).schema == "foxglove.CompressedImage"
     # 40 iterations of 0.1 s at 30 Hz, plus the final sample.
     assert counts["/scene"] == counts["/organism/pose"] == 121
     scene = next(read_messages(log, ["/scene"]))

@@ -56,7 +56,11 @@ def run_controller(
     sample_every: int,
     on_sample: Callable[[Sample], None] | None = None,
     on_progress: Callable[[int], None] | None = None,
+    sensor_every: int = 0,
+    on_sensor: Callable[[int], None] | None = None,
 ) -> Trace:
+    """Run `steps` physics steps. `on_sample` gets the body's state every `sample_every`
+    steps; `on_sensor` (a slower sensor such as the camera) every `sensor_every` steps."""
     trace = Trace()
     targets = [0.0] * len(body.joints)
     for step in range(steps + 1):
@@ -78,6 +82,8 @@ def run_controller(
                 on_sample(sample)
         if step == steps:
             break
+        if on_sensor is not None and sensor_every and step % sensor_every == 0:
+            on_sensor(step)
         targets = body.clip_targets(controller.control(step, angles))
         body.drive(targets, angles)
         world.step()

@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any
 
+from foxglove.channels import CompressedImageChannel
 from omegaconf import DictConfig, OmegaConf
 from rich.table import Table
 
@@ -41,9 +42,11 @@ from selfrep_cli.jobs.train_cpg import (
     train_genome,
 )
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder
 from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE
 from selfrep_cli.signals import fundamental_period, generate, wave_from_dict
+from selfrep_cli.vision.camera import CameraSpec, head_pose, render
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 COMMAND = "manoeuvre"
@@ -89,6 +92,8 @@ class ManoeuvreParts:
     lag_periods: float
     sample_every: int
     genome_attempts: int
+    camera: CameraSpec
+    camera_every: int  # physics steps between head-camera frames; 0 = no camera
     genome: Genome | None
     cpg: CpgJobParts | None
 
@@ -156,6 +161,12 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
             f"iterations × controller.tick asks for more than {MAX_STEPS} physics steps"
         )
     sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
+    cc = cfg.camera
+    camera = CameraSpec(cc.width, cc.height, cc.fov_deg, cc.near, cc.far, cc.mount_height)
+    camera.validate()
+    if not 0 <= cfg.camera_rate_hz <= 1.0 / (tick_steps * w.dt) * 10:
+        raise UserError(f"camera_rate_hz must be 0 (off) to 100, got {cfg.camera_rate_hz}")
+    camera_every = round(1.0 / (cfg.camera_rate_hz * w.dt)) if cfg.camera_rate_hz else 0
     if not 1 <= cfg.genome_attempts <= 50:
         raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
@@ -193,6 +204,8 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
         lag_periods,
         sample_every,
         cfg.genome_attempts,
+        camera,
+        camera_every,
         genome,
         cpg,
     )
@@ -278,6 +291,13 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
             log.log("/organism/pose", {"x": s.com[0], "y": s.com[1], "heading": s.heading}, s.time)
             log.log("/joints", {"angle": s.angles.tolist(), "target": s.targets.tolist()}, s.time)
 
+        def on_camera(step: int) -> None:
+            eye, yaw = head_pose(body)
+            rgb, _ = render(world.client, parts.camera, eye, yaw)
+            log.log("/camera/image", compressed_png(rgb), step * parts.physics.dt)
+
+        if parts.camera_every:
+            log.typed_channel("/camera/image", CompressedImageChannel)
         trace = run_controller(
             world,
             body,
@@ -286,6 +306,8 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
             parts.sample_every,
             on_sample,
             advance,
+            parts.camera_every,
+            on_camera,
         )
     alone = judge_free_run(genome, wave, FREE_RUN_PERIODS)
     info = {

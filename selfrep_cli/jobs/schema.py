@@ -134,6 +134,16 @@ class RecordConfig:
 
 
 @dataclass
+class CameraConfig:
+    width: int = 64
+    height: int = 64
+    fov_deg: float = 60.0
+    near: float = 0.02
+    far: float = 5.0
+    mount_height: float = 0.05
+
+
+@dataclass
 class ManoeuvreConfig(TrainCpgConfig):
     """train-cpg's knobs (signal, brain, train, freerun: how a genome is trained when none
     is given) plus the body, the world and the controller loop."""
@@ -153,6 +163,9 @@ class ManoeuvreConfig(TrainCpgConfig):
     world: WorldConfig = field(default_factory=WorldConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     record: RecordConfig = field(default_factory=RecordConfig)
+    # The head camera, rendered at its own rate (0 = off) and logged to /camera/image.
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    camera_rate_hz: float = 5.0
 
 
 @dataclass
@@ -181,16 +194,6 @@ class CompareConfig(TrainCpgConfig):
     freerun settings, plus what to compare."""
 
     compare: CompareSettings = field(default_factory=CompareSettings)
-
-
-@dataclass
-class CameraConfig:
-    width: int = 64
-    height: int = 64
-    fov_deg: float = 60.0
-    near: float = 0.02
-    far: float = 5.0
-    mount_height: float = 0.05
 
 
 @dataclass

@@ -12,9 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import cv2
 import foxglove.channels as fch
-import foxglove.messages as fm
 import numpy as np
 from omegaconf import DictConfig
 
@@ -30,6 +28,7 @@ from selfrep_cli.jobs.common import (
     write_json,
 )
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.schemas import VISION_SAMPLE
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
@@ -80,11 +79,6 @@ def parse(cfg: DictConfig) -> tuple[CameraSpec, DictConfig]:
     return camera, v
 
 
-def _png(rgb: np.ndarray) -> bytes:
-    ok, data = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-    return data.tobytes() if ok else b""
-
-
 def main(cfg: DictConfig) -> dict[str, Any]:
     run_dir = run_directory()
     try:
@@ -130,13 +124,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
                 float(k),
             )
             if k < 40:
-                log.log(
-                    "/camera/image",
-                    fm.CompressedImage(
-                        frame_id="head_camera", data=_png(s.scene.rgb), format="png"
-                    ),
-                    float(k),
-                )
+                log.log("/camera/image", compressed_png(s.scene.rgb), float(k))
         model.save(run_dir / "classifier.json")
 
     truth = [s.scene.label for s in test]
