@@ -8,9 +8,10 @@ import os
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
@@ -36,6 +37,26 @@ def discard_unstarted_run(run_dir: Path) -> None:
     """
     if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra"}:
         shutil.rmtree(run_dir)
+
+
+T = TypeVar("T")
+
+
+def start_run(parse: Callable[[DictConfig], T], cfg: DictConfig) -> tuple[Path, T]:
+    """Validate a job's config before it writes anything, then prepare its run directory.
+
+    A refused config leaves no half-made run behind (the UserError goes on to the CLI);
+    an accepted one gets `figures/`, and torch runs single-threaded for tiny networks.
+    """
+    single_threaded_torch()
+    run_dir = run_directory()
+    try:
+        parts = parse(cfg)
+    except UserError:
+        discard_unstarted_run(run_dir)
+        raise
+    (run_dir / "figures").mkdir(parents=True, exist_ok=True)
+    return run_dir, parts
 
 
 def git_revision() -> str:

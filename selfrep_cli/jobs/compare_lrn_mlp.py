@@ -32,11 +32,10 @@ from selfrep_cli.brain import FtdnnTopology, Genome, LrnTopology
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
-    discard_unstarted_run,
     progress_bar,
-    run_directory,
     run_metadata,
     single_threaded_torch,
+    start_run,
     write_json,
 )
 from selfrep_cli.jobs.train_cpg import CpgJobParts, judge_free_run, parse_parts, train_genome
@@ -193,15 +192,8 @@ def run_task(task: Task) -> dict[str, Any]:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep compare-lrn-mlp`."""
-    single_threaded_torch()
-    run_dir = run_directory()
-    try:
-        tasks = parse_compare(cfg)
-    except UserError:
-        discard_unstarted_run(run_dir)
-        raise
+    run_dir, tasks = start_run(parse_compare, cfg)
     first_seed = cfg.train.seed
-    (run_dir / "figures").mkdir(parents=True, exist_ok=True)
     results: list[dict[str, Any]] = []
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, first_seed)) as log:
         log.json_channel("/compare/result", COMPARE_RESULT)

@@ -26,12 +26,10 @@ from selfrep_cli.brain import Genome, load_genome
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
-    discard_unstarted_run,
     progress_bar,
     require_finite,
-    run_directory,
     run_metadata,
-    single_threaded_torch,
+    start_run,
     write_json,
 )
 from selfrep_cli.jobs.train_cpg import (
@@ -371,14 +369,7 @@ def print_report(summary: dict[str, Any]) -> None:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep manoeuvre`."""
-    single_threaded_torch()
-    run_dir = run_directory()
-    try:
-        parts = parse_manoeuvre(cfg)
-    except UserError:
-        discard_unstarted_run(run_dir)
-        raise
-    (run_dir / "figures").mkdir(parents=True, exist_ok=True)
+    run_dir, parts = start_run(parse_manoeuvre, cfg)
     steps = parts.iterations * parts.tick_steps
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
         genome, attempts = parts.genome, []

@@ -41,12 +41,10 @@ from selfrep_cli.brain.training import EpochReport
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
-    discard_unstarted_run,
     progress_bar,
     require_finite,
-    run_directory,
     run_metadata,
-    single_threaded_torch,
+    start_run,
     write_json,
 )
 from selfrep_cli.record import RunLog
@@ -396,15 +394,7 @@ def print_report(summary: dict[str, Any], run_dir: Path) -> None:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep train-cpg`."""
-    single_threaded_torch()
-    run_dir = run_directory()
-    try:
-        parts = parse_parts(cfg)
-    except UserError:
-        discard_unstarted_run(run_dir)
-        raise
-    figures = run_dir / "figures"
-    figures.mkdir(parents=True, exist_ok=True)
+    run_dir, parts = start_run(parse_parts, cfg)
     metadata = run_metadata(COMMAND, cfg, parts.seed)
     with (
         RunLog(run_dir / "log.mcap", metadata) as log,

@@ -20,11 +20,10 @@ from selfrep_cli.analysis.figures import plot_confusion, plot_vision_samples
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
-    discard_unstarted_run,
     progress_bar,
     require_finite,
-    run_directory,
     run_metadata,
+    start_run,
     write_json,
 )
 from selfrep_cli.record import RunLog
@@ -80,17 +79,12 @@ def parse(cfg: DictConfig) -> tuple[CameraSpec, DictConfig]:
 
 
 def main(cfg: DictConfig) -> dict[str, Any]:
-    run_dir = run_directory()
-    try:
-        camera, v = parse(cfg)
-    except UserError:
-        discard_unstarted_run(run_dir)
-        raise
+    """The Hydra task of `selfrep train-vision`."""
+    run_dir, (camera, v) = start_run(parse, cfg)
     rng = np.random.default_rng(cfg.seed)
     labels = [c for c in CLASSES for _ in range(v.scenes_per_class)]
     order = rng.permutation(len(labels))
     seen: list[Seen] = []
-    (run_dir / "figures").mkdir(parents=True, exist_ok=True)
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log:
         log.json_channel("/vision/sample", VISION_SAMPLE)
         log.typed_channel("/camera/image", fch.CompressedImageChannel)
