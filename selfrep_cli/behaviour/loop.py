@@ -84,8 +84,7 @@ def run_controller(
             break
         if on_sensor is not None and sensor_every and step % sensor_every == 0:
             on_sensor(step)
-        targets = body.clip_targets(controller.control(step, angles))
-        body.drive(targets, angles)
+        targets = body.drive(controller.control(step, angles), angles)
         world.step()
         if on_progress is not None and step % 240 == 0:
             on_progress(min(240, steps - step))

@@ -61,10 +61,13 @@ class BuiltBody:
             min(max(t, lo), hi) for t, lo, hi in zip(targets, self._lower, self._upper, strict=True)
         ]
 
-    def drive(self, targets: Sequence[float], position: Sequence[float] | None = None) -> None:
+    def drive(
+        self, targets: Sequence[float], position: Sequence[float] | None = None
+    ) -> list[float]:
         """One physics step of the servo law towards `targets` (rad).
 
         `position` is this step's joint angles if the caller has read them already.
+        Returns the targets as clipped to the servo range.
         PyBullet does not enforce the limits of a createMultiBody joint driven by a
         velocity motor (measured: a ±0.5 rad joint went to 3 rad), so the servo keeps its
         own: targets are clipped to the range and no step's velocity may cross a limit;
@@ -72,7 +75,8 @@ class BuiltBody:
         """
         if position is None:
             position = self.joint_angles()
-        velocity = self.servo_law(self.clip_targets(targets), position)
+        targets = self.clip_targets(targets)
+        velocity = self.servo_law(targets, position)
         rate = 1.0 / self.servo_law.dt
         velocity = [
             min(max(v, (lo - q) * rate), (hi - q) * rate)
@@ -86,6 +90,7 @@ class BuiltBody:
             forces=self._max_force,
             physicsClientId=self.client,
         )
+        return targets
 
     def module_poses(self) -> tuple[np.ndarray, np.ndarray]:
         """Centre-of-mass positions (N, 3) and orientations (N, 4, xyzw) of every module."""
