@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -40,6 +41,19 @@ def discard_unstarted_run(run_dir: Path) -> None:
 
 
 T = TypeVar("T")
+
+
+def from_config(cls: type[T], node: DictConfig) -> T:
+    """Build a room's dataclass from the config node that mirrors it.
+
+    Keys the dataclass does not have (a signal's `name`, `dt`) are ignored; lists become
+    tuples, as the frozen dataclasses hold them. One place instead of a hand-copied field
+    list per job, so a field added to a room needs only its schema entry.
+    """
+    names = {f.name for f in dataclasses.fields(cls)}
+    values = OmegaConf.to_container(node, resolve=True)
+    kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in values.items() if k in names}
+    return cls(**kwargs)
 
 
 def start_run(parse: Callable[[DictConfig], T], cfg: DictConfig) -> tuple[Path, T]:

@@ -26,6 +26,7 @@ from selfrep_cli.brain import Genome, load_genome
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
+    from_config,
     progress_bar,
     require_finite,
     run_metadata,
@@ -97,23 +98,8 @@ class ManoeuvreParts:
 
 
 def _genotype(cfg: DictConfig) -> BodyGenotype:
-    m, s = cfg.body.module, cfg.body.servo
-    module = ModuleGene(
-        radius=m.radius,
-        length=m.length,
-        mass=m.mass,
-        restitution=m.restitution,
-        colour=tuple(m.colour),
-    )
-    servo = ServoGene(
-        axis=tuple(s.axis),
-        lower=s.lower,
-        upper=s.upper,
-        max_velocity=s.max_velocity,
-        max_force=s.max_force,
-        p_gain=s.p_gain,
-        acceleration=s.acceleration,
-    )
+    module = from_config(ModuleGene, cfg.body.module)
+    servo = from_config(ServoGene, cfg.body.servo)
     genotype = BodyGenotype.chain(cfg.modules, module, servo, gap=cfg.body.gap)
     genotype.validate()
     return genotype
@@ -126,17 +112,9 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
     servos = genotype.servo_count
     plan = manoeuvre_plan(cfg.behaviour, servos, cfg.pulse_servo)
     w = cfg.world
-    physics = PhysicsSettings(dt=w.dt, solver_iterations=w.solver_iterations, gui=w.gui)
+    physics = from_config(PhysicsSettings, w)
     physics.validate()
-    f = w.friction
-    friction = FrictionModel(
-        model=f.model,
-        contact_mu=f.contact_mu,
-        lateral_mu=f.lateral_mu,
-        v0=f.v0,
-        mu=f.mu,
-        anisotropic_ratio=f.anisotropic_ratio,
-    )
+    friction = from_config(FrictionModel, w.friction)
     friction.validate()
     if not 1 <= cfg.iterations <= MAX_ITERATIONS:
         raise UserError(f"iterations must be 1 to {MAX_ITERATIONS}, got {cfg.iterations}")
@@ -159,8 +137,7 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
             f"iterations × controller.tick asks for more than {MAX_STEPS} physics steps"
         )
     sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
-    cc = cfg.camera
-    camera = CameraSpec(cc.width, cc.height, cc.fov_deg, cc.near, cc.far, cc.mount_height)
+    camera = from_config(CameraSpec, cfg.camera)
     camera.validate()
     if not 0 <= cfg.camera_rate_hz <= 1.0 / (tick_steps * w.dt) * 10:
         raise UserError(f"camera_rate_hz must be 0 (off) to 100, got {cfg.camera_rate_hz}")

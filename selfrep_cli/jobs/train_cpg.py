@@ -41,6 +41,7 @@ from selfrep_cli.brain.training import EpochReport
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
+    from_config,
     progress_bar,
     require_finite,
     run_metadata,
@@ -96,31 +97,11 @@ def parse_parts(cfg: DictConfig) -> CpgJobParts:
     s, b, t = cfg.signal, cfg.brain, cfg.train
     if b.kind != "ftdnn":
         raise UserError(f"brain.kind must be ftdnn for train-cpg, got {b.kind!r}")
-    wave = WaveSpec(
-        servos=s.servos,
-        shape=s.shape,
-        amplitude=s.amplitude,
-        period=s.period,
-        lag=s.lag,
-        x_step=s.x_step,
-        order=None if s.order is None else tuple(s.order),
-        pulse_servos=tuple(s.pulse_servos),
-        pulse_level=s.pulse_level,
-        noise=s.noise,
-        servo_limit=s.servo_limit,
-    )
+    wave = from_config(WaveSpec, s)
     wave.validate()
     topology = FtdnnTopology(servos=s.servos, delays=b.delays, hidden=b.hidden)
     topology.validate()
-    settings = TrainSettings(
-        method=t.method,
-        epochs=t.epochs,
-        lr=t.lr,
-        mu=t.mu,
-        mu_dec=t.mu_dec,
-        mu_inc=t.mu_inc,
-        mu_max=t.mu_max,
-    )
+    settings = from_config(TrainSettings, t)
     settings.validate()
     if not 0 <= t.val_fraction <= 1:
         raise UserError(f"train.val_fraction must be in [0, 1], got {t.val_fraction}")

@@ -20,6 +20,7 @@ from selfrep_cli.analysis.figures import plot_confusion, plot_vision_samples
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
+    from_config,
     progress_bar,
     require_finite,
     run_metadata,
@@ -63,7 +64,7 @@ def look(scene: Scene, camera: CameraSpec, threshold: str) -> Seen:
 def parse(cfg: DictConfig) -> tuple[CameraSpec, DictConfig]:
     require_finite(cfg)
     c, v = cfg.camera, cfg.vision
-    camera = CameraSpec(c.width, c.height, c.fov_deg, c.near, c.far, c.mount_height)
+    camera = from_config(CameraSpec, c)
     camera.validate()
     if v.threshold not in THRESHOLDS:
         raise UserError(f"vision.threshold must be one of {', '.join(THRESHOLDS)}")
