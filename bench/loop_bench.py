@@ -1,12 +1,19 @@
 """The manoeuvre loop against raw PyBullet stepping of the same body, in one run.
 
-Whole loop: brain (numpy, every tick), dispatch and interpolation, servo law, the lateral
-friction model, and MCAP logging of the 3D scene, pose and joints at 30 Hz. Raw: the same
-body with fixed position-motor targets, `stepSimulation` alone.
+Whole loop: brain (numpy, every tick), dispatch and interpolation, servo law, the friction
+model, and MCAP logging of the 3D scene, pose and joints at 30 Hz. Raw: the same body in
+the same world with fixed targets (its straight rest pose), `stepSimulation` alone.
+
+Two more figures say where the time goes. The loop's own physics (the time spent inside
+`stepSimulation` during the loop) is the ceiling of any loop: a body that moves costs
+Bullet more per step than one at rest (its contacts slide and change), so even a loop
+with nothing else in it cannot reach raw stepping. And the same loop under the
+anisotropic friction model shows what the lateral model's per-step Python costs.
 """
 
 from __future__ import annotations
 
+import functools
 import tempfile
 import time
 from pathlib import Path
@@ -19,10 +26,17 @@ from selfrep_cli.behaviour import CpgController, DispatchPlan, manoeuvre_plan
 from selfrep_cli.behaviour.loop import run_controller
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.body.pybullet_quiet import pb
-from selfrep_cli.brain import FocusedTDNN, FtdnnTopology, Genome, MinMaxScaling
+from selfrep_cli.brain import (
+    FocusedTDNN,
+    FtdnnTopology,
+    Genome,
+    MinMaxScaling,
+    TrainSettings,
+    train_network,
+)
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder
-from selfrep_cli.signals import WaveSpec, generate
+from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 STEPS = 4800  # 20 s simulated
@@ -30,24 +44,33 @@ TICK = 24  # 0.1 s at 1/240 s
 SAMPLE_EVERY = 8  # 30 Hz
 
 
+@functools.cache
 def _genome(servos: int) -> tuple[Genome, np.ndarray]:
+    """A genome trained as manoeuvre trains one (in phase, 200 LM epochs), so the body
+    swings as in a real run: an untrained network barely moves it, which flatters physics."""
     torch.manual_seed(0)
-    wave = generate(WaveSpec(servos=servos, lag=0), 40)
+    wave = generate(WaveSpec(servos=servos, lag=0, noise=0.02), 243)
+    scaling = MinMaxScaling.fit(wave)
+    taps, targets = tapped_delay_samples(wave, 2)
     model = FocusedTDNN(FtdnnTopology(servos=servos)).double()
-    return Genome.from_model(model, MinMaxScaling.fit(wave), 0.5, {}, {}), wave[:3]
+    data = (
+        torch.as_tensor(scaling.scale(taps, servo_axis=1)),
+        torch.as_tensor(scaling.scale(targets)),
+    )
+    train_network(model, data, None, TrainSettings(method="lm", epochs=200))
+    return Genome.from_model(model, scaling, 0.5, {}, {}), wave[:3]
 
 
-def _raw(modules: int) -> float:
-    with World(PhysicsSettings(), FrictionModel()) as world:
+FRICTION = {
+    "lateral": FrictionModel(),
+    "anisotropic": FrictionModel(model="anisotropic", mu=1.0),
+}
+
+
+def _raw(modules: int, friction: str) -> float:
+    with World(PhysicsSettings(), FRICTION[friction]) as world:
         body = world.add_body(BodyGenotype.chain(modules, ModuleGene(), ServoGene()))
-        pb.setJointMotorControlArray(
-            body.body_id,
-            body.joints,
-            pb.POSITION_CONTROL,
-            targetPositions=[0.3] * len(body.joints),
-            forces=[2.0] * len(body.joints),
-            physicsClientId=world.client,
-        )
+        body.drive([0.0] * len(body.joints))
         start = time.perf_counter()
         for _ in range(STEPS):
             pb.stepSimulation(physicsClientId=world.client)
@@ -76,7 +99,7 @@ class _StepTimer:
         pb.stepSimulation = self._step
 
 
-def _loop(modules: int, log_dir: Path, timer: _StepTimer | None = None) -> float:
+def _loop(modules: int, friction: str, log_dir: Path) -> float:
     genome, seed = _genome(modules - 1)
     plan = manoeuvre_plan("forward", modules - 1)
     controller = CpgController(
@@ -85,7 +108,7 @@ def _loop(modules: int, log_dir: Path, timer: _StepTimer | None = None) -> float
     genotype = BodyGenotype.chain(modules, ModuleGene(), ServoGene())
     with (
         RunLog(log_dir / f"loop{modules}-{time.monotonic_ns()}.mcap") as log,
-        World(PhysicsSettings(), FrictionModel()) as world,
+        World(PhysicsSettings(), FRICTION[friction]) as world,
     ):
         body = world.add_body(genotype)
         shapes = [ModuleShape(m.radius, m.length, m.colour) for m in genotype.modules]
@@ -105,26 +128,29 @@ def _loop(modules: int, log_dir: Path, timer: _StepTimer | None = None) -> float
 def run() -> list[dict[str, Any]]:
     results = []
     with tempfile.TemporaryDirectory() as tmp:
-        for modules in (3, 6):
-            _raw(modules), _loop(modules, Path(tmp))  # warm-up
-            raw = _raw(modules)
-            loop = _loop(modules, Path(tmp))
-            with _StepTimer() as timer:
-                timed_loop = _loop(modules, Path(tmp))
-            physics_share = timer.seconds / (STEPS / timed_loop)
-            results.append(
-                {
-                    "name": f"manoeuvre_loop_{modules}_modules",
-                    "figures": {
-                        "loop_steps_per_s": loop,
-                        "raw_steps_per_s": raw,
-                        "loop_real_time_factor": loop / 240.0,
-                        "raw_real_time_factor": raw / 240.0,
-                        # The moving body's contacts cost more than the resting raw body's.
-                        "physics_share_of_loop": physics_share,
-                    },
-                    "ratio_name": "whole loop / raw stepping, steps per second (goal ≥ 0.85)",
-                    "ratio": loop / raw,
-                }
-            )
+        for friction in FRICTION:
+            for modules in (3, 6):
+                _raw(modules, friction), _loop(modules, friction, Path(tmp))  # warm-up
+                raw = _raw(modules, friction)
+                loop = _loop(modules, friction, Path(tmp))
+                with _StepTimer() as timer:
+                    timed_loop = _loop(modules, friction, Path(tmp))
+                loop_physics = STEPS / timer.seconds
+                results.append(
+                    {
+                        "name": f"manoeuvre_loop_{modules}_modules_{friction}",
+                        "figures": {
+                            "loop_steps_per_s": loop,
+                            "raw_steps_per_s": raw,
+                            "loop_real_time_factor": loop / 240.0,
+                            "raw_real_time_factor": raw / 240.0,
+                            "physics_share_of_loop": timer.seconds / (STEPS / timed_loop),
+                            # stepSimulation alone, inside the loop: no loop can be faster.
+                            "loop_physics_steps_per_s": loop_physics,
+                            "ceiling_ratio": loop_physics / raw,
+                        },
+                        "ratio_name": "whole loop / raw stepping, steps per second (goal ≥ 0.85)",
+                        "ratio": loop / raw,
+                    }
+                )
     return results

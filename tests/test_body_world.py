@@ -14,9 +14,11 @@ def chain(n: int, **servo) -> BodyGenotype:
     return BodyGenotype.chain(n, ModuleGene(), ServoGene(**servo))
 
 
-def drive_wave(model: str, n: int = 4, seconds: float = 6.0, direction: float = 1.0):
+def drive_wave(
+    model: str, n: int = 4, seconds: float = 6.0, direction: float = 1.0, mu: float = 0.5
+):
     """A travelling sine wave (120° per servo) for `seconds`; returns the x-y displacement."""
-    with World(PhysicsSettings(), FrictionModel(model=model)) as world:
+    with World(PhysicsSettings(), FrictionModel(model=model, mu=mu)) as world:
         body = world.add_body(chain(n))
         start = body.centre_of_mass()
         servos = np.arange(n - 1)
@@ -47,10 +49,34 @@ def test_a_travelling_wave_moves_a_chain_under_lateral_friction_not_isotropic():
     assert isotropic < lateral / 5
 
 
-def test_reversing_the_wave_reverses_the_motion():
-    ahead, back = drive_wave("lateral", direction=1.0), drive_wave("lateral", direction=-1.0)
+@pytest.mark.parametrize("model, mu", [("lateral", 0.5), ("anisotropic", 1.0)])
+def test_reversing_the_wave_reverses_the_motion(model, mu):
+    ahead = drive_wave(model, direction=1.0, mu=mu)
+    back = drive_wave(model, direction=-1.0, mu=mu)
     assert ahead[0] > 0.05 and back[0] < -0.05
-    assert abs(ahead[0] + back[0]) < 0.3 * abs(ahead[0])
+    assert abs(ahead[0] + back[0]) < 0.1 * abs(ahead[0])
+    assert abs(ahead[1]) < 0.1 * abs(ahead[0]) and abs(back[1]) < 0.1 * abs(back[0])
+
+
+def test_bullets_joint_motor_is_the_python_servo_law_without_an_acceleration_limit():
+    """The default servo runs inside Bullet; a limit too large to bite forces the Python
+    law, which must then give the same joint trajectory."""
+
+    def trajectory(acceleration: float) -> np.ndarray:
+        with World(PhysicsSettings(), FrictionModel()) as world:
+            body = world.add_body(chain(4, acceleration=acceleration))
+            assert body.servo_law.runs_in_bullet == (acceleration < 0)
+            angles = []
+            for step in range(720):
+                sign = 1.0 if (step // 120) % 2 == 0 else -1.0
+                body.drive(sign * np.array([0.45, -0.2, 0.3]))
+                world.step()
+                angles.append(body.joint_angles())
+            return np.array(angles)
+
+    in_bullet, in_python = trajectory(-1.0), trajectory(1e9)
+    assert np.ptp(in_bullet) > 0.5  # the joints really swing
+    np.testing.assert_allclose(in_bullet, in_python, atol=1e-9)
 
 
 def test_the_servo_law_reaches_a_step_target_within_its_velocity_limit():
@@ -113,7 +139,7 @@ def test_a_servo_holds_its_first_target_until_its_first_dispatch():
     seed = np.array([[0.1, 0.2], [0.15, 0.25], [0.2, 0.3]])
     plan = DispatchPlan((0, 1), 4.0)  # servo 1 gets its targets 4 ticks (16 steps) late
     controller = CpgController(lambda taps: taps[:, 0] + 0.05, seed, plan, tick_steps=4)
-    targets = [controller.control(step, [0.0, 0.0])[1] for step in range(12)]
+    targets = [controller.control(step, lambda: [0.0, 0.0])[1] for step in range(12)]
     # Before its seed history begins it holds the first value (no ramp and snap back), then
     # it replays the seed: 0.2 → 0.25 over one tick.
     assert targets[:8] == [0.2] * 8

@@ -99,8 +99,12 @@ class CpgController:
             out.append(a + (history[b_idx][servo] - a) * (u - j))
         return out
 
-    def control(self, step: int, joint_angles: Sequence[float]) -> list[float]:
-        """Sense → brain (on tick boundaries) → the servo targets for this physics step."""
+    def control(self, step: int, sense: Callable[[], Sequence[float]]) -> list[float]:
+        """Sense → brain (on tick boundaries) → the servo targets for this physics step.
+
+        `sense()` reads the joint angles; it is called only when the brain uses them (on a
+        tick, with measured feedback), so commanded feedback costs no sensor read.
+        """
         if step % self.tick_steps == 0:
-            self._tick(joint_angles)
+            self._tick(sense() if self.feedback == "measured" else ())
         return self.targets(step)

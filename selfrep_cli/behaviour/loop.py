@@ -1,9 +1,9 @@
 """Driving one body with one controller in a world, sampling what happened.
 
-Per physics step: read the joints, ask the controller for targets, run the servo law,
-step the world. At the sampling rate: the centre of mass, the heading (the direction from
-the tail module to the head module) and the joints, handed to `on_sample` as well so that
-a job can log them without this room knowing about files.
+Per physics step: ask the controller for targets, run the servo law, step the world. At
+the sampling rate: the centre of mass, the heading (the direction from the tail module to
+the head module) and the joints, handed to `on_sample` as well so that a job can log them
+without this room knowing about files.
 """
 
 from __future__ import annotations
@@ -40,7 +40,9 @@ class Trace:
 class Controller:
     """What the loop needs of a brain instance (see behaviour.controller)."""
 
-    def control(self, step: int, joint_angles: Sequence[float]) -> Sequence[float]: ...
+    def control(self, step: int, sense: Callable[[], Sequence[float]]) -> Sequence[float]:
+        """The servo targets of physics step `step`; `sense()` reads the joint angles."""
+        ...
 
 
 def heading_of(positions: np.ndarray) -> float:
@@ -60,12 +62,16 @@ def run_controller(
     on_sensor: Callable[[int], None] | None = None,
 ) -> Trace:
     """Run `steps` physics steps. `on_sample` gets the body's state every `sample_every`
-    steps; `on_sensor` (a slower sensor such as the camera) every `sensor_every` steps."""
+    steps; `on_sensor` (a slower sensor such as the camera) every `sensor_every` steps.
+
+    Nothing is read from the simulator on a step that does not need it: the joints only
+    when sampling, or when the controller or a Python servo law asks.
+    """
     trace = Trace()
     targets = [0.0] * len(body.joints)
     for step in range(steps + 1):
-        angles = body.joint_angles()
         if step % sample_every == 0 or step == steps:
+            angles = body.joint_angles()
             positions, orientations = body.module_poses()
             com = (body.masses[:, None] * positions).sum(axis=0) / body.masses.sum()
             sample = Sample(
@@ -84,7 +90,7 @@ def run_controller(
             break
         if on_sensor is not None and sensor_every and step % sensor_every == 0:
             on_sensor(step)
-        targets = body.drive(controller.control(step, angles), angles)
+        targets = body.drive(controller.control(step, body.joint_angles))
         world.step()
         if on_progress is not None and step % 240 == 0:
             on_progress(min(240, steps - step))

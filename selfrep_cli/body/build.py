@@ -43,6 +43,25 @@ class BuiltBody:
         self._max_force = self.max_force.tolist()
         self._masses = self.masses.tolist()
         self._links_after_head = self.links[1:]
+        self._in_bullet = self.servo_law.runs_in_bullet
+        self._kp = [p * self.servo_law.dt for p in self.servo_law.p_gain]
+        self._kd = [1.0] * len(self.joints)
+        if self._in_bullet:
+            # The velocity clamp (rhs clamp) is kept by Bullet across later array commands.
+            for joint, kp, vmax, force in zip(
+                self.joints, self._kp, self.servo_law.max_velocity, self._max_force, strict=True
+            ):
+                pb.setJointMotorControl2(
+                    self.body_id,
+                    joint,
+                    pb.POSITION_CONTROL,
+                    targetPosition=0.0,
+                    positionGain=kp,
+                    velocityGain=1.0,
+                    maxVelocity=vmax,
+                    force=force,
+                    physicsClientId=self.client,
+                )
 
     @property
     def module_count(self) -> int:
@@ -66,16 +85,29 @@ class BuiltBody:
     ) -> list[float]:
         """One physics step of the servo law towards `targets` (rad).
 
-        `position` is this step's joint angles if the caller has read them already.
-        Returns the targets as clipped to the servo range.
+        `position` is this step's joint angles if the caller has read them already (only
+        the Python law needs them). Returns the targets as clipped to the servo range.
         PyBullet does not enforce the limits of a createMultiBody joint driven by a
         velocity motor (measured: a ±0.5 rad joint went to 3 rad), so the servo keeps its
-        own: targets are clipped to the range and no step's velocity may cross a limit;
-        the joint-limit force set at build time is only a backstop against outside loads.
+        own: targets are clipped to the range and no step's velocity may cross a limit
+        (Bullet's motor cannot overshoot a clipped target, since P·dt ≤ 1); the joint-limit
+        force set at build time is only a backstop against outside loads.
         """
+        targets = self.clip_targets(targets)
+        if self._in_bullet:
+            pb.setJointMotorControlArray(
+                self.body_id,
+                self.joints,
+                pb.POSITION_CONTROL,
+                targetPositions=targets,
+                forces=self._max_force,
+                positionGains=self._kp,
+                velocityGains=self._kd,
+                physicsClientId=self.client,
+            )
+            return targets
         if position is None:
             position = self.joint_angles()
-        targets = self.clip_targets(targets)
         velocity = self.servo_law(targets, position)
         rate = 1.0 / self.servo_law.dt
         velocity = [

@@ -4,8 +4,12 @@
     |Vc| ≤ Vd                             (4.5)  capped at the maximum velocity
     a = (Vc − Vp)/ts, |a| ≤ A, Vc = Vp + a·ts   (4.6–4.9)  acceleration limit, if A ≠ −1
 
-The result drives a PyBullet velocity motor with the servo's maximum force, so torque is
-bounded physically and the joint limits stay hard.
+Without an acceleration limit (A = −1, the default) the law is exactly Bullet's own joint
+motor, which computes rhs = kp·(Pt − Pc)/dt + kd·(Vt − v) + v and clamps it at its maximum
+velocity: with kp = P·dt, kd = 1 and Vt = 0 that is eqs. 4.4–4.5 (the test measures the two
+paths equal to 1e-15 rad). The body then hands the law to Bullet, and nothing of it runs in
+Python on the physics step. With an acceleration limit the law below drives a velocity
+motor instead. Either way the servo's maximum force bounds the torque physically.
 """
 
 from __future__ import annotations
@@ -29,6 +33,14 @@ class ServoLaw:
         self.acceleration = [float(v) for v in acceleration]
         self.dt = dt
         self.previous = [0.0] * len(self.p_gain)
+
+    @property
+    def runs_in_bullet(self) -> bool:
+        """True when Bullet's joint motor is this law: no acceleration limit, and a P gain
+        whose one-step correction P·dt never overshoots the target."""
+        return all(a < 0 for a in self.acceleration) and all(
+            p * self.dt <= 1.0 for p in self.p_gain
+        )
 
     def reset(self) -> None:
         self.previous = [0.0] * len(self.p_gain)

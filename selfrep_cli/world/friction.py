@@ -6,8 +6,16 @@ motion needs low friction along a module and high friction across it (DESIGN.md,
 
 - `lateral` (default): a low contact μ plus an explicit force per module across its long
   axis, −μ_lat·m·g·tanh(v_lat/v0). v0 ≥ 0.025 m/s keeps it from flipping sign every step.
-- `anisotropic`: Bullet's own anisotropic friction, scaled down along the module.
+- `anisotropic`: Bullet's own anisotropic friction, μ scaled down along the module, solved
+  with Bullet's pyramid friction. Bullet's default implicit friction cone couples the two
+  friction directions, and the scaled-down one leaks into the other: measured with a
+  4-module travelling wave over 10 s, forward +0.325 m against backward −0.220 m with
+  0.08 m of drift under the cone, +0.563 m against −0.562 m under the pyramid. The
+  friction is then all in C++, nothing per step in Python (bench/RESULTS.md).
 - `isotropic`: plain Coulomb friction, the same in every direction.
+
+The default stays `lateral`: its tanh is linear at low slip, like the force-dependent slip
+of the thesis's ODE contacts, where the anisotropic model is plain Coulomb friction.
 """
 
 from __future__ import annotations
@@ -33,6 +41,11 @@ class FrictionModel:
     # Contact μ of the isotropic and anisotropic models.
     mu: float = 0.5
     anisotropic_ratio: float = 0.02
+
+    @property
+    def cone_friction(self) -> bool:
+        """Bullet's implicit friction cone, or its pyramid (see the module docstring)."""
+        return self.model != "anisotropic"
 
     def validate(self) -> None:
         if self.model not in FRICTION_MODELS:

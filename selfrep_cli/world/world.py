@@ -46,6 +46,7 @@ class World:
             fixedTimeStep=physics.dt,
             numSubSteps=0,
             numSolverIterations=physics.solver_iterations,
+            enableConeFriction=int(friction.cone_friction),
             physicsClientId=self.client,
         )
         pb.setGravity(0, 0, -GRAVITY, physicsClientId=self.client)
