@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 from pathlib import Path
 
@@ -110,6 +111,8 @@ def test_the_same_seed_gives_the_same_path(selfrep, forward_run, tmp_path):
         (["--behaviour", "sideways"], "behaviour must be one of"),
         (["--behaviour", "clockwise", "--modules", "5"], "4-module"),
         (["world.friction.model=ice"], "friction.model"),
+        (["--behaviour", "anticlockwise", "signal.pulse_level=0.45"], "use pulse_level="),
+        (["signal.lag=6"], "signal.lag must stay 0"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(selfrep, tmp_path, monkeypatch, args, words):
@@ -145,8 +148,10 @@ def test_a_sweep_gathers_its_runs_into_one_table_and_figure(selfrep, forward_run
         "behaviour=forward,backward",
     )
     assert code == 0, err
-    table = (out / "sweep.csv").read_text().splitlines()
-    assert len(table) == 3 and table[1].split(",")[1] == "forward"
+    with (out / "sweep.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    assert [r["behaviour"] for r in rows] == ["forward", "backward"]
+    assert "behaviour=backward" in rows[1]["overrides"]  # what the row varied
     assert (out / "figures" / "sweep.png").is_file() and (out / "sweep.md").is_file()
 
 

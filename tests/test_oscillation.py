@@ -64,3 +64,20 @@ def test_a_blow_up_is_diverged_and_another_cycle_does_not_match_the_target():
     other = measure_oscillation(0.4 * np.sin(2 * np.pi * T / 15))
     assert compare_to_target(same, target)["matches_target"]
     assert not compare_to_target(other, target)["matches_target"]
+
+
+def test_a_wave_that_shrank_or_a_pulse_that_swings_is_not_the_trained_wave():
+    wave = 0.4 * np.sin(2 * np.pi * T / 24)
+    pulse = np.full_like(wave, -0.3)
+    target = measure_oscillation(np.stack([pulse, wave, wave], axis=1))
+    # Servo 0 keeps its pulse with a little jitter, which alone reads as "sustained" ...
+    shrinking = 0.4 * np.exp(-T / T[-1] * 1.2) * np.sin(2 * np.pi * T / 24)
+    jitter = -0.3 + 0.015 * np.sin(2 * np.pi * T / 24)
+    shrank = measure_oscillation(np.stack([jitter, shrinking, shrinking], axis=1))
+    assert shrank.verdict == "sustained"
+    # ... but with the period and lags right, the third of the amplitude left is no match.
+    assert not compare_to_target(shrank, target)["matches_target"]
+    swinging = measure_oscillation(np.stack([-0.3 + wave / 2, wave, wave], axis=1))
+    assert not compare_to_target(swinging, target)["matches_target"]
+    held = measure_oscillation(np.stack([jitter, wave, wave], axis=1))
+    assert compare_to_target(held, target)["matches_target"]

@@ -155,15 +155,23 @@ def compare_to_target(
     target: OscillationReport,
     period_tolerance: float = 0.05,
     lag_tolerance: float = 0.1,
+    amplitude_tolerance: float = 0.25,
 ) -> dict[str, object]:
     """Is a sustained oscillation the one that was trained, or some other cycle?
 
     Matches when the dominant period is within `period_tolerance` (relative) of the
-    target's, every consecutive-servo lag within `lag_tolerance` of a target period, and
-    the run stays inside the servo range.
+    target's, every consecutive-servo lag within `lag_tolerance` of a target period, every
+    servo's late amplitude within `amplitude_tolerance` of the target's largest amplitude
+    (a wave that kept its period but shrank to a third is not the trained one, nor is a
+    held pulse that started to swing), and the run stays inside the servo range.
     """
     if run.verdict != SUSTAINED or run.period is None or target.period is None:
-        return {"matches_target": False, "period_error": None, "lag_error": None}
+        return {
+            "matches_target": False,
+            "period_error": None,
+            "lag_error": None,
+            "amplitude_error": None,
+        }
     period_error = (run.period - target.period) / target.period
     lag_errors = []
     for got, want in zip(run.phase_lag, target.phase_lag, strict=True):
@@ -172,9 +180,20 @@ def compare_to_target(
         diff = (got - want + target.period / 2) % target.period - target.period / 2
         lag_errors.append(abs(diff))
     lag_error = max(lag_errors) if lag_errors else None
+    scale = max(target.amplitude_late)
+    amplitude_error = max(
+        abs(got - want) / scale
+        for got, want in zip(run.amplitude_late, target.amplitude_late, strict=True)
+    )
     matches = (
         abs(period_error) <= period_tolerance
         and (lag_error is None or lag_error <= lag_tolerance * target.period)
+        and amplitude_error <= amplitude_tolerance
         and run.within_limit
     )
-    return {"matches_target": bool(matches), "period_error": period_error, "lag_error": lag_error}
+    return {
+        "matches_target": bool(matches),
+        "period_error": period_error,
+        "lag_error": lag_error,
+        "amplitude_error": float(amplitude_error),
+    }

@@ -19,9 +19,19 @@ from servo 1's end to the other, so for "forward" to mean "towards the head" (th
 end), the thesis must count servos from the tail. We do the same in thesis orders; inside
 the code servo 0 is the head joint, so thesis servo k is index N − k.
 
-Turning needs a bent body: anticlockwise holds servo 1 at a constant pulse (§5.3). The
-thesis's clockwise genome came from an under-trained network whose weights the text does
-not give, so clockwise here is the mirror of anticlockwise: the pulse of opposite sign.
+Turning needs a bent body: anticlockwise holds servo 1 at a constant pulse (§5.3). No
+one numbering reproduces both forward and the turn. Counted from the tail, as above, servo 1
+is the tail joint, and a bent tail does not steer a chain that undulates ahead of it:
+driven by an ideal CPG (tests/test_turns.py), 4 modules, 100 iterations, pulses of 0.15,
+0.3 and 0.45 rad turn it −3.4°, −0.2°, +1.8° (anticlockwise) and +1.9°, −1.7°, −4.5°
+(clockwise), no consistent sense. A bent head joint steers, more the more it is bent:
++7.9°, +13.3°, +16.7° and −12.8° clockwise at 0.3 rad; the body follows its head. That
+joint is servo 1 counted from the head, the numbering in which forward would go tail
+first. So turns default to the pulse on servo 3 here (the head joint); `pulse_servo=1`
+runs the literal reading.
+
+The thesis's clockwise genome came from an under-trained network whose weights the text
+does not give, so clockwise here is the mirror of anticlockwise: the pulse of opposite sign.
 """
 
 from __future__ import annotations
@@ -42,11 +52,11 @@ class ManoeuvrePlan:
     thesis_order: str  # the order as the thesis writes it (1 = tail-end servo)
 
 
-def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 1) -> ManoeuvrePlan:
+def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 3) -> ManoeuvrePlan:
     """The dispatch order (thesis numbering, 1 = tail-end servo) of a behaviour.
 
-    `pulse_servo` (thesis numbering) is the servo a turn holds at its pulse: 1 as in §5.3,
-    or another, to ask which bend steers the body.
+    `pulse_servo` (thesis numbering) is the servo a turn holds at its pulse: 3, the head
+    joint, which steers; 1 as §5.3 reads in this numbering; or 2, to ask which bend steers.
     """
     if behaviour not in BEHAVIOURS:
         raise UserError(f"behaviour must be one of {', '.join(BEHAVIOURS)}, got {behaviour!r}")

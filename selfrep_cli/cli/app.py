@@ -165,10 +165,12 @@ def manoeuvre(
 ) -> None:
     """Drive a cylinder chain in PyBullet with a trained genome (thesis §5.3, §5.4).
 
-    The network's outputs are dispatched to the servos in the behaviour's order (forward
-    1→3→2, backward 3→1→2, turns 2→1→3 with a pulse on servo 1). Writes log.mcap (3D scene
-    for Foxglove), figures/path.png, genome.json and summary.json, and prints the metres
-    and degrees per 100 iterations beside the thesis's.
+    The network's outputs are dispatched to the servos in the behaviour's order (thesis
+    numbering, 1 = tail-end servo: forward 1→3→2, backward 3→1→2, turns 2→1→3 with a
+    constant pulse on the head joint, servo 3; pulse_servo=1 is §5.3's literal servo,
+    which does not steer here). Writes log.mcap (3D scene for Foxglove),
+    figures/path.png, genome.json and summary.json, and prints the metres and degrees per
+    100 iterations beside the thesis's.
 
       selfrep manoeuvre --behaviour forward
 
@@ -180,7 +182,7 @@ def manoeuvre(
 
       selfrep manoeuvre --genome runs/manoeuvre/<stamp>/genome.json --behaviour backward
 
-      selfrep manoeuvre --behaviour anticlockwise pulse_servo=3   (pulse on the head joint)
+      selfrep manoeuvre --behaviour anticlockwise pulse_servo=1   (§5.3's servo 1: the tail joint)
     """
     from selfrep_cli.jobs import manoeuvre as job
 

@@ -33,6 +33,7 @@ from selfrep_cli.jobs.common import (
     start_run,
     write_json,
 )
+from selfrep_cli.jobs.schema import SignalConfig
 from selfrep_cli.jobs.train_cpg import (
     CpgJobParts,
     judge_free_run,
@@ -147,6 +148,8 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
         raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
 
+    _refuse_what_the_behaviour_sets(cfg.signal)
+
     genome, cpg = None, None
     if cfg.genome is not None:
         genome = load_genome(cfg.genome)
@@ -184,6 +187,35 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
         genome,
         cpg,
     )
+
+
+def _refuse_what_the_behaviour_sets(signal: DictConfig) -> None:
+    """The behaviour decides the training wave's servos, pulse and (zero) lag; a value set
+    for them under `signal.` would be overwritten without a word, so it is refused."""
+    defaults = SignalConfig()
+    if list(signal.pulse_servos) or signal.pulse_level != defaults.pulse_level:
+        raise UserError(
+            "manoeuvre sets the turn's pulse from the behaviour: use pulse_level=… and "
+            "pulse_servo=… instead of signal.pulse_level / signal.pulse_servos"
+        )
+    if signal.lag != 0:
+        raise UserError(
+            f"manoeuvre trains in phase and dispatches the lag itself (controller.lag_periods)"
+            f"; signal.lag must stay 0, got {signal.lag}"
+        )
+
+
+def _pulse(plan: ManoeuvrePlan, servos: int, genome: Genome) -> dict[str, Any] | None:
+    """The turn's held servo (both numberings) and the level its genome was trained on;
+    None for forward and backward."""
+    if not plan.pulse_servos:
+        return None
+    index = plan.pulse_servos[0]
+    return {
+        "servo_thesis_numbering": servos - index,
+        "servo_index_head_first": index,
+        "level_rad": wave_from_dict(genome.signal).pulse_level,
+    }
 
 
 def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
@@ -231,13 +263,20 @@ def select_genome(parts: ManoeuvreParts, on_epoch) -> tuple[Genome, list[dict[st
     attempts = []
     for k in range(parts.genome_attempts):
         cpg = replace(parts.cpg, seed=parts.cpg.seed + k)
-        genome, _, trajectory = train_genome(cpg, on_epoch if k == 0 else None)
-        judged = judge_free_run(genome, cpg.wave, cpg.freerun_periods, trajectory)
+        genome, _, _ = train_genome(cpg, on_epoch if k == 0 else None)
+        # Seeded as the controller will seed it (the noise-free wave), so this verdict is
+        # the one the summary's genome_free_run reports for the chosen genome.
+        judged = judge_free_run(genome, cpg.wave, cpg.freerun_periods)
+        match = judged.match
         attempts.append(
             {
                 "seed": cpg.seed,
                 "verdict": judged.oscillation.verdict,
-                "holds_the_trained_wave": judged.holds_the_wave,
+                "holds_the_trained_wave": match["matches_target"],
+                "period_error": match["period_error"],
+                "lag_error_ticks": match["lag_error"],
+                "amplitude_error": match["amplitude_error"],
+                "within_servo_range": judged.oscillation.within_limit,
             }
         )
         if judged.holds_the_wave:
@@ -290,6 +329,8 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
             "periods": FREE_RUN_PERIODS,
             "verdict": alone.oscillation.verdict,
             "holds_the_trained_wave": alone.holds_the_wave,
+            "amplitude_error": alone.match["amplitude_error"],
+            "period_error": alone.match["period_error"],
             "amplitude_early": alone.oscillation.amplitude_early,
             "amplitude_late": alone.oscillation.amplitude_late,
         },
@@ -382,6 +423,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             "order_head_first_indices": list(parts.plan.order),
             "thesis_order": parts.plan.thesis_order,
             "lag_periods": parts.lag_periods,
+            "pulse": _pulse(parts.plan, parts.genotype.servo_count, genome),
             **info,
         },
         "genome": {

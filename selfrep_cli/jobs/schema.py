@@ -154,11 +154,12 @@ class ManoeuvreConfig(TrainCpgConfig):
     seed: int = 0
     genome: str | None = None
     # Genomes trained (seeds seed, seed+1, …) until one holds its trained wave closed loop.
-    genome_attempts: int = 5
+    genome_attempts: int = 10
     # Constant pulse of the turning genomes (rad, before the sign of the turn) and the servo
-    # that holds it (thesis numbering, 1 = tail end, as §5.3).
+    # that holds it (thesis numbering, 1 = tail end): 3, the head joint, by default; §5.3's
+    # servo 1 is the tail joint in this numbering and does not steer (behaviour/manoeuvres.py).
     pulse_level: float = 0.3
-    pulse_servo: int = 1
+    pulse_servo: int = 3
     body: BodyConfig = field(default_factory=BodyConfig)
     world: WorldConfig = field(default_factory=WorldConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)

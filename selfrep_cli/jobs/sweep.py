@@ -14,7 +14,7 @@ from typing import Any
 
 import pandas as pd
 from hydra.experimental.callback import Callback
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.figures import plot_sweep
 from selfrep_cli.jobs.common import console
@@ -28,6 +28,14 @@ COLUMNS = {
 }
 
 
+def _overrides(job_dir: Path) -> str:
+    """The job's command-line overrides as Hydra saved them: what this row varied."""
+    saved = job_dir / ".hydra" / "overrides.yaml"
+    if not saved.is_file():
+        return ""
+    return " ".join(OmegaConf.load(saved))
+
+
 def sweep_table(sweep_dir: Path) -> pd.DataFrame:
     rows: list[dict[str, Any]] = []
     for path in sorted(sweep_dir.glob("*/summary.json"), key=lambda p: int(p.parent.name)):
@@ -35,6 +43,7 @@ def sweep_table(sweep_dir: Path) -> pd.DataFrame:
         thesis = s.get("thesis") or {}
         row = {
             "job": int(path.parent.name),
+            "overrides": _overrides(path.parent),
             "behaviour": s["behaviour"],
             "modules": s["modules"],
             "friction": s["friction_model"],

@@ -251,8 +251,13 @@ class FreeRunJudgement:
     target_oscillation: OscillationReport
 
     @property
+    def match(self) -> dict[str, object]:
+        """compare_to_target's verdict and the errors behind it."""
+        return compare_to_target(self.oscillation, self.target_oscillation)
+
+    @property
     def holds_the_wave(self) -> bool:
-        return bool(compare_to_target(self.oscillation, self.target_oscillation)["matches_target"])
+        return bool(self.match["matches_target"])
 
 
 def judge_free_run(
