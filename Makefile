@@ -33,6 +33,7 @@ reproduce-figures: setup
 	$(VENV)/bin/selfrep train-cpg                      # fig. 5.1, fig. 5.2 (travelling wave)
 	$(VENV)/bin/selfrep train-cpg signal=mixture       # fig. 5.2 (eq. 5.1 mixture)
 	$(VENV)/bin/selfrep manoeuvre -m behaviour=forward,backward,clockwise,anticlockwise  # §5.3
+	$(VENV)/bin/selfrep manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3  # which bend steers
 	$(VENV)/bin/selfrep manoeuvre -m modules=3,4,5,6   # §5.4: distance against length
 	$(VENV)/bin/selfrep manoeuvre -m world=lateral,anisotropic,isotropic  # friction models
 	$(VENV)/bin/selfrep compare-lrn-mlp                # fig. 5.3: FTDNN against MLP and LRN
