@@ -1,14 +1,16 @@
 """The manoeuvre loop against raw PyBullet stepping of the same body, in one run.
 
 Whole loop: brain (numpy, every tick), dispatch and interpolation, servo law, the friction
-model, and MCAP logging of the 3D scene, pose and joints at 30 Hz. Raw: the same body in
-the same world with fixed targets (its straight rest pose), `stepSimulation` alone.
+model, and MCAP logging of the 3D scene, pose and joints at 30 Hz (manoeuvre's own
+logger). Raw: the same body in the same world with fixed targets (its straight rest pose),
+`stepSimulation` alone.
 
 Two more figures say where the time goes. The loop's own physics (the time spent inside
 `stepSimulation` during the loop) is the ceiling of any loop: a body that moves costs
 Bullet more per step than one at rest (its contacts slide and change), so even a loop
 with nothing else in it cannot reach raw stepping. And the same loop under the
-anisotropic friction model shows what the lateral model's per-step Python costs.
+anisotropic friction model, which needs no Python per step, hints at what the lateral
+model's per-step Python costs (only hints: the body also moves differently under it).
 """
 
 from __future__ import annotations
@@ -34,8 +36,8 @@ from selfrep_cli.brain import (
     TrainSettings,
     train_network,
 )
+from selfrep_cli.jobs.manoeuvre import sample_logger
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.scene import ModuleShape, SceneRecorder
 from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
@@ -63,7 +65,7 @@ def _genome(servos: int) -> tuple[Genome, np.ndarray]:
 
 FRICTION = {
     "lateral": FrictionModel(),
-    "anisotropic": FrictionModel(model="anisotropic", mu=1.0),
+    "anisotropic": FrictionModel(model="anisotropic"),
 }
 
 
@@ -111,17 +113,9 @@ def _loop(modules: int, friction: str, log_dir: Path) -> float:
         World(PhysicsSettings(), FRICTION[friction]) as world,
     ):
         body = world.add_body(genotype)
-        shapes = [ModuleShape(m.radius, m.length, m.colour) for m in genotype.modules]
-        scene = SceneRecorder(log, "organism", shapes)
+        on_sample = sample_logger(log, genotype)
         start = time.perf_counter()
-        run_controller(
-            world,
-            body,
-            controller,
-            STEPS,
-            SAMPLE_EVERY,
-            lambda s: scene.record(s.time, s.positions.tolist(), s.orientations.tolist()),
-        )
+        run_controller(world, body, controller, STEPS, SAMPLE_EVERY, on_sample)
         return STEPS / (time.perf_counter() - start)
 
 

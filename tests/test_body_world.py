@@ -14,11 +14,9 @@ def chain(n: int, **servo) -> BodyGenotype:
     return BodyGenotype.chain(n, ModuleGene(), ServoGene(**servo))
 
 
-def drive_wave(
-    model: str, n: int = 4, seconds: float = 6.0, direction: float = 1.0, mu: float = 0.5
-):
+def drive_wave(model: str, n: int = 4, seconds: float = 6.0, direction: float = 1.0):
     """A travelling sine wave (120° per servo) for `seconds`; returns the x-y displacement."""
-    with World(PhysicsSettings(), FrictionModel(model=model, mu=mu)) as world:
+    with World(PhysicsSettings(), FrictionModel(model=model)) as world:
         body = world.add_body(chain(n))
         start = body.centre_of_mass()
         servos = np.arange(n - 1)
@@ -49,10 +47,10 @@ def test_a_travelling_wave_moves_a_chain_under_lateral_friction_not_isotropic():
     assert isotropic < lateral / 5
 
 
-@pytest.mark.parametrize("model, mu", [("lateral", 0.5), ("anisotropic", 1.0)])
-def test_reversing_the_wave_reverses_the_motion(model, mu):
-    ahead = drive_wave(model, direction=1.0, mu=mu)
-    back = drive_wave(model, direction=-1.0, mu=mu)
+@pytest.mark.parametrize("n", [3, 6])
+def test_reversing_the_wave_reverses_the_motion(n):
+    ahead = drive_wave("lateral", n, direction=1.0)
+    back = drive_wave("lateral", n, direction=-1.0)
     assert ahead[0] > 0.05 and back[0] < -0.05
     assert abs(ahead[0] + back[0]) < 0.1 * abs(ahead[0])
     assert abs(ahead[1]) < 0.1 * abs(ahead[0]) and abs(back[1]) < 0.1 * abs(back[0])

@@ -113,6 +113,7 @@ def test_the_same_seed_gives_the_same_path(selfrep, forward_run, tmp_path):
         (["world.friction.model=ice"], "friction.model"),
         (["--behaviour", "anticlockwise", "signal.pulse_level=0.45"], "use pulse_level="),
         (["signal.lag=6"], "signal.lag must stay 0"),
+        (["signal.servos=3"], "signal.servos cannot be set"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(selfrep, tmp_path, monkeypatch, args, words):
@@ -177,4 +178,13 @@ def test_genomes_that_contradict_the_manoeuvre_are_refused(
         "--out",
         str(tmp_path / "turn"),
     )
-    assert code == 2 and "clockwise needs" in err
+    assert code == 2 and "clockwise needs [3]" in err  # thesis numbering
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--genome",
+        str(forward_run / "genome.json"),
+        "pulse_level=0.45",
+        "--out",
+        str(tmp_path / "level"),
+    )
+    assert code == 2 and "holds the pulse it was trained with" in err

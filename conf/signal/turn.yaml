@@ -1,5 +1,6 @@
-# The anticlockwise-turn training set of §5.3: a constant pulse on servo 1, out-of-phase
-# waves on servos 2 and 3.
+# The anticlockwise-turn training set of §5.3: a constant pulse on the first output, out-of-
+# phase waves on the other two. (manoeuvre builds its own turn set: the pulse on the servo
+# its pulse_servo names, in phase.)
 name: turn
 shape: sine
 servos: 3

@@ -129,22 +129,33 @@ def plot_path(
 
 
 def plot_sweep(table, by: str, path: Path) -> Path:
-    """Distance and turn per 100 iterations across a sweep, with the thesis's values."""
-    fig, (ax_d, ax_t) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    x = table[by].astype(str) if by != "modules" else table[by]
-    ax_d.plot(x, table["displacement / 100 it (m)"], "o-", label="ours (net displacement)")
-    ax_t.plot(x, table["turn / 100 it (deg)"], "o-", color="tab:purple", label="ours")
-    for ax, metric in ((ax_d, "displacement / 100 it (m)"), (ax_t, "turn / 100 it (deg)")):
-        thesis = table[table["thesis metric"] == metric]
-        if not thesis.empty:
-            tx = thesis[by].astype(str) if by != "modules" else thesis[by]
-            ax.plot(tx, thesis["thesis"], "s", color="tab:red", ms=8, label="thesis")
+    """Distance and turn per 100 iterations across a sweep, with the thesis's values:
+    lines over module counts (the §5.4 question), bars over anything categorical."""
+    fig, (ax_d, ax_t) = plt.subplots(1, 2, figsize=(10, 4.5), constrained_layout=True)
+    numeric = by == "modules"
+    x = table[by] if numeric else table[by].astype(str).str.replace("behaviour=", "")
+    for ax, metric, colour, label in (
+        (ax_d, "displacement / 100 it (m)", "tab:blue", "ours (net displacement)"),
+        (ax_t, "turn / 100 it (deg)", "tab:purple", "ours"),
+    ):
+        if numeric:
+            ax.plot(x, table[metric], "o-", color=colour, label=label)
+        else:
+            ax.bar(x, table[metric], color=colour, alpha=0.8, label=label)
+            ax.tick_params(axis="x", labelrotation=30)
+            for tick in ax.get_xticklabels():
+                tick.set_horizontalalignment("right")
+        thesis = table["thesis metric"] == metric
+        if thesis.any():
+            ax.plot(x[thesis], table["thesis"][thesis], "s", color="tab:red", ms=8, label="thesis")
         ax.set_xlabel(by)
         ax.grid(True, alpha=0.3)
         ax.legend()
     ax_d.set_ylabel("displacement per 100 iterations (m)")
-    ax_d.set_yscale("log")
+    if numeric:
+        ax_d.set_yscale("log")
     ax_t.set_ylabel("heading change per 100 iterations (deg)")
+    ax_t.axhline(0.0, color="black", lw=0.8)
     fig.suptitle("manoeuvre sweep: " + ", ".join(sorted(set(table["behaviour"]))))
     fig.savefig(path, dpi=120)
     plt.close(fig)

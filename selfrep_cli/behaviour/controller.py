@@ -6,8 +6,9 @@ time in a chosen order, with a lag between consecutive servos, and each servo's 
 interpolated per physics step from its previous value to the new one over one tick.
 Holding targets instead makes the joints move in bursts (DESIGN.md).
 
-The controller never touches the simulator: `control(step, joint_angles)` takes what the
-sensors read and returns the targets, so the same brain runs in any world.
+The controller never touches the simulator: `control(step, sense)` calls `sense()` for
+what the sensors read, when it needs it, and returns the targets, so the same brain runs
+in any world.
 """
 
 from __future__ import annotations

@@ -10,6 +10,7 @@ degrees per 100 iterations beside the thesis's.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -33,7 +34,7 @@ from selfrep_cli.jobs.common import (
     start_run,
     write_json,
 )
-from selfrep_cli.jobs.schema import SignalConfig
+from selfrep_cli.jobs.schema import ManoeuvreConfig, SignalConfig
 from selfrep_cli.jobs.train_cpg import (
     CpgJobParts,
     judge_free_run,
@@ -151,6 +152,11 @@ def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
     _refuse_what_the_behaviour_sets(cfg.signal)
 
     genome, cpg = None, None
+    if cfg.genome is not None and cfg.pulse_level != ManoeuvreConfig.pulse_level:
+        raise UserError(
+            "pulse_level shapes a genome trained here; a --genome holds the pulse it was "
+            "trained with (the summary reports it)"
+        )
     if cfg.genome is not None:
         genome = load_genome(cfg.genome)
         if genome.topology.servos != servos:
@@ -193,6 +199,11 @@ def _refuse_what_the_behaviour_sets(signal: DictConfig) -> None:
     """The behaviour decides the training wave's servos, pulse and (zero) lag; a value set
     for them under `signal.` would be overwritten without a word, so it is refused."""
     defaults = SignalConfig()
+    if signal.servos != defaults.servos:
+        raise UserError(
+            f"manoeuvre trains one output per servo of the body (--modules − 1); "
+            f"signal.servos cannot be set, got {signal.servos}"
+        )
     if list(signal.pulse_servos) or signal.pulse_level != defaults.pulse_level:
         raise UserError(
             "manoeuvre sets the turn's pulse from the behaviour: use pulse_level=… and "
@@ -243,11 +254,16 @@ def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
     if tuple(sorted(wave.pulse_servos)) != tuple(sorted(plan.pulse_servos)) or (
         plan.pulse_servos and math.copysign(1.0, wave.pulse_level) != plan.pulse_sign
     ):
+        servos = genome.topology.servos
+        held = [servos - i for i in wave.pulse_servos]  # thesis numbering, 1 = tail end
+        needed = [servos - i for i in plan.pulse_servos]
+        hint = f"; it fits pulse_servo={held[0]}" if len(held) == 1 and plan.pulse_servos else ""
         raise UserError(
-            f"genome {path} holds pulses on servos {list(wave.pulse_servos)} "
-            f"(level {wave.pulse_level:+g}); {plan.behaviour} needs "
-            f"{list(plan.pulse_servos) or 'none'}"
+            f"genome {path} holds a pulse on servo {held or 'none'} (thesis numbering, "
+            f"level {wave.pulse_level:+g}); {plan.behaviour} needs "
+            f"{needed or 'none'}"
             + (f" with a {'+' if plan.pulse_sign > 0 else '-'} level" if plan.pulse_servos else "")
+            + hint
         )
 
 
@@ -264,9 +280,9 @@ def select_genome(parts: ManoeuvreParts, on_epoch) -> tuple[Genome, list[dict[st
     for k in range(parts.genome_attempts):
         cpg = replace(parts.cpg, seed=parts.cpg.seed + k)
         genome, _, _ = train_genome(cpg, on_epoch if k == 0 else None)
-        # Seeded as the controller will seed it (the noise-free wave), so this verdict is
-        # the one the summary's genome_free_run reports for the chosen genome.
-        judged = judge_free_run(genome, cpg.wave, cpg.freerun_periods)
+        # Seeded as the controller will seed it (the noise-free wave) and as long as the
+        # summary's genome_free_run, so that verdict is this one for the chosen genome.
+        judged = judge_free_run(genome, cpg.wave, FREE_RUN_PERIODS)
         match = judged.match
         attempts.append(
             {
@@ -284,6 +300,21 @@ def select_genome(parts: ManoeuvreParts, on_epoch) -> tuple[Genome, list[dict[st
     return genome, attempts
 
 
+def sample_logger(log: RunLog, genotype: BodyGenotype) -> Callable[[Sample], None]:
+    """What a manoeuvre logs of every sample: the 3D scene, the pose and the joints."""
+    log.json_channel("/organism/pose", ORGANISM_POSE)
+    log.json_channel("/joints", JOINTS)
+    shapes = [ModuleShape(m.radius, m.length, m.colour) for m in genotype.modules]
+    scene = SceneRecorder(log, "organism", shapes)
+
+    def on_sample(s: Sample) -> None:
+        scene.record(s.time, s.positions.tolist(), s.orientations.tolist())
+        log.log("/organism/pose", {"x": s.com[0], "y": s.com[1], "heading": s.heading}, s.time)
+        log.log("/joints", {"angle": s.angles.tolist(), "target": s.targets.tolist()}, s.time)
+
+    return on_sample
+
+
 def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[Any, dict]:
     """Build the world and body, run the controller loop, and log it at the record rate."""
     wave = replace(wave_from_dict(genome.signal), noise=0.0)
@@ -293,17 +324,9 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
     controller = CpgController(
         genome.numpy_brain(), seed_window, plan, parts.tick_steps, parts.feedback
     )
-    log.json_channel("/organism/pose", ORGANISM_POSE)
-    log.json_channel("/joints", JOINTS)
+    on_sample = sample_logger(log, parts.genotype)
     with World(parts.physics, parts.friction) as world:
         body = world.add_body(parts.genotype)
-        shapes = [ModuleShape(m.radius, m.length, m.colour) for m in parts.genotype.modules]
-        scene = SceneRecorder(log, "organism", shapes)
-
-        def on_sample(s: Sample) -> None:
-            scene.record(s.time, s.positions.tolist(), s.orientations.tolist())
-            log.log("/organism/pose", {"x": s.com[0], "y": s.com[1], "heading": s.heading}, s.time)
-            log.log("/joints", {"angle": s.angles.tolist(), "target": s.targets.tolist()}, s.time)
 
         def on_camera(step: int) -> None:
             eye, yaw = head_pose(body)

@@ -55,6 +55,18 @@ def sweep_table(sweep_dir: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _x_axis(table: pd.DataFrame) -> str:
+    """The column that tells the rows apart: one varied summary column if it alone does,
+    else what differs between the rows' overrides (e.g. behaviour and pulse_servo)."""
+    varied = [c for c in ("modules", "behaviour", "friction") if table[c].nunique() > 1]
+    if len(varied) == 1 and table[varied[0]].nunique() == len(table):
+        return varied[0]
+    tokens = [row.split() for row in table["overrides"]]
+    common = set.intersection(*(set(t) for t in tokens)) if tokens else set()
+    table["varied"] = [" ".join(t for t in row if t not in common) or "—" for row in tokens]
+    return "varied"
+
+
 class ManoeuvreSweepSummary(Callback):
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
         sweep_dir = Path(config.hydra.sweep.dir)
@@ -63,8 +75,7 @@ class ManoeuvreSweepSummary(Callback):
             return
         table.to_csv(sweep_dir / "sweep.csv", index=False)
         (sweep_dir / "sweep.md").write_text(table.to_markdown(index=False, floatfmt=".3f") + "\n")
-        varied = [c for c in ("modules", "behaviour", "friction") if table[c].nunique() > 1]
         (sweep_dir / "figures").mkdir(exist_ok=True)
-        plot_sweep(table, varied[0] if varied else "job", sweep_dir / "figures" / "sweep.png")
+        plot_sweep(table, _x_axis(table), sweep_dir / "figures" / "sweep.png")
         console.print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
         console.print(f"sweep table: {sweep_dir / 'sweep.md'}")

@@ -6,16 +6,21 @@ motion needs low friction along a module and high friction across it (DESIGN.md,
 
 - `lateral` (default): a low contact μ plus an explicit force per module across its long
   axis, −μ_lat·m·g·tanh(v_lat/v0). v0 ≥ 0.025 m/s keeps it from flipping sign every step.
-- `anisotropic`: Bullet's own anisotropic friction, μ scaled down along the module, solved
-  with Bullet's pyramid friction. Bullet's default implicit friction cone couples the two
-  friction directions, and the scaled-down one leaks into the other: measured with a
-  4-module travelling wave over 10 s, forward +0.325 m against backward −0.220 m with
-  0.08 m of drift under the cone, +0.563 m against −0.562 m under the pyramid. The
-  friction is then all in C++, nothing per step in Python (bench/RESULTS.md).
+- `anisotropic`: Bullet's own anisotropic friction, scaled down along the module. It is
+  weak and not symmetric (DESIGN.md), under Bullet's friction cone and under its pyramid
+  alike. A 120°-per-servo wave for 10 s, forward / backward (x displacement, m; the
+  anisotropic model at μ 1, ratio 0.02; scratch measurement, not a test):
+
+      modules   lateral         cone            pyramid
+      3         +0.127/−0.126   +0.051/−0.058   −0.041/−0.187
+      4         +0.294/−0.294   +0.325/−0.220   +0.563/−0.562
+      5         +0.289/−0.287   +0.025/+0.019   +0.081/−0.254
+      6         +0.286/−0.288   +0.227/−0.157   +0.550/−0.267
+
 - `isotropic`: plain Coulomb friction, the same in every direction.
 
-The default stays `lateral`: its tanh is linear at low slip, like the force-dependent slip
-of the thesis's ODE contacts, where the anisotropic model is plain Coulomb friction.
+`lateral` is the default: symmetric at every length measured (tested at 3 and 6), and its
+tanh is linear at low slip, like the force-dependent slip of the thesis's ODE contacts.
 """
 
 from __future__ import annotations
@@ -41,11 +46,6 @@ class FrictionModel:
     # Contact μ of the isotropic and anisotropic models.
     mu: float = 0.5
     anisotropic_ratio: float = 0.02
-
-    @property
-    def cone_friction(self) -> bool:
-        """Bullet's implicit friction cone, or its pyramid (see the module docstring)."""
-        return self.model != "anisotropic"
 
     def validate(self) -> None:
         if self.model not in FRICTION_MODELS:

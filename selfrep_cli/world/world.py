@@ -46,7 +46,6 @@ class World:
             fixedTimeStep=physics.dt,
             numSubSteps=0,
             numSolverIterations=physics.solver_iterations,
-            enableConeFriction=int(friction.cone_friction),
             physicsClientId=self.client,
         )
         pb.setGravity(0, 0, -GRAVITY, physicsClientId=self.client)
