@@ -36,6 +36,7 @@ reproduce-figures: setup
 	$(VENV)/bin/selfrep manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3  # which bend steers
 	$(VENV)/bin/selfrep manoeuvre -m modules=3,4,5,6   # §5.4: distance against length
 	$(VENV)/bin/selfrep manoeuvre -m world=lateral,anisotropic,isotropic  # friction models
+	$(VENV)/bin/selfrep manoeuvre -m controller.feedback=commanded,measured  # what the brain is fed
 	$(VENV)/bin/selfrep compare-lrn-mlp                # fig. 5.3: FTDNN against MLP and LRN
 	$(VENV)/bin/selfrep train-vision                   # fig. 3.4-3.5: recognition of self
 

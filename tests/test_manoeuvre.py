@@ -188,3 +188,30 @@ def test_genomes_that_contradict_the_manoeuvre_are_refused(
         str(tmp_path / "level"),
     )
     assert code == 2 and "holds the pulse it was trained with" in err
+
+
+def test_measured_feedback_feeds_the_brain_what_the_joints_read(selfrep, forward_run, tmp_path):
+    """With the joint angles in its delay line instead of its own outputs, the brain sees
+    the servos' lag behind their targets. The body still goes forward, if less far (the
+    default genome: 0.188 m against 0.240 m per 100 iterations; this tiny one, far less)."""
+    out = tmp_path / "measured"
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--iterations",
+        "40",
+        "--genome",
+        str(forward_run / "genome.json"),
+        "--out",
+        str(out),
+        "controller.feedback=measured",
+    )
+    assert code == 0, err
+    s = summary(out)
+    assert s["feedback"] == "measured"
+    assert s["metrics"]["progress_along_heading_m"] > 0.0
+    joints = [m.data for m in read_messages(out / "log.mcap", ["/joints"])]
+    commanded = summary(forward_run)
+    assert commanded["feedback"] == "commanded"
+    # The targets differ from the commanded-feedback run once the measured angles enter.
+    reference = [m.data for m in read_messages(forward_run / "log.mcap", ["/joints"])]
+    assert joints[-1]["target"] != reference[len(joints) - 1]["target"]
