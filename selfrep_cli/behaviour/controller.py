@@ -87,17 +87,19 @@ class CpgController:
         """Interpolated target of every servo at physics step `step` (plain floats: this
         runs every physics step)."""
         history, offset, last = self.history, self.taps - 1, len(self.history) - 1
+        tick = self.tick_steps
         out = []
         for servo, delay in enumerate(self._delay_steps):
-            u = (step - delay) / self.tick_steps
+            u = (step - delay) / tick
             j = math.floor(u)
-            if j + offset < 0:  # not yet dispatched: hold the first value, no ramp
+            k = j + offset
+            if k < 0:  # not yet dispatched: hold the first value, no ramp
                 out.append(history[0][servo])
-                continue
-            a_idx = min(j + offset, last)
-            b_idx = min(a_idx + 1, last)
-            a = history[a_idx][servo]
-            out.append(a + (history[b_idx][servo] - a) * (u - j))
+            elif k >= last:  # the newest value, until the next tick's arrives
+                out.append(history[last][servo])
+            else:
+                a = history[k][servo]
+                out.append(a + (history[k + 1][servo] - a) * (u - j))
         return out
 
     def control(self, step: int, sense: Callable[[], Sequence[float]]) -> list[float]:

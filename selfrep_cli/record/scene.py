@@ -45,6 +45,13 @@ class SceneRecorder:
         self.log = log
         self.entity = entity
         self.shapes = list(shapes)
+        # What does not change between samples is built once.
+        self._sizes = [fm.Vector3(x=2 * s.radius, y=2 * s.radius, z=s.length) for s in self.shapes]
+        self._colours = [
+            fm.Color(r=s.colour[0], g=s.colour[1], b=s.colour[2], a=s.colour[3])
+            for s in self.shapes
+        ]
+        self._frames = [f"{entity}/module{i}" for i in range(len(self.shapes))]
         log.typed_channel(SCENE_TOPIC, fch.SceneUpdateChannel)
         log.typed_channel(TF_TOPIC, fch.FrameTransformsChannel)
 
@@ -57,31 +64,28 @@ class SceneRecorder:
         sec = int(time_s)
         stamp = fm.Timestamp(sec, round((time_s - sec) * 1e9))
         cylinders, transforms = [], []
-        for i, (pos, orn, shape) in enumerate(
-            zip(positions, orientations, self.shapes, strict=True)
+        for pos, orn, size, colour, frame in zip(
+            positions, orientations, self._sizes, self._colours, self._frames, strict=True
         ):
             x, y, z, w = _mul(orn, _Z_TO_X)
-            d = 2 * shape.radius
+            translation = fm.Vector3(x=pos[0], y=pos[1], z=pos[2])
             cylinders.append(
                 fm.CylinderPrimitive(
                     pose=fm.Pose(
-                        position=fm.Vector3(x=pos[0], y=pos[1], z=pos[2]),
-                        orientation=fm.Quaternion(x=x, y=y, z=z, w=w),
+                        position=translation, orientation=fm.Quaternion(x=x, y=y, z=z, w=w)
                     ),
-                    size=fm.Vector3(x=d, y=d, z=shape.length),
+                    size=size,
                     bottom_scale=1.0,
                     top_scale=1.0,
-                    color=fm.Color(
-                        r=shape.colour[0], g=shape.colour[1], b=shape.colour[2], a=shape.colour[3]
-                    ),
+                    color=colour,
                 )
             )
             transforms.append(
                 fm.FrameTransform(
                     timestamp=stamp,
                     parent_frame_id="world",
-                    child_frame_id=f"{self.entity}/module{i}",
-                    translation=fm.Vector3(x=pos[0], y=pos[1], z=pos[2]),
+                    child_frame_id=frame,
+                    translation=translation,
                     rotation=fm.Quaternion(x=orn[0], y=orn[1], z=orn[2], w=orn[3]),
                 )
             )
