@@ -8,9 +8,16 @@ own `validate()` methods, which know what a value means.
 
 from __future__ import annotations
 
+import dataclasses
+import typing
 from dataclasses import dataclass, field
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
+
+from selfrep_cli.body.genotype import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.world import FrictionModel, PhysicsSettings
 
 
 @dataclass
@@ -70,24 +77,37 @@ class TrainCpgConfig:
     freerun: FreeRunConfig = field(default_factory=FreeRunConfig)
 
 
-@dataclass
-class ModuleConfig:
-    radius: float = 0.03
-    length: float = 0.1
-    mass: float = 0.2
-    restitution: float = 0.0
-    colour: list[float] = field(default_factory=lambda: [0.85, 0.55, 0.15, 1.0])
+def schema_of(room: type, name: str, **extra: Any) -> type:
+    """A structured-config dataclass with the fields, types and defaults of a room's own
+    dataclass, so that a default lives in one place and cannot drift between the room and
+    the config. Tuples become lists (what YAML and OmegaConf hold); `extra` adds nested
+    nodes, as `name=(type, default_factory)`.
+    """
+    hints = typing.get_type_hints(room)
+    fields: list[tuple[str, Any, Any]] = []
+    for f in dataclasses.fields(room):
+        kind = hints[f.name]
+        if typing.get_origin(kind) is tuple:
+            items = f.default
+            fields.append(
+                (
+                    f.name,
+                    list[typing.get_args(kind)[0]],
+                    field(default_factory=lambda v=items: list(v)),
+                )
+            )
+        else:
+            fields.append((f.name, kind, field(default=f.default)))
+    for key, (kind, factory) in extra.items():
+        fields.append((key, kind, field(default_factory=factory)))
+    return dataclasses.make_dataclass(name, fields)
 
 
-@dataclass
-class ServoConfig:
-    axis: list[float] = field(default_factory=lambda: [0.0, 0.0, 1.0])
-    lower: float = -0.5
-    upper: float = 0.5
-    max_velocity: float = 2.0
-    max_force: float = 2.0
-    p_gain: float = 10.0
-    acceleration: float = -1.0
+ModuleConfig = schema_of(ModuleGene, "ModuleConfig")
+ServoConfig = schema_of(ServoGene, "ServoConfig")
+FrictionConfig = schema_of(FrictionModel, "FrictionConfig")
+WorldConfig = schema_of(PhysicsSettings, "WorldConfig", friction=(FrictionConfig, FrictionConfig))
+CameraConfig = schema_of(CameraSpec, "CameraConfig")
 
 
 @dataclass
@@ -96,25 +116,7 @@ class BodyConfig:
 
     module: ModuleConfig = field(default_factory=ModuleConfig)
     servo: ServoConfig = field(default_factory=ServoConfig)
-    gap: float = 0.004
-
-
-@dataclass
-class FrictionConfig:
-    model: str = "lateral"
-    contact_mu: float = 0.02
-    lateral_mu: float = 1.0
-    v0: float = 0.05
-    mu: float = 0.5
-    anisotropic_ratio: float = 0.02
-
-
-@dataclass
-class WorldConfig:
-    dt: float = 1.0 / 240.0
-    solver_iterations: int = 10
-    gui: bool = False
-    friction: FrictionConfig = field(default_factory=FrictionConfig)
+    gap: float = BodyGenotype.__dataclass_fields__["gap"].default
 
 
 @dataclass
@@ -131,16 +133,6 @@ class ControllerConfig:
 class RecordConfig:
     # Rate of the 3D scene, pose and joint channels, in simulated Hz.
     rate_hz: float = 30.0
-
-
-@dataclass
-class CameraConfig:
-    width: int = 64
-    height: int = 64
-    fov_deg: float = 60.0
-    near: float = 0.02
-    far: float = 5.0
-    mount_height: float = 0.05
 
 
 @dataclass
