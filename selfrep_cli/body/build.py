@@ -46,22 +46,6 @@ class BuiltBody:
         self._in_bullet = self.servo_law.runs_in_bullet
         self._kp = [p * self.servo_law.dt for p in self.servo_law.p_gain]
         self._kd = [1.0] * len(self.joints)
-        if self._in_bullet:
-            # The velocity clamp (rhs clamp) is kept by Bullet across later array commands.
-            for joint, kp, vmax, force in zip(
-                self.joints, self._kp, self.servo_law.max_velocity, self._max_force, strict=True
-            ):
-                pb.setJointMotorControl2(
-                    self.body_id,
-                    joint,
-                    pb.POSITION_CONTROL,
-                    targetPosition=0.0,
-                    positionGain=kp,
-                    velocityGain=1.0,
-                    maxVelocity=vmax,
-                    force=force,
-                    physicsClientId=self.client,
-                )
 
     @property
     def module_count(self) -> int:
@@ -250,6 +234,20 @@ def build_body(
         acceleration=np.array([s.acceleration for s in servos]),
         dt=dt,
     )
+    if law.runs_in_bullet:
+        # The velocity clamp (rhs clamp) is kept by Bullet across later array commands.
+        for joint, s in zip(joints, servos, strict=True):
+            pb.setJointMotorControl2(
+                body,
+                joint,
+                pb.POSITION_CONTROL,
+                targetPosition=0.0,
+                positionGain=s.p_gain * dt,
+                velocityGain=1.0,
+                maxVelocity=s.max_velocity,
+                force=s.max_force,
+                physicsClientId=client,
+            )
     built = BuiltBody(
         genotype=genotype,
         client=client,

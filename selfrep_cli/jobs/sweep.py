@@ -55,16 +55,16 @@ def sweep_table(sweep_dir: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _x_axis(table: pd.DataFrame) -> str:
-    """The column that tells the rows apart: one varied summary column if it alone does,
+def _x_axis(table: pd.DataFrame) -> tuple[str, pd.Series]:
+    """The x axis that tells the rows apart: one varied summary column if it alone does,
     else what differs between the rows' overrides (e.g. behaviour and pulse_servo)."""
     varied = [c for c in ("modules", "behaviour", "friction") if table[c].nunique() > 1]
     if len(varied) == 1 and table[varied[0]].nunique() == len(table):
-        return varied[0]
+        return varied[0], table[varied[0]]
     tokens = [row.split() for row in table["overrides"]]
     common = set.intersection(*(set(t) for t in tokens)) if tokens else set()
-    table["varied"] = [" ".join(t for t in row if t not in common) or "—" for row in tokens]
-    return "varied"
+    labels = [" ".join(t for t in row if t not in common) or "—" for row in tokens]
+    return "varied", pd.Series(labels, index=table.index)
 
 
 class ManoeuvreSweepSummary(Callback):
@@ -76,6 +76,7 @@ class ManoeuvreSweepSummary(Callback):
         table.to_csv(sweep_dir / "sweep.csv", index=False)
         (sweep_dir / "sweep.md").write_text(table.to_markdown(index=False, floatfmt=".3f") + "\n")
         (sweep_dir / "figures").mkdir(exist_ok=True)
-        plot_sweep(table, _x_axis(table), sweep_dir / "figures" / "sweep.png")
+        by, x = _x_axis(table)
+        plot_sweep(table.assign(**{by: x}), by, sweep_dir / "figures" / "sweep.png")
         console.print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
         console.print(f"sweep table: {sweep_dir / 'sweep.md'}")
