@@ -36,8 +36,8 @@ from selfrep_cli.brain import (
     TrainSettings,
     train_network,
 )
-from selfrep_cli.jobs.manoeuvre import sample_logger
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.organism import sample_logger
 from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 

@@ -122,7 +122,7 @@ def test_bad_bodies_name_the_problem(make, word):
 
 
 def test_heading_change_keeps_whole_turns():
-    from selfrep_cli.analysis.locomotion import locomotion_metrics
+    from selfrep_cli.behaviour.locomotion import locomotion_metrics
 
     time = np.linspace(0, 10, 301)
     heading = np.angle(np.exp(1j * np.radians(270) * time / 10))  # wrapped to (-π, π]

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from selfrep_cli.analysis.oscillation import (
+from selfrep_cli.signals.oscillation import (
     DECAYING,
     DIVERGED,
     FIXED_POINT,

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from selfrep_cli.analysis.oscillation import measure_oscillation
 from selfrep_cli.brain import load_genome
 from selfrep_cli.record import read_messages, read_metadata, topic_counts
+from selfrep_cli.signals.oscillation import measure_oscillation
 
 
 def read_summary(run_dir: Path) -> dict:

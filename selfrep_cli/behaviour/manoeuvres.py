@@ -36,9 +36,12 @@ does not give, so clockwise here is the mirror of anticlockwise: the pulse of op
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+from selfrep_cli.brain import Genome
 from selfrep_cli.errors import UserError
+from selfrep_cli.signals import wave_from_dict
 
 BEHAVIOURS = ("forward", "backward", "clockwise", "anticlockwise")
 
@@ -93,3 +96,41 @@ def _internal(thesis: tuple[int, ...], servos: int) -> tuple[int, ...]:
 
 def _written(thesis: tuple[int, ...]) -> str:
     return " → ".join(str(k) for k in thesis)
+
+
+def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
+    """Refuse a genome whose training wave contradicts the manoeuvre's dispatch.
+
+    The dispatch makes the travelling wave, so a genome trained with its own lag would get
+    the lag twice (forward then ran backwards, silently); and a turn needs the pulse it
+    was trained with, or it is just the forward gait.
+    """
+    try:
+        wave = wave_from_dict(genome.signal)
+        wave.validate()
+    except (TypeError, ValueError, UserError) as exc:
+        raise UserError(f"genome {path} has no usable training signal: {exc}") from None
+    if wave.servos != genome.topology.servos:
+        raise UserError(
+            f"genome {path}: its signal has {wave.servos} servos, its network "
+            f"{genome.topology.servos}"
+        )
+    if wave.lag != 0:
+        raise UserError(
+            f"genome {path} was trained on a wave with lag {wave.lag:g}; manoeuvres dispatch "
+            f"the lag themselves, so train one with signal.lag=0 (as manoeuvre does)"
+        )
+    if tuple(sorted(wave.pulse_servos)) != tuple(sorted(plan.pulse_servos)) or (
+        plan.pulse_servos and math.copysign(1.0, wave.pulse_level) != plan.pulse_sign
+    ):
+        servos = genome.topology.servos
+        held = [servos - i for i in wave.pulse_servos]  # thesis numbering, 1 = tail end
+        needed = [servos - i for i in plan.pulse_servos]
+        hint = f"; it fits pulse_servo={held[0]}" if len(held) == 1 and plan.pulse_servos else ""
+        raise UserError(
+            f"genome {path} holds a pulse on servo {held or 'none'} (thesis numbering, "
+            f"level {wave.pulse_level:+g}); {plan.behaviour} needs "
+            f"{needed or 'none'}"
+            + (f" with a {'+' if plan.pulse_sign > 0 else '-'} level" if plan.pulse_servos else "")
+            + hint
+        )

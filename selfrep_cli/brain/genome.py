@@ -58,6 +58,35 @@ class Genome:
             return NumpyLrn(self.topology, self.weights, self.scaling)
         return NumpyFtdnn(self.topology, self.weights, self.scaling)
 
+    def flat_weights(self) -> np.ndarray:
+        """Every weight in one vector, in the sorted order of the weight names: what an
+        evolution strategy searches over."""
+        return np.concatenate(
+            [np.asarray(self.weights[k], float).ravel() for k in sorted(self.weights)]
+        )
+
+    def with_flat_weights(self, vector: np.ndarray, training: dict[str, Any]) -> Genome:
+        """The same network, scaling and signal with `vector`'s weights (see flat_weights)."""
+        vector = np.asarray(vector, dtype=float)
+        size = sum(np.asarray(w).size for w in self.weights.values())
+        if vector.shape != (size,):
+            raise ValueError(f"{vector.shape} weights for a genome with {size}")
+        weights, at = {}, 0
+        for name in sorted(self.weights):
+            shape = np.asarray(self.weights[name]).shape
+            n = int(np.prod(shape))
+            weights[name] = vector[at : at + n].reshape(shape).copy()
+            at += n
+        return Genome(
+            self.kind,
+            self.topology,
+            weights,
+            self.scaling,
+            self.servo_limit,
+            dict(self.signal),
+            training,
+        )
+
     def torch_model(self) -> FocusedTDNN | LayeredRecurrent:
         import torch
 

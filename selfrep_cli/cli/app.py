@@ -148,7 +148,7 @@ def train_cpg(
 
     overrides = list(ctx.args) + _out_override(out, multirun)
     overrides += _seed_override(seed, "train.seed", overrides)
-    _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg, job.parse_parts)
+    _launch("train-cpg", "train_cpg", job.main, overrides, multirun, cfg, job.parse_recipe)
 
 
 @app.command("manoeuvre", context_settings=HYDRA_ARGS)

@@ -23,12 +23,16 @@ from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.compare import comparison_table
 from selfrep_cli.analysis.figures import plot_compare_traces, plot_sustained_rates
-from selfrep_cli.analysis.locomotion import locomotion_metrics
-from selfrep_cli.analysis.oscillation import compare_to_target
-from selfrep_cli.behaviour import CpgController, DispatchPlan
-from selfrep_cli.behaviour.loop import run_controller
+from selfrep_cli.behaviour import ManoeuvrePlan, RolloutSpec, rollout
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
-from selfrep_cli.brain import FtdnnTopology, Genome, LrnTopology
+from selfrep_cli.brain import (
+    FtdnnTopology,
+    Genome,
+    GenomeRecipe,
+    LrnTopology,
+    judge_free_run,
+    train_genome,
+)
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
@@ -38,11 +42,11 @@ from selfrep_cli.jobs.common import (
     start_run,
     write_json,
 )
-from selfrep_cli.jobs.train_cpg import CpgJobParts, judge_free_run, parse_parts, train_genome
+from selfrep_cli.jobs.parts import parse_recipe
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.schemas import COMPARE_RESULT, COMPARE_TRACE
-from selfrep_cli.signals import WaveSpec, generate
-from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+from selfrep_cli.signals.oscillation import compare_to_target
+from selfrep_cli.world import FrictionModel, PhysicsSettings
 
 COMMAND = "compare-lrn-mlp"
 NETWORKS = ("ftdnn", "mlp", "lrn")
@@ -63,12 +67,12 @@ class Task:
     network: str
     dataset: str
     seed: int
-    parts: CpgJobParts
+    parts: GenomeRecipe
     physics_iterations: int  # 0: no physics
     keep_trace: bool  # the first seed's free run goes on the traces figure
 
 
-def _network_parts(base: CpgJobParts, network: str, cmp: DictConfig) -> CpgJobParts:
+def _network_parts(base: GenomeRecipe, network: str, cmp: DictConfig) -> GenomeRecipe:
     servos = base.wave.servos
     if network == "ftdnn":
         return base
@@ -104,7 +108,7 @@ def parse_compare(cfg: DictConfig) -> list[Task]:
         for key, value in DATASETS[dataset].items():
             dcfg.signal[key] = value
         dcfg.signal.name = dataset
-        base = parse_parts(dcfg)
+        base = parse_recipe(dcfg)
         for network in cmp.networks:
             parts = _network_parts(base, network, cmp)
             for k in range(cmp.seeds):
@@ -116,27 +120,24 @@ def parse_compare(cfg: DictConfig) -> list[Task]:
     return tasks
 
 
-def drive_forward(genome: Genome, wave: WaveSpec, iterations: int) -> float:
-    """Progress (m) of the 4-module body driven by a 3-servo controller for `iterations`.
+# The dataset's own lag makes the travelling wave, so the outputs are dispatched in servo
+# order with no extra lag: the wave runs head to tail and the body goes head first.
+IN_SERVO_ORDER = ManoeuvrePlan("forward", (0, 1, 2), (), 1.0, "servo order, no lag")
 
-    The dataset's own lag makes the travelling wave, so the outputs are dispatched in
-    servo order with no extra lag; the wave runs head to tail and the body goes head first.
-    """
-    seed_window = generate(replace(wave, noise=0.0), genome.topology.delays + 1)
-    controller = CpgController(
-        genome.numpy_brain(), seed_window, DispatchPlan((0, 1, 2), 0.0), TICK_STEPS
+
+def drive_forward(genome: Genome, iterations: int) -> float:
+    """Progress (m) of the 4-module body driven by a 3-servo controller for `iterations`."""
+    spec = RolloutSpec(
+        BodyGenotype.chain(4, ModuleGene(), ServoGene()),
+        PhysicsSettings(),
+        FrictionModel(),
+        IN_SERVO_ORDER,
+        lag_periods=0.0,
+        tick_steps=TICK_STEPS,
+        iterations=iterations,
+        sample_every=TICK_STEPS,
     )
-    with World(PhysicsSettings(), FrictionModel()) as world:
-        body = world.add_body(BodyGenotype.chain(4, ModuleGene(), ServoGene()))
-        trace = run_controller(world, body, controller, iterations * TICK_STEPS, TICK_STEPS)
-    metrics = locomotion_metrics(
-        trace.array("time"),
-        trace.array("com")[:, :2],
-        trace.array("heading"),
-        iterations,
-        averaging_window_s=wave.period * TICK_STEPS / 240.0,
-    )
-    return metrics["progress_along_heading_m"]
+    return rollout(spec, genome).metrics["progress_along_heading_m"]
 
 
 def run_task(task: Task) -> dict[str, Any]:
@@ -176,9 +177,7 @@ def run_task(task: Task) -> dict[str, Any]:
         "early_mse_rad2": early_mse if math.isfinite(early_mse) else None,
         "within_limit": osc.within_limit,
         "distance_m": (
-            drive_forward(genome, task.parts.wave, task.physics_iterations)
-            if task.physics_iterations
-            else None
+            drive_forward(genome, task.physics_iterations) if task.physics_iterations else None
         ),
     }
     if task.keep_trace:

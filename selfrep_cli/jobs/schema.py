@@ -136,9 +136,10 @@ class RecordConfig:
 
 
 @dataclass
-class ManoeuvreConfig(TrainCpgConfig):
+class RolloutConfig(TrainCpgConfig):
     """train-cpg's knobs (signal, brain, train, freerun: how a genome is trained when none
-    is given) plus the body, the world and the controller loop."""
+    is given) plus the body, the world and the controller loop: one rollout's settings,
+    shared by manoeuvre and evolve so that evolve scores what manoeuvre replays."""
 
     behaviour: str = "forward"
     modules: int = 4
@@ -156,6 +157,12 @@ class ManoeuvreConfig(TrainCpgConfig):
     world: WorldConfig = field(default_factory=WorldConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     record: RecordConfig = field(default_factory=RecordConfig)
+
+
+@dataclass
+class ManoeuvreConfig(RolloutConfig):
+    """One rollout, logged, with the head camera."""
+
     # The head camera, rendered at its own rate (0 = off) and logged to /camera/image.
     camera: CameraConfig = field(default_factory=CameraConfig)
     camera_rate_hz: float = 5.0

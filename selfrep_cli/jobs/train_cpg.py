@@ -3,81 +3,33 @@
 Reproduces thesis §5.2 (fig. 5.1, the MSE curve; fig. 5.2, the network's own output
 against the training wave) and asks the question the thesis answers only by eye: over
 a long free run, does the network hold the oscillation or settle to a fixed point?
-`train_genome` is the reusable part: later commands call it to get a genome.
+Training itself lives in `brain` (`train_genome`), so every command trains alike.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 from omegaconf import DictConfig
 from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_free_run, plot_mse_curve
-from selfrep_cli.analysis.oscillation import (
-    OscillationReport,
-    compare_to_target,
-    measure_oscillation,
-    tracking_error,
-)
-from selfrep_cli.brain import (
-    FocusedTDNN,
-    FtdnnTopology,
-    Genome,
-    LayeredRecurrent,
-    LrnTopology,
-    MinMaxScaling,
-    TrainSettings,
-    free_run,
-    train_network,
-)
+from selfrep_cli.brain import Genome, GenomeRecipe, judge_free_run, train_genome
 from selfrep_cli.brain.training import EpochReport
-from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import (
-    console,
-    from_config,
-    progress_bar,
-    require_finite,
-    run_metadata,
-    start_run,
-    write_json,
-)
+from selfrep_cli.jobs.common import console, progress_bar, run_metadata, start_run, write_json
+from selfrep_cli.jobs.parts import parse_recipe
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.schemas import SERVO_ANGLES, TRAIN_LOSS
-from selfrep_cli.signals import (
-    WaveSpec,
-    fundamental_period,
-    generate,
-    tapped_delay_samples,
-    wave_to_dict,
-)
+from selfrep_cli.record.schemas import SERVO_ANGLES
+from selfrep_cli.record.training import loss_logger
+from selfrep_cli.signals.oscillation import OscillationReport, compare_to_target, tracking_error
 
 COMMAND = "train-cpg"
-MAX_PERIOD_STEPS = 10_000
-MAX_STEPS = 2_000_000
 # The issue's (and the thesis comparison's) long horizon; shorter runs are flagged.
 LONG_HORIZON_PERIODS = 50
-
-
-@dataclass(frozen=True)
-class CpgJobParts:
-    """The validated pieces of a train-cpg config."""
-
-    wave: WaveSpec
-    topology: FtdnnTopology | LrnTopology
-    settings: TrainSettings
-    seed: int
-    val_fraction: float
-    train_periods: float
-    freerun_periods: float
-    dt: float
-    signal_name: str
 
 
 @dataclass
@@ -91,135 +43,7 @@ class CpgTraining:
     target_oscillation: OscillationReport
 
 
-def parse_parts(cfg: DictConfig) -> CpgJobParts:
-    """Turn the composed config into validated parts; UserError names a bad value."""
-    require_finite(cfg)
-    s, b, t = cfg.signal, cfg.brain, cfg.train
-    if b.kind != "ftdnn":
-        raise UserError(f"brain.kind must be ftdnn for train-cpg, got {b.kind!r}")
-    wave = from_config(WaveSpec, s)
-    wave.validate()
-    topology = FtdnnTopology(servos=s.servos, delays=b.delays, hidden=b.hidden)
-    topology.validate()
-    settings = from_config(TrainSettings, t)
-    settings.validate()
-    if not 0 <= t.val_fraction <= 1:
-        raise UserError(f"train.val_fraction must be in [0, 1], got {t.val_fraction}")
-    period = fundamental_period(wave)
-    if period > MAX_PERIOD_STEPS:
-        raise UserError(f"the wave's period of {period:g} steps exceeds {MAX_PERIOD_STEPS}")
-    train_steps = s.train_periods * period
-    if not topology.delays + 3 <= train_steps <= MAX_STEPS:
-        raise UserError(
-            f"signal.train_periods × period must give {topology.delays + 3} to {MAX_STEPS} "
-            f"training steps, got {train_steps:g}"
-        )
-    horizon = cfg.freerun.periods * period
-    if not max(2.0, (topology.delays + 2) / period) <= cfg.freerun.periods or horizon > MAX_STEPS:
-        raise UserError(
-            f"freerun.periods must be at least 2 (and cover {topology.delays + 2} steps) "
-            f"and give at most {MAX_STEPS} steps, got {cfg.freerun.periods}"
-        )
-    if s.dt <= 0:
-        raise UserError(f"signal.dt must be positive seconds, got {s.dt}")
-    return CpgJobParts(
-        wave,
-        topology,
-        settings,
-        t.seed,
-        t.val_fraction,
-        s.train_periods,
-        cfg.freerun.periods,
-        s.dt,
-        s.name,
-    )
-
-
-def _tensor(x: np.ndarray) -> torch.Tensor:
-    return torch.as_tensor(x, dtype=torch.float64)
-
-
-def train_genome(
-    parts: CpgJobParts,
-    on_epoch: Callable[[EpochReport], None] | None = None,
-) -> tuple[Genome, list[EpochReport], np.ndarray]:
-    """Train a genome on the configured wave; returns it, its history and the trajectory."""
-    torch.manual_seed(parts.seed)
-    topo = parts.topology
-    period = fundamental_period(parts.wave)
-    steps = math.ceil(parts.train_periods * period) + topo.delays + 1
-    trajectory = generate(parts.wave, steps, seed=parts.seed)
-    scaling = MinMaxScaling.fit(trajectory)
-
-    recurrent = isinstance(topo, LrnTopology)
-
-    def samples(traj: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
-        if recurrent:  # the whole sequence in, the sequence one step later out
-            scaled = _tensor(scaling.scale(traj))
-            return scaled[:-1], scaled[1:]
-        taps, targets = tapped_delay_samples(traj, topo.delays)
-        return _tensor(scaling.scale(taps, servo_axis=1)), _tensor(scaling.scale(targets))
-
-    train = samples(trajectory)
-    # A periodic wave repeats itself, so a held-out tail of it would only repeat training
-    # samples. Validation samples the same wave half a step off the training grid instead.
-    val_steps = max(round(steps * parts.val_fraction), topo.delays + 2)
-    val = (
-        samples(generate(parts.wave, val_steps, seed=parts.seed + 1, start=0.5))
-        if parts.val_fraction > 0
-        else None
-    )
-
-    model = (LayeredRecurrent(topo) if recurrent else FocusedTDNN(topo)).to(torch.float64)
-    history = train_network(model, train, val, parts.settings, on_epoch)
-    final = history[-1]
-    if not math.isfinite(final.train_mse):
-        raise UserError(
-            f"training diverged (MSE {final.train_mse}) with train.method={parts.settings.method}"
-            f"; lower train.lr"
-        )
-    genome = Genome.from_model(
-        model,
-        scaling,
-        parts.wave.servo_limit,
-        signal={"name": parts.signal_name, **wave_to_dict(parts.wave), "dt": parts.dt},
-        training={
-            "method": parts.settings.method,
-            "epochs_run": final.epoch,
-            "seed": parts.seed,
-            "train_mse": final.train_mse,
-            "val_mse": final.val_mse,
-        },
-    )
-    return genome, history, trajectory
-
-
-def loss_logger(
-    log: RunLog,
-    advance: Callable[[int], None] | None = None,
-    epoch_seconds: float = 1.0,
-) -> Callable[[EpochReport], None]:
-    """An epoch callback that logs `/train/loss` at log time epoch × `epoch_seconds`.
-
-    train-cpg has no simulated time and spreads the epochs one second apart; a job that
-    also simulates passes 0, so that training sits at the start and does not stretch the
-    log's timeline (the epoch is in every message).
-    """
-    log.json_channel("/train/loss", TRAIN_LOSS)
-
-    def on_epoch(rep: EpochReport) -> None:
-        log.log_json(
-            "/train/loss",
-            {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
-            time_s=rep.epoch * epoch_seconds,
-        )
-        if rep.epoch and advance is not None:
-            advance(1)
-
-    return on_epoch
-
-
-def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:
+def run_train_cpg(parts: GenomeRecipe, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:
     """Train, free-run and measure, logging every epoch and step to `log`."""
     on_epoch = loss_logger(log, advance)
     log.json_channel("/cpg/target", SERVO_ANGLES)
@@ -242,50 +66,7 @@ def run_train_cpg(parts: CpgJobParts, log: RunLog, advance: Callable[[int], None
     )
 
 
-@dataclass
-class FreeRunJudgement:
-    period: float
-    target: np.ndarray
-    generated: np.ndarray
-    oscillation: OscillationReport
-    target_oscillation: OscillationReport
-
-    @property
-    def match(self) -> dict[str, object]:
-        """compare_to_target's verdict and the errors behind it."""
-        return compare_to_target(self.oscillation, self.target_oscillation)
-
-    @property
-    def holds_the_wave(self) -> bool:
-        return bool(self.match["matches_target"])
-
-
-def judge_free_run(
-    genome: Genome, wave: WaveSpec, periods: float, trajectory: np.ndarray | None = None
-) -> FreeRunJudgement:
-    """Run a genome closed loop for `periods` from the wave's first samples and measure it.
-
-    The seed window is the start of the training `trajectory` if given, else of the
-    noise-free wave; the target is always the noise-free wave.
-    """
-    clean = replace(wave, noise=0.0)
-    period = fundamental_period(wave)
-    horizon = math.ceil(periods * period)
-    taps = genome.topology.delays + 1
-    seed_window = (trajectory if trajectory is not None else generate(clean, taps))[:taps]
-    generated = free_run(genome.numpy_brain(), seed_window, horizon)
-    target = generate(clean, horizon)
-    limit = wave.servo_limit
-    return FreeRunJudgement(
-        period,
-        target,
-        generated,
-        measure_oscillation(generated, servo_limit=limit),
-        measure_oscillation(target, servo_limit=limit),
-    )
-
-
-def _summary(parts: CpgJobParts, result: CpgTraining, files: dict[str, str]) -> dict[str, Any]:
+def _summary(parts: GenomeRecipe, result: CpgTraining, files: dict[str, str]) -> dict[str, Any]:
     first, last = result.history[0], result.history[-1]
     two_periods = max(2, round(2 * result.period))
     rms_early, rms_late = tracking_error(result.generated, result.target, two_periods)
@@ -380,7 +161,7 @@ def print_report(summary: dict[str, Any], run_dir: Path) -> None:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep train-cpg`."""
-    run_dir, parts = start_run(parse_parts, cfg)
+    run_dir, parts = start_run(parse_recipe, cfg)
     metadata = run_metadata(COMMAND, cfg, parts.seed)
     with (
         RunLog(run_dir / "log.mcap", metadata) as log,

@@ -1,4 +1,4 @@
-"""CPG training signals and their windowing into tapped-delay samples."""
+"""CPG training signals, their tapped-delay windows, and how a trajectory oscillates."""
 
 from selfrep_cli.signals.waves import (
     WaveSpec,

@@ -42,6 +42,11 @@ class World:
         self.client = pb.connect(pb.GUI if physics.gui else pb.DIRECT)
         if self.client < 0:
             raise UserError("could not open the PyBullet GUI (is there a display?)")
+        self._setup()
+
+    def _setup(self) -> None:
+        """Engine parameters, gravity and the ground: what a fresh or reset world holds."""
+        physics = self.physics
         pb.setPhysicsEngineParameter(
             fixedTimeStep=physics.dt,
             numSubSteps=0,
@@ -54,6 +59,16 @@ class World:
         pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=self.client)
         self.bodies: list[BuiltBody] = []
         self.steps = 0
+
+    def reset(self) -> None:
+        """Empty the world and restart its clock, keeping the client.
+
+        Bullet's state (contact caches, body ids) is rebuilt from nothing, so a rollout
+        in a reset world gives the same numbers as one in a new world: the long-lived
+        workers of `evolve` rely on it (tested).
+        """
+        pb.resetSimulation(physicsClientId=self.client)
+        self._setup()
 
     @property
     def time(self) -> float:

@@ -1,0 +1,120 @@
+"""Does a trained genome hold its trained wave closed loop? And training until one does.
+
+Whether a trained network keeps oscillating closed loop depends on its initial weights
+(train-cpg's free runs show it), and the thesis tunes its circuits by "initialising with
+different Gaussian samples". `select_genome` trains from seed, seed+1, … and keeps the
+first genome whose own free run is its trained wave; the test never looks at physics.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from selfrep_cli.brain.freerun import free_run
+from selfrep_cli.brain.genome import Genome
+from selfrep_cli.brain.recipe import GenomeRecipe, train_genome
+from selfrep_cli.brain.training import EpochReport
+from selfrep_cli.signals import WaveSpec, fundamental_period, generate
+from selfrep_cli.signals.oscillation import (
+    OscillationReport,
+    compare_to_target,
+    measure_oscillation,
+)
+
+# The closed-loop horizon every command judges a genome over, in periods of its wave.
+JUDGE_PERIODS = 60
+
+
+@dataclass
+class FreeRunJudgement:
+    period: float
+    target: np.ndarray
+    generated: np.ndarray
+    oscillation: OscillationReport
+    target_oscillation: OscillationReport
+
+    @property
+    def match(self) -> dict[str, object]:
+        """compare_to_target's verdict and the errors behind it."""
+        return compare_to_target(self.oscillation, self.target_oscillation)
+
+    @property
+    def holds_the_wave(self) -> bool:
+        return bool(self.match["matches_target"])
+
+    def report(self) -> dict[str, Any]:
+        """What a summary says of a genome's free run."""
+        match = self.match
+        return {
+            "periods": len(self.generated) / self.period,
+            "verdict": self.oscillation.verdict,
+            "holds_the_trained_wave": bool(match["matches_target"]),
+            "amplitude_error": match["amplitude_error"],
+            "period_error": match["period_error"],
+            "period_steps": self.oscillation.period,
+            "target_period_steps": self.target_oscillation.period,
+            "amplitude_early": self.oscillation.amplitude_early,
+            "amplitude_late": self.oscillation.amplitude_late,
+            "within_servo_range": self.oscillation.within_limit,
+        }
+
+
+def judge_free_run(
+    genome: Genome, wave: WaveSpec, periods: float, trajectory: np.ndarray | None = None
+) -> FreeRunJudgement:
+    """Run a genome closed loop for `periods` from the wave's first samples and measure it.
+
+    The seed window is the start of the training `trajectory` if given, else of the
+    noise-free wave; the target is always the noise-free wave.
+    """
+    clean = replace(wave, noise=0.0)
+    period = fundamental_period(wave)
+    horizon = math.ceil(periods * period)
+    taps = genome.topology.delays + 1
+    seed_window = (trajectory if trajectory is not None else generate(clean, taps))[:taps]
+    generated = free_run(genome.numpy_brain(), seed_window, horizon)
+    target = generate(clean, horizon)
+    limit = wave.servo_limit
+    return FreeRunJudgement(
+        period,
+        target,
+        generated,
+        measure_oscillation(generated, servo_limit=limit),
+        measure_oscillation(target, servo_limit=limit),
+    )
+
+
+def select_genome(
+    recipe: GenomeRecipe,
+    attempts: int,
+    on_epoch: Callable[[EpochReport], None] | None = None,
+) -> tuple[Genome, list[dict[str, Any]]]:
+    """Train from seed, seed+1, … (at most `attempts`) and keep the first genome that
+    holds its trained wave over JUDGE_PERIODS, seeded as a controller seeds it (the
+    noise-free wave). Every attempt is reported; if none holds, the last is returned and
+    the report says so. `on_epoch` sees the first attempt's epochs."""
+    tried: list[dict[str, Any]] = []
+    for k in range(attempts):
+        seeded = replace(recipe, seed=recipe.seed + k)
+        genome, _, _ = train_genome(seeded, on_epoch if k == 0 else None)
+        judged = judge_free_run(genome, seeded.wave, JUDGE_PERIODS)
+        match = judged.match
+        tried.append(
+            {
+                "seed": seeded.seed,
+                "verdict": judged.oscillation.verdict,
+                "holds_the_trained_wave": match["matches_target"],
+                "period_error": match["period_error"],
+                "lag_error_ticks": match["lag_error"],
+                "amplitude_error": match["amplitude_error"],
+                "within_servo_range": judged.oscillation.within_limit,
+            }
+        )
+        if judged.holds_the_wave:
+            break
+    return genome, tried

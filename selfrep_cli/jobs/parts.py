@@ -1,0 +1,196 @@
+"""Config → validated parts, for the pieces several jobs share.
+
+`parse_recipe` reads the signal, brain and train groups (how a genome is trained);
+`parse_rollout` reads the body, world, controller and behaviour (how a genome is driven),
+and the genome given or the recipe to train one. train-cpg, manoeuvre, compare-lrn-mlp,
+evolve and replicate all parse these the same way, so a knob means one thing everywhere.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from omegaconf import DictConfig, OmegaConf
+
+from selfrep_cli.behaviour import RolloutSpec, check_genome_fits, manoeuvre_plan
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
+from selfrep_cli.errors import UserError
+from selfrep_cli.jobs.common import from_config, require_finite
+from selfrep_cli.jobs.schema import RolloutConfig, SignalConfig
+from selfrep_cli.signals import WaveSpec, fundamental_period
+from selfrep_cli.world import FrictionModel, PhysicsSettings
+
+MAX_PERIOD_STEPS = 10_000
+MAX_TRAIN_STEPS = 2_000_000
+MAX_ITERATIONS = 100_000
+MAX_PHYSICS_STEPS = 20_000_000
+MIN_RECORD_HZ = 30.0
+
+
+def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
+    """The signal, brain and train groups as a validated recipe; UserError names a bad value."""
+    require_finite(cfg)
+    s, b, t = cfg.signal, cfg.brain, cfg.train
+    if b.kind != "ftdnn":
+        raise UserError(f"brain.kind must be ftdnn, got {b.kind!r}")
+    wave = from_config(WaveSpec, s)
+    wave.validate()
+    topology = FtdnnTopology(servos=s.servos, delays=b.delays, hidden=b.hidden)
+    topology.validate()
+    settings = from_config(TrainSettings, t)
+    settings.validate()
+    if not 0 <= t.val_fraction <= 1:
+        raise UserError(f"train.val_fraction must be in [0, 1], got {t.val_fraction}")
+    period = fundamental_period(wave)
+    if period > MAX_PERIOD_STEPS:
+        raise UserError(f"the wave's period of {period:g} steps exceeds {MAX_PERIOD_STEPS}")
+    train_steps = s.train_periods * period
+    if not topology.delays + 3 <= train_steps <= MAX_TRAIN_STEPS:
+        raise UserError(
+            f"signal.train_periods × period must give {topology.delays + 3} to "
+            f"{MAX_TRAIN_STEPS} training steps, got {train_steps:g}"
+        )
+    horizon = cfg.freerun.periods * period
+    if (
+        not max(2.0, (topology.delays + 2) / period) <= cfg.freerun.periods
+        or horizon > MAX_TRAIN_STEPS
+    ):
+        raise UserError(
+            f"freerun.periods must be at least 2 (and cover {topology.delays + 2} steps) "
+            f"and give at most {MAX_TRAIN_STEPS} steps, got {cfg.freerun.periods}"
+        )
+    if s.dt <= 0:
+        raise UserError(f"signal.dt must be positive seconds, got {s.dt}")
+    return GenomeRecipe(
+        wave,
+        topology,
+        settings,
+        t.seed,
+        t.val_fraction,
+        s.train_periods,
+        cfg.freerun.periods,
+        s.dt,
+        s.name,
+    )
+
+
+@dataclass(frozen=True)
+class RolloutParts:
+    """A validated rollout and where its genome comes from: `genome` (a file given) or
+    `recipe` (trained with up to `genome_attempts` seeds)."""
+
+    spec: RolloutSpec
+    seed: int
+    genome: Genome | None
+    recipe: GenomeRecipe | None
+    genome_attempts: int
+
+
+def chain_genotype(cfg: DictConfig, modules: int) -> BodyGenotype:
+    """A chain of `modules` copies of the configured module and servo."""
+    module = from_config(ModuleGene, cfg.body.module)
+    servo = from_config(ServoGene, cfg.body.servo)
+    genotype = BodyGenotype.chain(modules, module, servo, gap=cfg.body.gap)
+    genotype.validate()
+    return genotype
+
+
+def parse_world(cfg: DictConfig) -> tuple[PhysicsSettings, FrictionModel]:
+    physics = from_config(PhysicsSettings, cfg.world)
+    physics.validate()
+    friction = from_config(FrictionModel, cfg.world.friction)
+    friction.validate()
+    return physics, friction
+
+
+def parse_rollout(cfg: DictConfig) -> RolloutParts:
+    """Validate the rollout knobs (a RolloutConfig) before any work; UserError names the
+    bad value."""
+    require_finite(cfg)
+    genotype = chain_genotype(cfg, cfg.modules)
+    servos = genotype.servo_count
+    plan = manoeuvre_plan(cfg.behaviour, servos, cfg.pulse_servo)
+    physics, friction = parse_world(cfg)
+    w = cfg.world
+    if not 1 <= cfg.iterations <= MAX_ITERATIONS:
+        raise UserError(f"iterations must be 1 to {MAX_ITERATIONS}, got {cfg.iterations}")
+    c = cfg.controller
+    tick_steps = round(c.tick / w.dt)
+    if tick_steps < 1:
+        raise UserError(f"controller.tick must be at least one physics step ({w.dt:.4g} s)")
+    if c.feedback not in ("commanded", "measured"):
+        raise UserError(f"controller.feedback must be commanded or measured, got {c.feedback!r}")
+    lag_periods = 1.0 / max(servos, 3) if c.lag_periods is None else c.lag_periods
+    if not 0 <= lag_periods <= 1:
+        raise UserError(f"controller.lag_periods must be in [0, 1], got {lag_periods}")
+    if not MIN_RECORD_HZ <= cfg.record.rate_hz <= 1.0 / w.dt:
+        raise UserError(
+            f"record.rate_hz must be {MIN_RECORD_HZ:g} to {1.0 / w.dt:g} (the physics rate), "
+            f"got {cfg.record.rate_hz}"
+        )
+    if cfg.iterations * tick_steps > MAX_PHYSICS_STEPS:
+        raise UserError(
+            f"iterations × controller.tick asks for more than {MAX_PHYSICS_STEPS} physics steps"
+        )
+    sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
+    if not 1 <= cfg.genome_attempts <= 50:
+        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
+        raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
+    _refuse_what_the_behaviour_sets(cfg.signal)
+    spec = RolloutSpec(
+        genotype,
+        physics,
+        friction,
+        plan,
+        lag_periods,
+        tick_steps,
+        cfg.iterations,
+        c.feedback,
+        sample_every,
+    )
+
+    if cfg.genome is not None:
+        if cfg.pulse_level != RolloutConfig.pulse_level:
+            raise UserError(
+                "pulse_level shapes a genome trained here; a --genome holds the pulse it was "
+                "trained with (the summary reports it)"
+            )
+        genome = load_genome(cfg.genome)
+        if genome.topology.servos != servos:
+            raise UserError(
+                f"genome {cfg.genome} drives {genome.topology.servos} servos, but a "
+                f"{cfg.modules}-module body has {servos}"
+            )
+        check_genome_fits(genome, plan, cfg.genome)
+        return RolloutParts(spec, cfg.seed, genome, None, cfg.genome_attempts)
+
+    trained = OmegaConf.structured(OmegaConf.to_object(cfg))
+    trained.signal.servos = servos
+    trained.signal.pulse_servos = list(plan.pulse_servos)
+    trained.signal.pulse_level = plan.pulse_sign * cfg.pulse_level
+    trained.signal.name = f"{plan.behaviour}-{servos}-servo"
+    trained.train.seed = cfg.seed
+    return RolloutParts(spec, cfg.seed, None, parse_recipe(trained), cfg.genome_attempts)
+
+
+def _refuse_what_the_behaviour_sets(signal: DictConfig) -> None:
+    """The behaviour decides the training wave's servos, pulse and (zero) lag; a value set
+    for them under `signal.` would be overwritten without a word, so it is refused."""
+    defaults = SignalConfig()
+    if signal.servos != defaults.servos:
+        raise UserError(
+            f"the body decides the trained network's outputs (one per servo, --modules − 1); "
+            f"signal.servos cannot be set, got {signal.servos}"
+        )
+    if list(signal.pulse_servos) or signal.pulse_level != defaults.pulse_level:
+        raise UserError(
+            "the behaviour sets the turn's pulse: use pulse_level=… and "
+            "pulse_servo=… instead of signal.pulse_level / signal.pulse_servos"
+        )
+    if signal.lag != 0:
+        raise UserError(
+            f"genomes are trained in phase and the dispatch makes the lag "
+            f"(controller.lag_periods); signal.lag must stay 0, got {signal.lag}"
+        )

@@ -1,0 +1,35 @@
+"""What is logged of a moving organism: its 3D scene, its pose and its joints."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from selfrep_cli.behaviour.loop import Sample
+from selfrep_cli.body import BodyGenotype
+from selfrep_cli.record.scene import ModuleShape, SceneRecorder
+from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE
+from selfrep_cli.record.writer import RunLog
+
+
+def module_shapes(genotype: BodyGenotype) -> list[ModuleShape]:
+    return [ModuleShape(m.radius, m.length, m.colour) for m in genotype.modules]
+
+
+def sample_logger(
+    log: RunLog,
+    genotype: BodyGenotype,
+    pose_topic: str = "/organism/pose",
+    joints_topic: str = "/joints",
+    entity: str = "organism",
+) -> Callable[[Sample], None]:
+    """A per-sample callback for `run_controller`: the 3D scene, the pose, the joints."""
+    log.json_channel(pose_topic, ORGANISM_POSE)
+    log.json_channel(joints_topic, JOINTS)
+    scene = SceneRecorder(log, entity, module_shapes(genotype))
+
+    def on_sample(s: Sample) -> None:
+        scene.record(s.time, s.positions.tolist(), s.orientations.tolist())
+        log.log(pose_topic, {"x": s.com[0], "y": s.com[1], "heading": s.heading}, s.time)
+        log.log(joints_topic, {"angle": s.angles.tolist(), "target": s.targets.tolist()}, s.time)
+
+    return on_sample
