@@ -3,10 +3,18 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 PIP    := $(VENV)/bin/pip
 STAMP  := $(VENV)/.installed
+RAY    := $(VENV)/.installed-ray
 
-.PHONY: setup test lint bench reproduce-figures clean
+.PHONY: setup setup-ray test lint bench reproduce-figures clean
 
 setup: $(STAMP)
+
+# The optional Ray extra (evolve.backend=ray); the tests run the Ray back-end too.
+setup-ray: $(RAY)
+
+$(RAY): $(STAMP)
+	$(PIP) install -q -e '.[ray]'
+	touch $(RAY)
 
 # torch first, pinned to the CPU wheel on this machine's disk: a looser pin pulls a CUDA build.
 $(STAMP): pyproject.toml
@@ -16,7 +24,7 @@ $(STAMP): pyproject.toml
 	$(PIP) install -q -e '.[dev]'
 	touch $(STAMP)
 
-test: setup
+test: setup setup-ray
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/pytest
 

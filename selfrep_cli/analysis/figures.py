@@ -1,4 +1,4 @@
-"""Figures of a training run: the MSE curve (thesis fig. 5.1) and the free run (fig. 5.2)."""
+"""Figures of every job in one style: training, free runs, paths, sweeps, vision, evolution."""
 
 from __future__ import annotations
 
@@ -10,6 +10,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
+
+
+def _save(fig, path: Path) -> Path:
+    """One resolution for every figure; the figure is closed (jobs make many)."""
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
 
 
 def plot_mse_curve(
@@ -34,9 +42,7 @@ def plot_mse_curve(
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_free_run(
@@ -85,9 +91,7 @@ def plot_free_run(
                 ax.set_xlabel("time (s)")
     axes[0, 0].legend(loc="upper right", fontsize="small")
     fig.suptitle(title)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_path(
@@ -123,9 +127,7 @@ def plot_path(
     axh.set_title("heading (anticlockwise positive)")
     axh.grid(True, alpha=0.3)
     fig.suptitle(title)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_sweep(table, by: str, path: Path) -> Path:
@@ -157,9 +159,7 @@ def plot_sweep(table, by: str, path: Path) -> Path:
     ax_t.set_ylabel("heading change per 100 iterations (deg)")
     ax_t.axhline(0.0, color="black", lw=0.8)
     fig.suptitle("manoeuvre sweep: " + ", ".join(sorted(set(table["behaviour"]))))
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 NETWORK_COLOURS = {"ftdnn": "tab:red", "mlp": "tab:blue", "lrn": "tab:green"}
@@ -266,9 +266,7 @@ def plot_confusion(truth: list[str], predicted: list[str], classes: list[str], p
     ax.set_xlabel("predicted")
     ax.set_ylabel("true")
     ax.set_title("held-out confusion matrix")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_vision_samples(seen: list, path: Path) -> Path:
@@ -292,6 +290,52 @@ def plot_vision_samples(seen: list, path: Path) -> Path:
             ax.set_xticks([])
             ax.set_yticks([])
     fig.suptitle("rendered head-camera views and their segmentation")
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
+
+
+def plot_fitness_curve(
+    generations: pd.DataFrame, start_fitness: float, units: str, title: str, path: Path
+) -> Path:
+    """Best, mean and range of each generation's fitness, the best so far, and the
+    starting genome's fitness as a reference line."""
+    g = generations
+    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    ax.fill_between(
+        g["generation"],
+        g["worst"],
+        g["best"],
+        color="tab:blue",
+        alpha=0.15,
+        label="range of the generation",
+    )
+    ax.plot(g["generation"], g["mean"], color="tab:blue", lw=1.0, label="mean")
+    ax.plot(g["generation"], g["best"], color="tab:blue", lw=1.8, label="best of the generation")
+    ax.plot(
+        g["generation"], g["best_so_far"], color="tab:red", lw=1.4, ls="--", label="best so far"
+    )
+    ax.axhline(start_fitness, color="0.3", lw=1.0, ls=":", label="starting genome")
+    ax.set_xlabel("generation")
+    ax.set_ylabel(f"fitness ({units})")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    return _save(fig, path)
+
+
+def plot_paths(paths: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str, path: Path) -> Path:
+    """Centre-of-mass paths of several rollouts from the same start (●), each with the
+    body's final pose (★ = head): `paths` holds (label, com_xy, final module positions)."""
+    fig, ax = plt.subplots(figsize=(7.0, 5.0), constrained_layout=True)
+    colours = ("0.45", "tab:red", "tab:blue", "tab:green")
+    for (label, com, modules), colour in zip(paths, colours, strict=False):
+        ax.plot(com[:, 0], com[:, 1], color=colour, lw=1.4, label=label)
+        ax.plot(*com[0], "o", color=colour, ms=5)
+        ax.plot(modules[:, 0], modules[:, 1], "-o", color=colour, alpha=0.5, ms=4)
+        ax.plot(*modules[0, :2], "*", color=colour, ms=11)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    return _save(fig, path)

@@ -39,6 +39,10 @@ def locomotion_metrics(
     return {
         "iterations": iterations,
         "seconds": float(time[-1] - time[0]),
+        "x_start_m": float(com_xy[0, 0]),
+        "y_start_m": float(com_xy[0, 1]),
+        "x_end_m": float(com_xy[-1, 0]),
+        "y_end_m": float(com_xy[-1, 1]),
         "displacement_m": net,
         "displacement_per_100_iterations_m": net * per100,
         "progress_along_heading_m": float(delta @ along),

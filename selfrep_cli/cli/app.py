@@ -196,6 +196,113 @@ def manoeuvre(
     _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg, job.parse_manoeuvre)
 
 
+GenerationsOption = typer.Option(
+    None, "--generations", help="CMA-ES generations (default 30; sets evolve.generations)."
+)
+ResumeOption = typer.Option(
+    None,
+    "--resume",
+    help="Continue a stopped evolve run in its own directory, with its own config.",
+)
+
+
+def _resume_overrides(run_dir: Path, extra: list[str]) -> list[str]:
+    """The overrides a stopped evolve run was started with, to run it again in place."""
+    if extra:
+        raise UserError(
+            f"--resume continues a run with the config it started with; drop {' '.join(extra)}"
+        )
+    from omegaconf import OmegaConf
+
+    if not run_dir.is_dir():
+        raise UserError(f"--resume {run_dir}: no such directory")
+    saved, hydra_yaml = run_dir / ".hydra" / "overrides.yaml", run_dir / ".hydra" / "hydra.yaml"
+    if not saved.is_file() or not hydra_yaml.is_file():
+        raise UserError(f"--resume {run_dir}: not a run directory (it has no .hydra/)")
+    try:
+        job = OmegaConf.select(OmegaConf.load(hydra_yaml), "hydra.job.name")
+        previous = [str(o) for o in OmegaConf.load(saved)]
+    except Exception as exc:  # a hand-edited or truncated YAML file
+        raise UserError(f"--resume {run_dir}: unreadable .hydra/ files: {exc}") from None
+    if job != "evolve":
+        raise UserError(f"--resume {run_dir}: a {job} run, not an evolve run")
+    if not (run_dir / "checkpoint.pkl").is_file():
+        raise UserError(
+            f"--resume {run_dir}: it stopped before its first checkpoint (while training its "
+            f"starting genome); start it again instead"
+        )
+    kept = [o for o in previous if not o.startswith("resume=")]
+    where = quote_value(str(run_dir.resolve()))
+    return [*kept, f"resume={where}", f"hydra.run.dir={where}"]
+
+
+@app.command("evolve", context_settings=HYDRA_ARGS)
+def evolve(
+    ctx: typer.Context,
+    behaviour: str | None = BehaviourOption,
+    modules: int | None = ModulesOption,
+    iterations: int | None = IterationsOption,
+    genome: Path | None = GenomeOption,
+    generations: int | None = GenerationsOption,
+    seed: int | None = ManoeuvreSeedOption,
+    resume: Path | None = ResumeOption,
+    out: Path | None = OutOption,
+    multirun: bool = MultirunOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Evolve a trained genome's weights with CMA-ES, scored in physics (thesis §3.4, eq. 4.1).
+
+    Starts from --genome or a genome trained as manoeuvre trains it, samples candidates
+    around its weights (pycma, small sigma0: "bounded stochasticity"), scores each with the
+    rollout `selfrep manoeuvre` replays, and keeps the best. Forward and backward are scored
+    by signed progress minus drift, the turns by heading change minus centre-of-mass travel.
+    Rollouts run on a pool of worker processes (one per core), or on Ray. Every generation
+    is checkpointed: --resume RUN_DIR continues a stopped run to the same result. Writes
+    genome.json (the evolved genome), start_genome.json, generations.csv, figures/
+    (fitness, paths, free run), summary.json and log.mcap.
+
+      selfrep evolve
+
+      selfrep evolve --behaviour anticlockwise
+
+      selfrep evolve --generations 60 evolve.population=16 evolve.sigma0=0.02
+
+      selfrep evolve evolve.backend=ray             (pip install -e '.[ray]' first)
+
+      selfrep evolve evolve.backend=ray evolve.ray_address=HEAD:6379   (a running cluster)
+
+      selfrep evolve --resume runs/evolve/<stamp>
+
+      selfrep manoeuvre --genome runs/evolve/<stamp>/genome.json   (replay the result)
+    """
+    from selfrep_cli.jobs import evolve as job
+
+    if resume is not None:
+        if (
+            multirun
+            or out is not None
+            or any(
+                v is not None for v in (behaviour, modules, iterations, genome, generations, seed)
+            )
+        ):
+            raise UserError("--resume takes no other options: the run keeps its own config")
+        overrides = _resume_overrides(resume, list(ctx.args))
+    else:
+        overrides = list(ctx.args) + _out_override(out, multirun)
+        for key, value in (
+            ("behaviour", behaviour),
+            ("modules", modules),
+            ("iterations", iterations),
+            ("evolve.generations", generations),
+        ):
+            if value is not None:
+                overrides.append(f"{key}={value}")
+        if genome is not None:
+            overrides.append(f"genome={quote_value(str(genome.resolve()))}")
+        overrides += _seed_override(seed, "seed", overrides)
+    _launch("evolve", "evolve", job.main, overrides, multirun, cfg, job.parse_evolve)
+
+
 @app.command("compare-lrn-mlp", context_settings=HYDRA_ARGS)
 def compare_lrn_mlp(
     ctx: typer.Context,

@@ -169,6 +169,44 @@ class ManoeuvreConfig(RolloutConfig):
 
 
 @dataclass
+class EvolveSettings:
+    # CMA-ES over the genome's weights (pycma): population per generation, initial step
+    # size (in weight units: small, "bounded stochasticity" around a trained genome).
+    population: int = 12
+    sigma0: float = 0.01
+    generations: int = 60
+    # trained: start from --genome or a genome trained here; scratch: from the network's
+    # initial weights (then a larger sigma0 makes sense).
+    start: str = "trained"
+    # serial | local (a pool of worker processes) | ray
+    backend: str = "local"
+    # Worker processes (local) or Ray workers; null = the cores this process may use.
+    workers: int | None = None
+    # A running Ray cluster to join (host:port or ray://host:port); null = start Ray here.
+    ray_address: str | None = None
+
+
+@dataclass
+class FitnessConfig:
+    # auto (signed for forward/backward, turn for the turns) | thesis | signed | turn
+    kind: str = "auto"
+    alpha: float = 1.0
+    # null = the kind's default (evolution/fitness.py: 10 for signed and turn, 1 for thesis)
+    beta: float | None = None
+
+
+@dataclass
+class EvolveConfig(RolloutConfig):
+    """One rollout's settings (what a candidate is scored on, as manoeuvre replays it),
+    the fitness and the strategy."""
+
+    evolve: EvolveSettings = field(default_factory=EvolveSettings)
+    fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    # An evolve run directory to continue (set by `selfrep evolve --resume DIR`).
+    resume: str | None = None
+
+
+@dataclass
 class CompareSettings:
     seeds: int = 10
     networks: list[str] = field(default_factory=lambda: ["ftdnn", "mlp", "lrn"])
@@ -218,5 +256,6 @@ def register() -> None:
     cs = ConfigStore.instance()
     cs.store(name="train_cpg_schema", node=TrainCpgConfig)
     cs.store(name="manoeuvre_schema", node=ManoeuvreConfig)
+    cs.store(name="evolve_schema", node=EvolveConfig)
     cs.store(name="compare_schema", node=CompareConfig)
     cs.store(name="train_vision_schema", node=TrainVisionConfig)

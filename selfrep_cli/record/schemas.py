@@ -104,3 +104,25 @@ VISION_SAMPLE: JsonSchema = {
     },
     "required": ["label", "predicted", "posterior"],
 }
+
+EVOLVE_GENERATION: JsonSchema = {
+    "title": "selfrep.EvolveGeneration",
+    "description": "One CMA-ES generation: fitness of its candidates (best, mean, spread), "
+    "the best so far, the step size σ, and how fast its rollouts ran.",
+    "type": "object",
+    "properties": {
+        "generation": {"type": "integer"},
+        "best": {"type": "number"},
+        "mean": {"type": "number"},
+        "std": {"type": "number"},
+        "worst": {"type": "number"},
+        "best_so_far": {"type": "number"},
+        "sigma": {"type": "number"},
+        "evaluations": {"type": "integer"},
+        "evaluations_per_s": {"type": ["number", "null"]},
+        "best_progress_m": {"type": "number"},
+        "best_heading_change_deg": {"type": "number"},
+        "best_displacement_m": {"type": "number"},
+    },
+    "required": ["generation", "best", "mean", "sigma"],
+}

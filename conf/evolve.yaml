@@ -1,0 +1,42 @@
+# selfrep evolve: CMA-ES on a trained genome's weights, scored in physics (thesis §3.4, eq. 4.1).
+defaults:
+  - evolve_schema
+  - common/run_dirs
+  - signal: travelling
+  - brain: ftdnn
+  - train: lm
+  - body: cylinder
+  - world: lateral
+  - _self_
+  - debug: null
+  - override hydra/job_logging: none
+
+hydra:
+  job:
+    name: evolve
+
+behaviour: forward
+modules: 4
+iterations: 100
+genome: null
+
+# The starting genome, when none is given: trained as manoeuvre trains it (in phase; the
+# dispatch makes the travelling wave).
+signal:
+  name: evolve
+  lag: 0
+  noise: 0.02
+
+evolve:
+  population: 12
+  sigma0: 0.01
+  generations: 60
+  start: trained
+  backend: local
+  workers: null
+  ray_address: null
+
+fitness:
+  kind: auto
+  alpha: 1.0
+  beta: null

@@ -1,0 +1,85 @@
+"""What evolution maximises, measured on a rollout's centre-of-mass path (thesis eq. 4.1).
+
+- `thesis`: eq. 4.1 as written, α·(X_f − X_i)² − β·(Y_f − Y_i)², in the world frame (the
+  body starts heading +x). Squared, so going backwards scores as well as forwards.
+- `signed` (forward and backward): progress p along the start heading, in the behaviour's
+  direction, and lateral drift d across it: α·p·|p| − β·d². Backward progress scores
+  negative for forward, and forward for backward.
+- `spin` (clockwise and anticlockwise): the heading change θ (rad) in the behaviour's
+  sense, discounted by how far the centre of mass moved, c (m): α·θ / (1 + β·c) (§5.3: "a
+  sharp turn, the centre of mass nearly fixed"; with β = 20, 5 cm of travel halves it).
+- `turn`: the same as a difference, α·θ − β·c. Measured (README): from the trained turn
+  genome, 7.8° and 0.21 m of travel, evolution under `turn` learns to stand still (1.8°,
+  2 mm): any β that makes travel matter makes not moving the easiest gain. Under `spin`
+  standing still scores 0, below the start, so it keeps turning (20°, 3 mm).
+
+`auto` picks `signed` or `spin` from the behaviour. Every fitness is in the units of its
+formula (m² or rad), larger is better.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from selfrep_cli.errors import UserError
+
+KINDS = ("auto", "thesis", "signed", "turn", "spin")
+# β when the config leaves it unset: drift costs ten times progress, squared (a 5 % drift
+# then costs 2.5 % of the score); for turns, 1 cm of travel costs 0.1 rad (5.7°).
+DEFAULT_BETA = {"thesis": 1.0, "signed": 10.0, "turn": 10.0, "spin": 20.0}
+
+
+@dataclass(frozen=True)
+class Fitness:
+    kind: str  # resolved: thesis | signed | turn
+    alpha: float
+    beta: float
+    direction: float  # +1 forward / anticlockwise, −1 backward / clockwise
+
+    @classmethod
+    def for_behaviour(
+        cls, kind: str, behaviour: str, alpha: float = 1.0, beta: float | None = None
+    ) -> Fitness:
+        """Resolve `auto` and a missing β for `behaviour`; UserError for bad values."""
+        if kind not in KINDS:
+            raise UserError(f"fitness.kind must be one of {', '.join(KINDS)}, got {kind!r}")
+        turning = behaviour in ("clockwise", "anticlockwise")
+        if kind == "auto":
+            kind = "spin" if turning else "signed"
+        if kind in ("turn", "spin") and not turning:
+            raise UserError(f"fitness.kind={kind} scores turns; behaviour {behaviour} walks")
+        if kind == "signed" and turning:
+            raise UserError(f"fitness.kind=signed scores walks; behaviour {behaviour} turns")
+        beta = DEFAULT_BETA[kind] if beta is None else beta
+        if not math.isfinite(alpha) or alpha <= 0:
+            raise UserError(f"fitness.alpha must be a positive number, got {alpha}")
+        if not math.isfinite(beta) or beta < 0:
+            raise UserError(f"fitness.beta must be ≥ 0, got {beta}")
+        direction = -1.0 if behaviour in ("backward", "clockwise") else 1.0
+        return cls(kind, alpha, beta, direction)
+
+    @property
+    def formula(self) -> str:
+        return {
+            "thesis": "α·(X_f − X_i)² − β·(Y_f − Y_i)²",
+            "signed": "α·p·|p| − β·d², p progress along the start heading, d drift across",
+            "turn": "α·θ − β·c, θ heading change (rad) in the turn's sense, c com travel (m)",
+            "spin": "α·θ / (1 + β·c), θ heading change (rad) in the turn's sense, c com travel (m)",
+        }[self.kind]
+
+    def score(self, metrics: dict[str, float]) -> float:
+        """The fitness of a rollout from its locomotion metrics."""
+        a, b = self.alpha, self.beta
+        if self.kind == "thesis":
+            dx = metrics["x_end_m"] - metrics["x_start_m"]
+            dy = metrics["y_end_m"] - metrics["y_start_m"]
+            return a * dx * dx - b * dy * dy
+        if self.kind == "signed":
+            p = self.direction * metrics["progress_along_heading_m"]
+            d = metrics["lateral_drift_m"]
+            return a * p * abs(p) - b * d * d
+        theta = self.direction * math.radians(metrics["heading_change_deg"])
+        if self.kind == "spin":
+            return a * theta / (1.0 + b * metrics["displacement_m"])
+        return a * theta - b * metrics["displacement_m"]

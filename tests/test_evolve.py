@@ -1,0 +1,302 @@
+"""`selfrep evolve`: fitness on known paths, tiny runs end to end, back-ends, resume, errors."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from selfrep_cli.behaviour.locomotion import locomotion_metrics
+from selfrep_cli.brain import load_genome
+from selfrep_cli.evolution.fitness import Fitness
+from selfrep_cli.record import read_messages, topic_counts
+
+TINY = ["debug=evolve"]
+
+
+def path_metrics(com: np.ndarray, heading: np.ndarray, iterations: int = 100) -> dict:
+    time_s = np.linspace(0.0, 10.0, len(com))
+    return locomotion_metrics(time_s, com, heading, iterations, averaging_window_s=1.0)
+
+
+def straight(distance: float, steps: int = 101) -> dict:
+    com = np.stack([np.linspace(0.0, distance, steps), np.zeros(steps)], axis=1)
+    return path_metrics(com, np.zeros(steps))
+
+
+def test_fitness_of_straight_paths_is_signed_by_the_behaviour():
+    forward, backward = straight(0.1), straight(-0.1)
+    signed = Fitness.for_behaviour("auto", "forward")
+    assert signed.kind == "signed"
+    assert signed.score(forward) == pytest.approx(0.01)
+    assert signed.score(backward) == pytest.approx(-0.01)
+    reverse = Fitness.for_behaviour("auto", "backward")
+    assert reverse.score(backward) == pytest.approx(0.01)
+    # Eq. 4.1 as written squares the x progress: backward scores as well as forward.
+    thesis = Fitness.for_behaviour("thesis", "forward", alpha=1.0, beta=1.0)
+    assert thesis.score(forward) == pytest.approx(0.01)
+    assert thesis.score(backward) == pytest.approx(0.01)
+
+
+def test_drift_is_punished():
+    steps = 101
+    com = np.stack([np.linspace(0.0, 0.1, steps), np.linspace(0.0, 0.02, steps)], axis=1)
+    drifting = path_metrics(com, np.zeros(steps))
+    signed = Fitness.for_behaviour("signed", "forward", alpha=1.0, beta=10.0)
+    assert signed.score(drifting) == pytest.approx(0.01 - 10 * 0.02**2)
+    thesis = Fitness.for_behaviour("thesis", "forward", alpha=1.0, beta=1.0)
+    assert thesis.score(drifting) == pytest.approx(0.01 - 0.02**2)
+
+
+def test_a_turn_on_the_spot_scores_its_angle():
+    steps = 101
+    heading = np.radians(np.linspace(0.0, 30.0, steps))
+    turn = path_metrics(np.zeros((steps, 2)), heading)
+    # Each end's heading is its mean over one second: 30° less 1.5° at either end.
+    assert turn["heading_change_deg"] == pytest.approx(27.0, abs=0.5)
+    spin = Fitness.for_behaviour("auto", "anticlockwise")
+    assert spin.kind == "spin"
+    assert spin.score(turn) == pytest.approx(math.radians(turn["heading_change_deg"]))
+    assert Fitness.for_behaviour("auto", "clockwise").score(turn) < 0
+    # Moving the centre of mass 5 cm while turning halves the spin score (β = 20).
+    com = np.stack([np.linspace(0.0, 0.05, steps), np.zeros(steps)], axis=1)
+    moving = path_metrics(com, heading)
+    assert spin.score(moving) == pytest.approx(spin.score(turn) / 2, rel=0.02)
+    linear = Fitness.for_behaviour("turn", "anticlockwise", beta=10.0)
+    assert linear.score(moving) == pytest.approx(spin.score(turn) - 0.5, rel=0.02)
+
+
+def summary(run: Path) -> dict:
+    return json.loads((run / "summary.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def serial_run(tmp_path_factory) -> Path:
+    from selfrep_cli.cli.app import main
+
+    out = tmp_path_factory.mktemp("evolve") / "serial"
+    assert main(["evolve", "--out", str(out), *TINY, "evolve.backend=serial"]) == 0
+    return out
+
+
+def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: Path):
+    s = summary(serial_run)
+    assert s["strategy"]["generations"] == 2 and s["timing"]["evaluations"] == 1 + 2 * 4
+    assert s["evolved"]["fitness"] >= s["start"]["fitness"]
+    # The frozen genome scores what the evolution measured when manoeuvre's rollout
+    # replays it.
+    assert s["evolved"]["replayed_fitness"] == pytest.approx(s["evolved"]["fitness"], abs=1e-12)
+    for name in ("genome.json", "start_genome.json", "checkpoint.pkl", "generations.csv"):
+        assert (serial_run / name).is_file(), name
+    for fig in ("fitness", "paths", "freerun"):
+        assert (serial_run / "figures" / f"{fig}.png").is_file()
+    assert s["evolved_free_run"]["in_words"]
+    assert s["timing"]["real_time_factor"] > 1
+    counts = topic_counts(serial_run / "log.mcap")
+    assert counts["/evolve/generation"] == 2
+    assert {"/scene", "/tf", "/organism/pose", "/joints"} <= set(counts)
+    gens = [m.data for m in read_messages(serial_run / "log.mcap", ["/evolve/generation"])]
+    assert [g["generation"] for g in gens] == [1, 2]  # 0 is the starting genome
+    assert all(g["best"] >= g["mean"] >= g["worst"] for g in gens)
+
+
+def test_the_evolved_genome_replays_in_manoeuvre(selfrep, serial_run: Path, tmp_path):
+    genome = load_genome(serial_run / "genome.json")
+    assert genome.training["evolved"]["generations"] == 2
+    assert genome.signal == load_genome(serial_run / "start_genome.json").signal
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--genome",
+        str(serial_run / "genome.json"),
+        "--iterations",
+        "20",
+        "--out",
+        str(tmp_path / "replay"),
+        "camera_rate_hz=0",
+    )
+    assert code == 0, err
+    replayed = summary(tmp_path / "replay")["metrics"]["progress_per_100_iterations_m"]
+    assert replayed == pytest.approx(
+        summary(serial_run)["evolved"]["progress_per_100_iterations_m"], abs=1e-12
+    )
+
+
+def test_a_local_pool_gives_the_serial_result(selfrep, serial_run: Path, tmp_path):
+    out = tmp_path / "local"
+    code, _, err = selfrep("evolve", "--out", str(out), *TINY, "evolve.workers=2")
+    assert code == 0, err
+    assert summary(out)["backend"] == {"name": "local", "workers": 2, "ray_address": None}
+    assert (out / "genome.json").read_bytes() == (serial_run / "genome.json").read_bytes()
+    assert summary(out)["evolved"]["fitness"] == summary(serial_run)["evolved"]["fitness"]
+
+
+def test_ray_gives_the_local_result(selfrep, serial_run: Path, tmp_path):
+    pytest.importorskip("ray", reason="make test installs the [ray] extra")
+    out = tmp_path / "ray"
+    code, _, err = selfrep("evolve", "--out", str(out), *TINY, "evolve.backend=ray")
+    assert code == 0, err
+    assert (out / "genome.json").read_bytes() == (serial_run / "genome.json").read_bytes()
+
+
+def _selfrep_process(*args: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "selfrep_cli.cli.app", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "CI": "1"},
+    )
+
+
+def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
+    args = [*TINY, "--generations", "12", "evolve.backend=serial"]
+    whole = tmp_path / "whole"
+    assert selfrep("evolve", "--out", str(whole), *args)[0] == 0
+
+    cut = tmp_path / "cut"
+    proc = _selfrep_process("evolve", "--out", str(cut), *args)
+    deadline = time.monotonic() + 120
+    while not (cut / "checkpoint.pkl").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (cut / "summary.json").exists(), "the run ended before it was killed"
+
+    code, _, err = selfrep("evolve", "--resume", str(cut))
+    assert code == 0, err
+    assert (cut / "genome.json").read_bytes() == (whole / "genome.json").read_bytes()
+    resumed, uninterrupted = summary(cut), summary(whole)
+    assert resumed["evolved"]["fitness"] == uninterrupted["evolved"]["fitness"]
+    assert resumed["timing"]["evaluations"] == uninterrupted["timing"]["evaluations"]
+    # The killed run's log is kept; the new one holds every generation.
+    assert (cut / "log.interrupted-1.mcap").is_file()
+    assert topic_counts(cut / "log.mcap")["/evolve/generation"] == 12
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["evolve.population=1"], "evolve.population must be at least 2"),
+        (["evolve.sigma0=0"], "evolve.sigma0 must be a positive number"),
+        (["evolve.sigma0=-0.1"], "evolve.sigma0 must be a positive number"),
+        (["evolve.backend=mpi"], "evolve.backend must be one of serial, local, ray"),
+        (["fitness.kind=speed"], "fitness.kind must be one of"),
+        (["fitness.kind=spin"], "scores turns"),
+        (["evolve.start=random"], "evolve.start must be one of trained, scratch"),
+        (["evolve.workers=0"], "evolve.workers must be 1 to 1024"),
+        (["evolve.ray_address=127.0.0.1:1"], "it needs evolve.backend=ray"),
+        (["--generations", "0"], "evolve.generations must be 1 to 100000"),
+    ],
+)
+def test_bad_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
+    code, _, err = selfrep("evolve", "--out", str(tmp_path / "bad"), *TINY, *args)
+    assert code == 2
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "bad").exists()  # a refused run leaves nothing behind
+
+
+def test_an_unreachable_ray_cluster_is_refused_quickly(selfrep, tmp_path):
+    pytest.importorskip("ray", reason="make test installs the [ray] extra")
+    started = time.monotonic()
+    code, _, err = selfrep(
+        "evolve",
+        *TINY,
+        "evolve.backend=ray",
+        "evolve.ray_address=127.0.0.1:1",
+        "--out",
+        str(tmp_path / "r"),
+    )
+    assert code == 2 and "nothing answers there" in err
+    assert time.monotonic() - started < 30
+
+
+def test_a_genome_of_the_wrong_shape_is_refused(selfrep, serial_run, tmp_path):
+    code, _, err = selfrep(
+        "evolve",
+        "--genome",
+        str(serial_run / "genome.json"),
+        "--modules",
+        "5",
+        *TINY,
+        "--out",
+        str(tmp_path / "g"),
+    )
+    assert code == 2 and "drives 3 servos, but a 5-module body has 4" in err
+
+
+def test_resume_refuses_what_is_not_a_stopped_evolve_run(selfrep, tiny_run, serial_run, tmp_path):
+    code, _, err = selfrep("evolve", "--resume", str(tmp_path / "nowhere"))
+    assert code == 2 and "no such directory" in err
+    code, _, err = selfrep("evolve", "--resume", str(tiny_run))
+    assert code == 2 and "a train-cpg run, not an evolve run" in err
+    code, _, err = selfrep("evolve", "--resume", str(serial_run), "evolve.sigma0=0.5")
+    assert code == 2 and "--resume continues a run with the config it started with" in err
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    (broken / "checkpoint.pkl").write_bytes(b"not a pickle")
+    (broken / ".hydra").mkdir()
+    for name in ("overrides.yaml", "hydra.yaml", "config.yaml"):
+        (broken / ".hydra" / name).write_text((serial_run / ".hydra" / name).read_text())
+    code, _, err = selfrep("evolve", "--resume", str(broken))
+    assert code == 2 and "is unreadable" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.fixture(scope="module")
+def task(serial_run: Path):
+    from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.evolution.backends import EvaluationTask
+    from selfrep_cli.world import FrictionModel, PhysicsSettings
+
+    spec = RolloutSpec(
+        BodyGenotype.chain(4, ModuleGene(), ServoGene()),
+        PhysicsSettings(),
+        FrictionModel(),
+        manoeuvre_plan("forward", 3),
+        lag_periods=1 / 3,
+        tick_steps=24,
+        iterations=20,
+    )
+    genome = load_genome(serial_run / "start_genome.json")
+    return EvaluationTask(spec, genome, Fitness.for_behaviour("auto", "forward"))
+
+
+def test_a_reset_world_scores_like_a_new_one(task):
+    from selfrep_cli.evolution.backends import evaluate_candidate
+    from selfrep_cli.world import World
+
+    x = task.base.flat_weights()
+    other = x + 0.01 * np.random.default_rng(0).standard_normal(x.size)
+    with (
+        World(task.spec.physics, task.spec.friction) as used,
+        World(task.spec.physics, task.spec.friction) as fresh,
+    ):
+        evaluate_candidate(task, used, other)
+        assert evaluate_candidate(task, used, x) == evaluate_candidate(task, fresh, x)
+
+
+def test_a_worker_error_or_death_fails_the_evaluation_never_hangs(task):
+    from selfrep_cli.evolution.backends import LocalPoolEvaluator
+
+    pool = LocalPoolEvaluator(task, workers=2)
+    try:
+        with pytest.raises(ValueError, match="weights for a genome with"):
+            pool.evaluate([np.zeros(3)])  # the worker's own error comes back
+        x = task.base.flat_weights()
+        futures = [pool.pool.submit(time.sleep, 30), pool.pool.submit(time.sleep, 30)]
+        time.sleep(0.5)
+        for pid in list(pool.pool._processes):
+            os.kill(pid, signal.SIGKILL)
+        with pytest.raises(RuntimeError, match="worker process died"):
+            pool.evaluate([x])
+        del futures
+    finally:
+        pool.close()
