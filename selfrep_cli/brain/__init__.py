@@ -1,16 +1,39 @@
-"""Networks (torch for training, numpy for control), their training and the genome file."""
+"""Networks (torch for training, numpy for control), their training and the genome file.
+
+Names that need torch (the torch networks, training) are imported on first use, so that a
+command that only runs a genome (a replay, an evolve worker) never pays torch's import.
+"""
+
+from importlib import import_module
+from typing import Any
 
 from selfrep_cli.brain.freerun import free_run
-from selfrep_cli.brain.ftdnn import FocusedTDNN, FtdnnTopology, NumpyFtdnn
+from selfrep_cli.brain.ftdnn import FtdnnTopology, NumpyFtdnn
 from selfrep_cli.brain.genome import Genome, load_genome
-from selfrep_cli.brain.judge import JUDGE_PERIODS, FreeRunJudgement, judge_free_run, select_genome
-from selfrep_cli.brain.lrn import LayeredRecurrent, LrnTopology, NumpyLrn
-from selfrep_cli.brain.recipe import GenomeRecipe, train_genome, untrained_genome
+from selfrep_cli.brain.judge import JUDGE_PERIODS, FreeRunJudgement, judge_free_run
+from selfrep_cli.brain.lrn import LrnTopology, NumpyLrn
+from selfrep_cli.brain.recipe import EpochReport, GenomeRecipe, TrainSettings
 from selfrep_cli.brain.scaling import MinMaxScaling
-from selfrep_cli.brain.training import TrainSettings, train_network
+
+_NEEDS_TORCH = {
+    "FocusedTDNN": "selfrep_cli.brain.ftdnn_torch",
+    "LayeredRecurrent": "selfrep_cli.brain.lrn_torch",
+    "train_network": "selfrep_cli.brain.training",
+    "train_genome": "selfrep_cli.brain.make_genome",
+    "untrained_genome": "selfrep_cli.brain.make_genome",
+    "select_genome": "selfrep_cli.brain.make_genome",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _NEEDS_TORCH:
+        return getattr(import_module(_NEEDS_TORCH[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "JUDGE_PERIODS",
+    "EpochReport",
     "FocusedTDNN",
     "FreeRunJudgement",
     "FtdnnTopology",

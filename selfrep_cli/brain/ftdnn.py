@@ -4,10 +4,10 @@ A two-layer feedforward network with a tapped delay line on its input: per servo
 current angle and `delays` past angles go in, the next target angle of every servo comes
 out. With `delays = 0` it is the plain MLP the thesis compares against.
 
-Two forms of one network: `FocusedTDNN` (torch, for training) works on scaled values;
-`NumpyFtdnn` (for control loops, called every control step) takes and returns radians
-with the scaling folded into its weights, because a tiny torch call costs more than a
-physics step.
+Two forms of one network: `FocusedTDNN` (torch, for training, in ftdnn_torch.py) works
+on scaled values; `NumpyFtdnn` here (for control loops, called every control step) takes
+and returns radians with the scaling folded into its weights, because a tiny torch call
+costs more than a physics step. Running a genome never imports torch.
 """
 
 from __future__ import annotations
@@ -15,8 +15,6 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-import torch
-from torch import nn
 
 from selfrep_cli.brain.scaling import MinMaxScaling
 from selfrep_cli.errors import UserError
@@ -42,35 +40,6 @@ class FtdnnTopology:
 
     def as_dict(self) -> dict[str, int]:
         return asdict(self)
-
-
-class FocusedTDNN(nn.Module):
-    """tanh hidden layer, linear output; input is the flattened (servo, tap) window."""
-
-    def __init__(self, topology: FtdnnTopology) -> None:
-        super().__init__()
-        self.topology = topology
-        self.hidden = nn.Linear(topology.inputs, topology.hidden)
-        self.output = nn.Linear(topology.hidden, topology.servos)
-
-    def forward(self, taps: torch.Tensor) -> torch.Tensor:
-        return self.output(torch.tanh(self.hidden(taps.flatten(start_dim=-2))))
-
-    def weights(self) -> dict[str, np.ndarray]:
-        return {
-            "W1": self.hidden.weight.detach().cpu().numpy().astype(float),
-            "b1": self.hidden.bias.detach().cpu().numpy().astype(float),
-            "W2": self.output.weight.detach().cpu().numpy().astype(float),
-            "b2": self.output.bias.detach().cpu().numpy().astype(float),
-        }
-
-    def load_weights(self, weights: dict[str, np.ndarray]) -> None:
-        dtype = self.hidden.weight.dtype
-        with torch.no_grad():
-            self.hidden.weight.copy_(torch.as_tensor(weights["W1"], dtype=dtype))
-            self.hidden.bias.copy_(torch.as_tensor(weights["b1"], dtype=dtype))
-            self.output.weight.copy_(torch.as_tensor(weights["W2"], dtype=dtype))
-            self.output.bias.copy_(torch.as_tensor(weights["b2"], dtype=dtype))
 
 
 class NumpyFtdnn:

@@ -11,14 +11,18 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from selfrep_cli.brain.ftdnn import FocusedTDNN, FtdnnTopology, NumpyFtdnn
-from selfrep_cli.brain.lrn import LayeredRecurrent, LrnTopology, NumpyLrn, lrn_weight_shapes
+from selfrep_cli.brain.ftdnn import FtdnnTopology, NumpyFtdnn
+from selfrep_cli.brain.lrn import LrnTopology, NumpyLrn, lrn_weight_shapes
 from selfrep_cli.brain.scaling import MinMaxScaling
 from selfrep_cli.errors import UserError
+
+if TYPE_CHECKING:  # torch is imported only where a genome is trained
+    from selfrep_cli.brain.ftdnn_torch import FocusedTDNN
+    from selfrep_cli.brain.lrn_torch import LayeredRecurrent
 
 FORMAT = "selfrep-genome"
 VERSION = 1
@@ -46,7 +50,7 @@ class Genome:
         signal: dict[str, Any],
         training: dict[str, Any],
     ) -> Genome:
-        if isinstance(model, LayeredRecurrent):
+        if isinstance(model.topology, LrnTopology):
             kind = "lrn"
         else:
             kind = "mlp" if model.topology.delays == 0 else "ftdnn"
@@ -89,6 +93,9 @@ class Genome:
 
     def torch_model(self) -> FocusedTDNN | LayeredRecurrent:
         import torch
+
+        from selfrep_cli.brain.ftdnn_torch import FocusedTDNN
+        from selfrep_cli.brain.lrn_torch import LayeredRecurrent
 
         model_type = LayeredRecurrent if self.kind == "lrn" else FocusedTDNN
         model = model_type(self.topology).to(torch.float64)

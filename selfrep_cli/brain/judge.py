@@ -1,15 +1,8 @@
-"""Does a trained genome hold its trained wave closed loop? And training until one does.
-
-Whether a trained network keeps oscillating closed loop depends on its initial weights
-(train-cpg's free runs show it), and the thesis tunes its circuits by "initialising with
-different Gaussian samples". `select_genome` trains from seed, seed+1, … and keeps the
-first genome whose own free run is its trained wave; the test never looks at physics.
-"""
+"""Does a genome hold its trained wave closed loop? Its free run, measured."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -17,8 +10,6 @@ import numpy as np
 
 from selfrep_cli.brain.freerun import free_run
 from selfrep_cli.brain.genome import Genome
-from selfrep_cli.brain.recipe import GenomeRecipe, train_genome
-from selfrep_cli.brain.training import EpochReport
 from selfrep_cli.signals import WaveSpec, fundamental_period, generate
 from selfrep_cli.signals.oscillation import (
     OscillationReport,
@@ -87,34 +78,3 @@ def judge_free_run(
         measure_oscillation(generated, servo_limit=limit),
         measure_oscillation(target, servo_limit=limit),
     )
-
-
-def select_genome(
-    recipe: GenomeRecipe,
-    attempts: int,
-    on_epoch: Callable[[EpochReport], None] | None = None,
-) -> tuple[Genome, list[dict[str, Any]]]:
-    """Train from seed, seed+1, … (at most `attempts`) and keep the first genome that
-    holds its trained wave over JUDGE_PERIODS, seeded as a controller seeds it (the
-    noise-free wave). Every attempt is reported; if none holds, the last is returned and
-    the report says so. `on_epoch` sees the first attempt's epochs."""
-    tried: list[dict[str, Any]] = []
-    for k in range(attempts):
-        seeded = replace(recipe, seed=recipe.seed + k)
-        genome, _, _ = train_genome(seeded, on_epoch if k == 0 else None)
-        judged = judge_free_run(genome, seeded.wave, JUDGE_PERIODS)
-        match = judged.match
-        tried.append(
-            {
-                "seed": seeded.seed,
-                "verdict": judged.oscillation.verdict,
-                "holds_the_trained_wave": match["matches_target"],
-                "period_error": match["period_error"],
-                "lag_error_ticks": match["lag_error"],
-                "amplitude_error": match["amplitude_error"],
-                "within_servo_range": judged.oscillation.within_limit,
-            }
-        )
-        if judged.holds_the_wave:
-            break
-    return genome, tried

@@ -1,32 +1,59 @@
-"""How to make a genome: the wave, the network, the training, and the training itself.
+"""How to make a genome: the wave, the network, the training settings and the seed.
 
-Every command that needs a trained brain (train-cpg, manoeuvre, compare-lrn-mlp, evolve,
-replicate) trains it through `train_genome`, so that a genome trained by one command is
-the genome any other would train from the same recipe and seed.
+Plain dataclasses, free of torch, so that parsing a config or replaying a genome never
+imports it; make_genome.py turns a recipe into a genome.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import numpy as np
-import torch
-
-from selfrep_cli.brain.ftdnn import FocusedTDNN, FtdnnTopology
-from selfrep_cli.brain.genome import Genome
-from selfrep_cli.brain.lrn import LayeredRecurrent, LrnTopology
-from selfrep_cli.brain.scaling import MinMaxScaling
-from selfrep_cli.brain.training import EpochReport, TrainSettings, train_network
+from selfrep_cli.brain.ftdnn import FtdnnTopology
+from selfrep_cli.brain.lrn import LrnTopology
 from selfrep_cli.errors import UserError
-from selfrep_cli.signals import (
-    WaveSpec,
-    fundamental_period,
-    generate,
-    tapped_delay_samples,
-    wave_to_dict,
-)
+from selfrep_cli.signals import WaveSpec, wave_to_dict
+
+METHODS = ("lm", "br", "adam", "lbfgs")
+
+
+@dataclass(frozen=True)
+class TrainSettings:
+    method: str = "lm"
+    epochs: int = 200
+    lr: float = 0.01
+    mu: float = 1e-3
+    mu_dec: float = 0.1
+    mu_inc: float = 10.0
+    mu_max: float = 1e10
+
+    def validate(self) -> None:
+        if self.method not in METHODS:
+            raise UserError(
+                f"train.method must be one of {', '.join(METHODS)}, got {self.method!r}"
+            )
+        if self.epochs < 1:
+            raise UserError(f"train.epochs must be at least 1, got {self.epochs}")
+        if self.lr <= 0:
+            raise UserError(f"train.lr must be positive, got {self.lr}")
+        if not 0 < self.mu_dec < 1 < self.mu_inc:
+            raise UserError("train.mu_dec must be in (0, 1) and train.mu_inc above 1")
+        if not 0 < self.mu <= self.mu_max < float("inf"):
+            raise UserError(
+                f"train.mu must satisfy 0 < mu ≤ mu_max < ∞, got mu={self.mu}, mu_max={self.mu_max}"
+            )
+
+
+@dataclass(frozen=True)
+class EpochReport:
+    """MSE in the network's scaled units after `epoch` epochs (epoch 0 is the start)."""
+
+    epoch: int
+    train_mse: float
+    val_mse: float | None
+
+
+EpochCallback = Callable[[EpochReport], None]
 
 
 @dataclass(frozen=True)
@@ -47,86 +74,3 @@ class GenomeRecipe:
     def signal_record(self) -> dict:
         """The training signal as the genome file keeps it."""
         return {"name": self.signal_name, **wave_to_dict(self.wave), "dt": self.dt}
-
-
-def _tensor(x: np.ndarray) -> torch.Tensor:
-    return torch.as_tensor(x, dtype=torch.float64)
-
-
-def _model(topology: FtdnnTopology | LrnTopology) -> FocusedTDNN | LayeredRecurrent:
-    if isinstance(topology, LrnTopology):
-        return LayeredRecurrent(topology).to(torch.float64)
-    return FocusedTDNN(topology).to(torch.float64)
-
-
-def _trajectory(recipe: GenomeRecipe) -> np.ndarray:
-    period = fundamental_period(recipe.wave)
-    steps = math.ceil(recipe.train_periods * period) + recipe.topology.delays + 1
-    return generate(recipe.wave, steps, seed=recipe.seed)
-
-
-def train_genome(
-    recipe: GenomeRecipe,
-    on_epoch: Callable[[EpochReport], None] | None = None,
-) -> tuple[Genome, list[EpochReport], np.ndarray]:
-    """Train a genome on the recipe's wave; returns it, its history and the trajectory."""
-    torch.manual_seed(recipe.seed)
-    topo = recipe.topology
-    trajectory = _trajectory(recipe)
-    scaling = MinMaxScaling.fit(trajectory)
-    recurrent = isinstance(topo, LrnTopology)
-
-    def samples(traj: np.ndarray) -> tuple[torch.Tensor, torch.Tensor]:
-        if recurrent:  # the whole sequence in, the sequence one step later out
-            scaled = _tensor(scaling.scale(traj))
-            return scaled[:-1], scaled[1:]
-        taps, targets = tapped_delay_samples(traj, topo.delays)
-        return _tensor(scaling.scale(taps, servo_axis=1)), _tensor(scaling.scale(targets))
-
-    train = samples(trajectory)
-    # A periodic wave repeats itself, so a held-out tail of it would only repeat training
-    # samples. Validation samples the same wave half a step off the training grid instead.
-    val_steps = max(round(len(trajectory) * recipe.val_fraction), topo.delays + 2)
-    val = (
-        samples(generate(recipe.wave, val_steps, seed=recipe.seed + 1, start=0.5))
-        if recipe.val_fraction > 0
-        else None
-    )
-
-    model = _model(topo)
-    history = train_network(model, train, val, recipe.settings, on_epoch)
-    final = history[-1]
-    if not math.isfinite(final.train_mse):
-        raise UserError(
-            f"training diverged (MSE {final.train_mse}) with train.method={recipe.settings.method}"
-            f"; lower train.lr"
-        )
-    genome = Genome.from_model(
-        model,
-        scaling,
-        recipe.wave.servo_limit,
-        signal=recipe.signal_record(),
-        training={
-            "method": recipe.settings.method,
-            "epochs_run": final.epoch,
-            "seed": recipe.seed,
-            "train_mse": final.train_mse,
-            "val_mse": final.val_mse,
-        },
-    )
-    return genome, history, trajectory
-
-
-def untrained_genome(recipe: GenomeRecipe) -> Genome:
-    """The recipe's network at its initial weights (seeded), with the wave's scaling and
-    signal: the starting point of an evolution from scratch."""
-    torch.manual_seed(recipe.seed)
-    scaling = MinMaxScaling.fit(_trajectory(recipe))
-    training = {"method": "none", "epochs_run": 0, "seed": recipe.seed}
-    return Genome.from_model(
-        _model(recipe.topology),
-        scaling,
-        recipe.wave.servo_limit,
-        signal=recipe.signal_record(),
-        training=training,
-    )

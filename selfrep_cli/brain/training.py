@@ -15,48 +15,7 @@ import torch
 from torch import nn
 from torch.func import functional_call, jacfwd
 
-from selfrep_cli.errors import UserError
-
-METHODS = ("lm", "br", "adam", "lbfgs")
-
-
-@dataclass(frozen=True)
-class TrainSettings:
-    method: str = "lm"
-    epochs: int = 200
-    lr: float = 0.01
-    mu: float = 1e-3
-    mu_dec: float = 0.1
-    mu_inc: float = 10.0
-    mu_max: float = 1e10
-
-    def validate(self) -> None:
-        if self.method not in METHODS:
-            raise UserError(
-                f"train.method must be one of {', '.join(METHODS)}, got {self.method!r}"
-            )
-        if self.epochs < 1:
-            raise UserError(f"train.epochs must be at least 1, got {self.epochs}")
-        if self.lr <= 0:
-            raise UserError(f"train.lr must be positive, got {self.lr}")
-        if not 0 < self.mu_dec < 1 < self.mu_inc:
-            raise UserError("train.mu_dec must be in (0, 1) and train.mu_inc above 1")
-        if not 0 < self.mu <= self.mu_max < float("inf"):
-            raise UserError(
-                f"train.mu must satisfy 0 < mu ≤ mu_max < ∞, got mu={self.mu}, mu_max={self.mu_max}"
-            )
-
-
-@dataclass(frozen=True)
-class EpochReport:
-    """MSE in the network's scaled units after `epoch` epochs (epoch 0 is the start)."""
-
-    epoch: int
-    train_mse: float
-    val_mse: float | None
-
-
-EpochCallback = Callable[[EpochReport], None]
+from selfrep_cli.brain.recipe import EpochCallback, EpochReport, TrainSettings
 
 
 def _mse(model: nn.Module, x: torch.Tensor, y: torch.Tensor) -> float:

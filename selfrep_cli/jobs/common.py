@@ -60,9 +60,8 @@ def start_run(parse: Callable[[DictConfig], T], cfg: DictConfig) -> tuple[Path, 
     """Validate a job's config before it writes anything, then prepare its run directory.
 
     A refused config leaves no half-made run behind (the UserError goes on to the CLI);
-    an accepted one gets `figures/`, and torch runs single-threaded for tiny networks.
+    an accepted one gets `figures/`.
     """
-    single_threaded_torch()
     run_dir = run_directory()
     try:
         parts = parse(cfg)
@@ -160,11 +159,3 @@ def progress_bar(description: str, total: int):
     ) as progress:
         task = progress.add_task(description, total=total)
         yield lambda n=1: progress.advance(task, n)
-
-
-def single_threaded_torch() -> None:
-    """Our networks have tens of weights: torch's thread pool only adds overhead (a 106×106
-    inverse took 18 ms on two threads), and one thread keeps runs deterministic."""
-    import torch
-
-    torch.set_num_threads(1)

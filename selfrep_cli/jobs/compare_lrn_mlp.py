@@ -38,7 +38,6 @@ from selfrep_cli.jobs.common import (
     console,
     progress_bar,
     run_metadata,
-    single_threaded_torch,
     start_run,
     write_json,
 )
@@ -142,7 +141,6 @@ def drive_forward(genome: Genome, iterations: int) -> float:
 
 def run_task(task: Task) -> dict[str, Any]:
     """Train, free-run and measure one network on one dataset with one seed."""
-    single_threaded_torch()
     genome, history, trajectory = train_genome(task.parts)
     judged = judge_free_run(genome, task.parts.wave, task.parts.freerun_periods, trajectory)
     osc, target = judged.oscillation, judged.target_oscillation

@@ -23,8 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.figures import plot_fitness_curve, plot_free_run, plot_paths
 from selfrep_cli.behaviour import Rollout, rollout
-from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run, select_genome
-from selfrep_cli.brain.recipe import untrained_genome
+from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.backends import (
     BACKENDS,
@@ -108,6 +107,8 @@ def _config_yaml(cfg: DictConfig) -> str:
 
 
 def _start_genome(parts: EvolveParts, log: RunLog) -> tuple[Genome, list[dict[str, Any]]]:
+    from selfrep_cli.brain import select_genome, untrained_genome  # torch, only to train
+
     rp = parts.rollout
     if rp.genome is not None:
         return rp.genome, []

@@ -19,7 +19,7 @@ from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_path
 from selfrep_cli.behaviour import ManoeuvrePlan, Rollout, rollout
-from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run, select_genome
+from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
@@ -190,6 +190,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, rp.seed)) as log:
         genome, attempts = rp.genome, []
         if genome is None:
+            from selfrep_cli.brain import select_genome  # torch: a replay never imports it
+
             genome, attempts = select_genome(
                 rp.recipe, rp.genome_attempts, loss_logger(log, epoch_seconds=0.0)
             )

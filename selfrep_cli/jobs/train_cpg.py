@@ -18,8 +18,7 @@ from omegaconf import DictConfig
 from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_free_run, plot_mse_curve
-from selfrep_cli.brain import Genome, GenomeRecipe, judge_free_run, train_genome
-from selfrep_cli.brain.training import EpochReport
+from selfrep_cli.brain import EpochReport, Genome, GenomeRecipe, judge_free_run, train_genome
 from selfrep_cli.jobs.common import console, progress_bar, run_metadata, start_run, write_json
 from selfrep_cli.jobs.parts import parse_recipe
 from selfrep_cli.record import RunLog

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from selfrep_cli.brain.training import EpochReport
+from selfrep_cli.brain import EpochReport
 from selfrep_cli.record.schemas import TRAIN_LOSS
 from selfrep_cli.record.writer import RunLog
 
