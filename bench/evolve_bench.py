@@ -1,0 +1,96 @@
+"""Evolve's throughput: rollouts per second on 1 and 2 workers, and a rollout's speed.
+
+Both pools evaluate the same candidates (a trained 3-servo genome and perturbations of it,
+as a generation of CMA-ES would) on the same 100-iteration rollout, after a warm-up batch
+that starts the workers; the ratio says how well the second core is used. A rollout's
+simulated seconds per wall second is measured in one process for 4 and 6 modules.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from bench.loop_bench import _genome
+from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.evolution.backends import EvaluationTask, LocalPoolEvaluator, SerialEvaluator
+from selfrep_cli.evolution.fitness import Fitness
+from selfrep_cli.signals import WaveSpec, wave_to_dict
+from selfrep_cli.world import FrictionModel, PhysicsSettings
+
+CANDIDATES = 24
+ROUNDS = 3
+
+
+def _task(modules: int) -> EvaluationTask:
+    trained, _ = _genome(modules - 1)
+    wave = WaveSpec(servos=modules - 1, lag=0, noise=0.02)  # the wave _genome trains on
+    genome = replace(trained, signal=wave_to_dict(wave))
+    spec = RolloutSpec(
+        BodyGenotype.chain(modules, ModuleGene(), ServoGene()),
+        PhysicsSettings(),
+        FrictionModel(),
+        manoeuvre_plan("forward", modules - 1),
+        lag_periods=1 / max(modules - 1, 3),
+        tick_steps=24,
+        iterations=100,
+    )
+    return EvaluationTask(spec, genome, Fitness.for_behaviour("auto", "forward"))
+
+
+def _candidates(task: EvaluationTask) -> list[np.ndarray]:
+    x0 = task.base.flat_weights()
+    rng = np.random.default_rng(0)
+    return [x0 + 0.01 * rng.standard_normal(x0.size) for _ in range(CANDIDATES)]
+
+
+def _rate(evaluator, candidates: list[np.ndarray]) -> float:
+    evaluator.evaluate(candidates[:4])  # warm-up: workers started, worlds built
+    start = time.perf_counter()
+    for _ in range(ROUNDS):
+        evaluator.evaluate(candidates)
+    return ROUNDS * len(candidates) / (time.perf_counter() - start)
+
+
+def run() -> list[dict[str, Any]]:
+    task = _task(4)
+    candidates = _candidates(task)
+    rates = {}
+    for workers in (1, 2):
+        pool = LocalPoolEvaluator(task, workers)
+        try:
+            rates[workers] = _rate(pool, candidates)
+        finally:
+            pool.close()
+    results = [
+        {
+            "name": "evolve_local_pool_4_modules",
+            "figures": {
+                "rollouts_per_s_1_worker": rates[1],
+                "rollouts_per_s_2_workers": rates[2],
+            },
+            "ratio_name": "2 workers / 1 worker, rollouts per second (goal ≥ 1.9)",
+            "ratio": rates[2] / rates[1],
+        }
+    ]
+    speeds = {}
+    for modules in (4, 6):
+        task = _task(modules)
+        serial = SerialEvaluator(task)
+        try:
+            speeds[modules] = _rate(serial, _candidates(task)[:8]) * task.spec.iterations * 0.1
+        finally:
+            serial.close()
+    results.append(
+        {
+            "name": "rollout_simulated_s_per_wall_s",
+            "figures": {"4_modules": speeds[4], "6_modules": speeds[6]},
+            "ratio_name": "6 modules / 4 modules, simulated seconds per wall second",
+            "ratio": speeds[6] / speeds[4],
+        }
+    )
+    return results
