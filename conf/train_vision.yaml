@@ -11,10 +11,10 @@ hydra:
 
 seed: 0
 camera:
-  width: 64
-  height: 64
+  width: 128
+  height: 128
   fov_deg: 60.0
 vision:
   threshold: below-background
-  scenes_per_class: 200
+  scenes_per_class: 400
   held_out: 0.3

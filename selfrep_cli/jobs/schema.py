@@ -237,7 +237,7 @@ class CompareConfig(TrainCpgConfig):
 @dataclass
 class VisionSettings:
     threshold: str = "below-background"
-    scenes_per_class: int = 200
+    scenes_per_class: int = 400
     held_out: float = 0.3
     ridge: float = 1e-3
     min_distance: float = 0.3

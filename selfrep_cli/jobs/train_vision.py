@@ -32,9 +32,9 @@ from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.schemas import VISION_SAMPLE
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
-from selfrep_cli.vision.features import EMPTY, region_features
+from selfrep_cli.vision.pipeline import look
 from selfrep_cli.vision.scenes import CLASSES, GROUPS, Scene, SceneMaker
-from selfrep_cli.vision.segment import THRESHOLDS, greyscale, largest_region, segment
+from selfrep_cli.vision.segment import THRESHOLDS
 
 COMMAND = "train-vision"
 
@@ -48,17 +48,15 @@ class Seen:
     iou: float | None
 
 
-def look(scene: Scene, camera: CameraSpec, threshold: str) -> Seen:
-    """The pipeline on one image: grey → threshold → largest region → features, bearing."""
-    region = largest_region(segment(greyscale(scene.rgb), threshold))
-    if region is None:
-        return Seen(scene, EMPTY.copy(), None, None, 0.0 if scene.truth.any() else None)
-    feats = region_features(region)
+def see(scene: Scene, camera: CameraSpec, threshold: str) -> Seen:
+    """The pipeline on one rendered scene, with the segmentation scored against the
+    renderer's own object mask."""
+    view = look(scene.rgb, camera, threshold)
     iou = None
     if scene.truth.any():
-        got = region.astype(bool)
+        got = view.region.astype(bool) if view.region is not None else np.zeros_like(scene.truth)
         iou = float((got & scene.truth).sum() / (got | scene.truth).sum())
-    return Seen(scene, feats.vector, region, camera.bearing_of_column(feats.centroid_column), iou)
+    return Seen(scene, view.features, view.region, view.bearing, iou)
 
 
 def parse(cfg: DictConfig) -> tuple[CameraSpec, DictConfig]:
@@ -93,7 +91,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         try:
             with progress_bar("render", len(labels)) as advance:
                 for i in order:
-                    seen.append(look(maker.scene(labels[i]), camera, v.threshold))
+                    seen.append(see(maker.scene(labels[i]), camera, v.threshold))
                     advance(1)
         finally:
             maker.close()

@@ -13,8 +13,10 @@ from selfrep_cli.errors import UserError
 
 @dataclass(frozen=True)
 class CameraSpec:
-    width: int = 64
-    height: int = 64
+    # 128 px: at 64 px a module 1.5 m away spans 4 pixels, and the classifier stays under
+    # its accuracy goal on some seeds (README, train-vision).
+    width: int = 128
+    height: int = 128
     fov_deg: float = 60.0
     near: float = 0.02
     far: float = 5.0

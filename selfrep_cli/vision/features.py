@@ -20,6 +20,8 @@ FEATURE_NAMES = (
     *NORMALISED,
     *(f"hu{i}" for i in range(1, 8)),
     "area_share",
+    "relative_grey",
+    "relative_grey_spread",
 )
 EMPTY = np.zeros(len(FEATURE_NAMES))
 
@@ -31,12 +33,24 @@ class RegionFeatures:
     area_share: float
 
 
+def _brightness(region: np.ndarray, grey: np.ndarray | None) -> list[float]:
+    if grey is None:
+        return [0.0, 0.0]
+    inside = grey[region.astype(bool)].astype(float)
+    outside = grey[~region.astype(bool)].astype(float)
+    reference = float(np.median(outside)) if outside.size else 255.0
+    reference = max(reference, 1.0)
+    return [float(inside.mean()) / reference, float(inside.std()) / reference]
+
+
 def _signed_log(x: float) -> float:
     return math.copysign(math.log10(abs(x) + 1e-12) + 12.0, x) if x else 0.0
 
 
-def region_features(region: np.ndarray) -> RegionFeatures:
-    """Features of one binary region (uint8 0/1)."""
+def region_features(region: np.ndarray, grey: np.ndarray | None = None) -> RegionFeatures:
+    """Features of one binary region (uint8 0/1); with the greyscale image it came from,
+    also the region's brightness against the rest of the image (mean and spread, as ratios
+    to the rest's median, so that the light's strength cancels out)."""
     m = cv2.moments(region, binaryImage=True)
     area = m["m00"]
     contours, _ = cv2.findContours(region, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
@@ -50,5 +64,6 @@ def region_features(region: np.ndarray) -> RegionFeatures:
         + [m[k] for k in NORMALISED]
         + [_signed_log(h) for h in hu]
         + [share]
+        + _brightness(region, grey)
     )
     return RegionFeatures(vector, m["m10"] / area if area else region.shape[1] / 2, share)

@@ -1,7 +1,8 @@
 """Rendered training scenes: a spare module, distractors or nothing, seen by the head camera.
 
-A uniform floor (a checkered one defeats every global threshold: notes/vision.md), random
-distance (up to 1.5 m), bearing inside the view, yaw and light direction.
+Rendered in a `World`, the same world (floor, light, module look) the organisms live in, so
+that the classifier is trained on what a head camera will see there. Random distance (up
+to 1.5 m), bearing inside the view, yaw and light direction.
 """
 
 from __future__ import annotations
@@ -11,8 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.vision.camera import CameraSpec, render
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 CLASSES = ("module", "box", "sphere", "pole", "nothing")
 GROUPS = {
@@ -35,7 +38,7 @@ class Scene:
 
 
 class SceneMaker:
-    """A render-only PyBullet client with a uniform floor."""
+    """Scenes in a World of its own: its floor, with one visual-only object at a time."""
 
     def __init__(
         self,
@@ -43,32 +46,29 @@ class SceneMaker:
         rng: np.random.Generator,
         min_distance: float = 0.3,
         max_distance: float = 1.5,
+        module: ModuleGene | None = None,
     ) -> None:
         camera.validate()
         self.camera = camera
         self.rng = rng
         self.min_distance, self.max_distance = min_distance, max_distance
-        self.client = pb.connect(pb.DIRECT)
-        floor = pb.createVisualShape(
-            pb.GEOM_BOX,
-            halfExtents=[30, 30, 0.0005],
-            rgbaColor=[0.72, 0.72, 0.68, 1],
-            physicsClientId=self.client,
-        )
-        pb.createMultiBody(0, -1, floor, [0, 0, -0.0005], physicsClientId=self.client)
+        self.module = module or ModuleGene()
+        self.world = World(PhysicsSettings(), FrictionModel())
+        self.client = self.world.client
 
     def _object(self, label: str, x: float, y: float, yaw: float) -> int:
         c = self.client
         if label == "module":
+            m = self.module
             shape = pb.createVisualShape(
                 pb.GEOM_CYLINDER,
-                radius=0.03,
-                length=0.1,
-                rgbaColor=[0.85, 0.55, 0.15, 1],
+                radius=m.radius,
+                length=m.length,
+                rgbaColor=list(m.colour),
                 visualFrameOrientation=_ALONG_X,
                 physicsClientId=c,
             )
-            z = 0.03
+            z = m.radius
         elif label == "box":
             shape = pb.createVisualShape(
                 pb.GEOM_BOX,
@@ -116,5 +116,4 @@ class SceneMaker:
         return Scene(label, rgb, seg == body, bearing, distance)
 
     def close(self) -> None:
-        if pb.isConnected(self.client):
-            pb.disconnect(self.client)
+        self.world.close()

@@ -15,6 +15,9 @@ from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
 from selfrep_cli.world.friction import GRAVITY, FrictionModel
 
+FLOOR_RGBA = (0.72, 0.72, 0.68, 1.0)
+FLOOR_HALF_SIZE = 30.0  # m
+
 
 @dataclass(frozen=True)
 class PhysicsSettings:
@@ -55,7 +58,17 @@ class World:
         )
         pb.setGravity(0, 0, -GRAVITY, physicsClientId=self.client)
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=self.client)
-        self.ground = pb.createMultiBody(0, plane, physicsClientId=self.client)
+        # A uniform floor for the camera: with no visual of its own, the plane renders as
+        # Bullet's blue-and-white checker, which breaks every global threshold (README,
+        # train-vision). The same floor is what train-vision's scenes are rendered on.
+        floor = pb.createVisualShape(
+            pb.GEOM_BOX,
+            halfExtents=[FLOOR_HALF_SIZE, FLOOR_HALF_SIZE, 0.0005],
+            rgbaColor=list(FLOOR_RGBA),
+            visualFramePosition=[0.0, 0.0, -0.0005],
+            physicsClientId=self.client,
+        )
+        self.ground = pb.createMultiBody(0, plane, floor, physicsClientId=self.client)
         pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=self.client)
         self.bodies: list[BuiltBody] = []
         self.steps = 0

@@ -1,0 +1,65 @@
+"""The whole pipeline on one image, and a detector that decides from it (thesis §3.2).
+
+grey → smoothed histogram → threshold → largest region → features, bearing and apparent
+size → the Gaussian Bayes classifier's posterior. `train-vision` fits the classifier on
+views made by `look`; `replicate`'s organisms see through a `Detector` built on it, so a
+snapshot taken during a run is judged exactly as a training view was.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.classifier import GaussianBayes
+from selfrep_cli.vision.features import EMPTY, region_features
+from selfrep_cli.vision.segment import greyscale, largest_region, segment
+
+
+@dataclass(frozen=True)
+class View:
+    features: np.ndarray
+    region: np.ndarray | None  # uint8 0/1 mask of the largest region, None if nothing
+    bearing: float | None  # rad, anticlockwise positive (left of centre)
+    area_share: float  # of the image: an apparent-size cue, larger when nearer
+
+
+def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
+    """Segment one image and describe its largest region."""
+    grey = greyscale(rgb)
+    region = largest_region(segment(grey, threshold))
+    if region is None:
+        return View(EMPTY.copy(), None, None, 0.0)
+    feats = region_features(region, grey)
+    return View(
+        feats.vector, region, camera.bearing_of_column(feats.centroid_column), feats.area_share
+    )
+
+
+@dataclass(frozen=True)
+class Detection:
+    seen: bool  # the classifier says "module" with at least the detector's confidence
+    posterior: dict[str, float]
+    predicted: str
+    bearing: float | None
+    area_share: float
+
+
+@dataclass(frozen=True)
+class Detector:
+    """What an organism's eye reports of a snapshot: is a spare module in view, and where."""
+
+    classifier: GaussianBayes
+    camera: CameraSpec
+    threshold: str = "below-background"
+    confidence: float = 0.8  # posterior of "module" needed to call it seen
+
+    def detect(self, rgb: np.ndarray) -> Detection:
+        view = look(rgb, self.camera, self.threshold)
+        posterior = self.classifier.posterior(view.features[None, :])[0]
+        by_class = dict(zip(self.classifier.classes, posterior.tolist(), strict=True))
+        predicted = self.classifier.classes[int(np.argmax(posterior))]
+        seen = view.region is not None and by_class.get("module", 0.0) >= self.confidence
+        return Detection(seen, by_class, predicted, view.bearing, view.area_share)
