@@ -13,7 +13,7 @@ from selfrep_cli.brain import (
     train_network,
 )
 from selfrep_cli.errors import UserError
-from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples
+from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples, wave_to_dict
 
 
 def default_data(servos: int = 2):
@@ -88,3 +88,40 @@ def test_bad_genome_files_are_user_errors(tmp_path, content, word):
         load_genome(path)
     with pytest.raises(UserError, match="does not exist"):
         load_genome(tmp_path / "missing.json")
+
+
+def test_a_composed_brain_is_its_sub_networks_side_by_side():
+    from selfrep_cli.brain import ComposedBrain, plan_parts
+
+    assert [plan_parts(n) for n in (2, 3, 4, 5, 6)] == [(2,), (3,), (2, 2), (3, 2), (3, 3)]
+    torch.manual_seed(0)
+    genomes = []
+    for servos in (3, 2):
+        signal = wave_to_dict(WaveSpec(servos=servos, lag=0))
+        scaling = MinMaxScaling(lo=-0.4 * np.ones(servos), hi=0.4 * np.ones(servos))
+        model = FocusedTDNN(FtdnnTopology(servos=servos)).double()
+        genomes.append(Genome.from_model(model, scaling, 0.5, signal, {}))
+    composed = ComposedBrain.compose(
+        "forward", [("forward-3", genomes[0]), ("forward-2", genomes[1])]
+    )
+    assert composed.servos == 5
+    taps = np.random.default_rng(0).uniform(-0.4, 0.4, (5, 3))
+    together = composed.numpy_brain()(taps)
+    apart = np.concatenate([genomes[0].numpy_brain()(taps[:3]), genomes[1].numpy_brain()(taps[3:])])
+    np.testing.assert_array_equal(together, apart)
+    np.testing.assert_array_equal(
+        composed.seed_window(), np.hstack([g.seed_window() for g in genomes])
+    )
+
+
+def test_the_mirrored_genome_is_the_exact_mirror_image():
+    torch.manual_seed(1)
+    wave = WaveSpec(servos=3, lag=0, pulse_servos=(0,), pulse_level=-0.3)
+    model = FocusedTDNN(FtdnnTopology(servos=3)).double()
+    scaling = MinMaxScaling(lo=np.array([-0.3, -0.4, -0.4]), hi=np.array([-0.3, 0.4, 0.4]))
+    genome = Genome.from_model(model, scaling, 0.5, wave_to_dict(wave), {})
+    mirror = genome.mirrored()
+    taps = np.random.default_rng(2).uniform(-0.4, 0.4, (3, 3))
+    np.testing.assert_allclose(mirror.numpy_brain()(taps), -genome.numpy_brain()(-taps), atol=1e-12)
+    np.testing.assert_allclose(mirror.seed_window(), -genome.seed_window())
+    assert mirror.mirrored().signal["mirror"] is False

@@ -121,7 +121,7 @@ def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
             f"the lag themselves, so train one with signal.lag=0 (as manoeuvre does)"
         )
     if tuple(sorted(wave.pulse_servos)) != tuple(sorted(plan.pulse_servos)) or (
-        plan.pulse_servos and math.copysign(1.0, wave.pulse_level) != plan.pulse_sign
+        plan.pulse_servos and math.copysign(1.0, wave.held_level) != plan.pulse_sign
     ):
         servos = genome.topology.servos
         held = [servos - i for i in wave.pulse_servos]  # thesis numbering, 1 = tail end
@@ -129,7 +129,7 @@ def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
         hint = f"; it fits pulse_servo={held[0]}" if len(held) == 1 and plan.pulse_servos else ""
         raise UserError(
             f"genome {path} holds a pulse on servo {held or 'none'} (thesis numbering, "
-            f"level {wave.pulse_level:+g}); {plan.behaviour} needs "
+            f"level {wave.held_level:+g}); {plan.behaviour} needs "
             f"{needed or 'none'}"
             + (f" with a {'+' if plan.pulse_sign > 0 else '-'} level" if plan.pulse_servos else "")
             + hint

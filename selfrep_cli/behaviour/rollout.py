@@ -8,7 +8,7 @@ scores is the genome another job replays, with the same numbers.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 from selfrep_cli.behaviour.controller import CpgController, DispatchPlan
@@ -16,8 +16,7 @@ from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.behaviour.loop import Sample, Trace, run_controller
 from selfrep_cli.behaviour.manoeuvres import ManoeuvrePlan
 from selfrep_cli.body import BodyGenotype, BuiltBody
-from selfrep_cli.brain import Genome
-from selfrep_cli.signals import fundamental_period, generate, wave_from_dict
+from selfrep_cli.brain import Brain
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 
@@ -57,22 +56,22 @@ class Rollout:
 
 
 def cpg_controller(
-    genome: Genome, plan: ManoeuvrePlan, lag_periods: float, tick_steps: int, feedback: str
+    genome: Brain, plan: ManoeuvrePlan, lag_periods: float, tick_steps: int, feedback: str
 ) -> tuple[CpgController, float, float]:
     """The controller of a genome under a behaviour's dispatch, seeded with the first
     samples of its noise-free training wave; also its wave period and dispatch lag, in
     ticks."""
-    wave = replace(wave_from_dict(genome.signal), noise=0.0)
-    period_ticks = fundamental_period(wave)
-    seed_window = generate(wave, genome.topology.delays + 1)
+    period_ticks = genome.period_ticks()
     dispatch = DispatchPlan(plan.order, lag_periods * period_ticks)
-    controller = CpgController(genome.numpy_brain(), seed_window, dispatch, tick_steps, feedback)
+    controller = CpgController(
+        genome.numpy_brain(), genome.seed_window(), dispatch, tick_steps, feedback
+    )
     return controller, period_ticks, dispatch.lag_ticks
 
 
 def rollout(
     spec: RolloutSpec,
-    genome: Genome,
+    genome: Brain,
     world: World | None = None,
     on_sample: Callable[[Sample], None] | None = None,
     on_progress: Callable[[int], None] | None = None,

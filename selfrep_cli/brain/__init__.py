@@ -7,6 +7,7 @@ command that only runs a genome (a replay, an evolve worker) never pays torch's 
 from importlib import import_module
 from typing import Any
 
+from selfrep_cli.brain.compose import Brain, ComposedBrain, plan_parts
 from selfrep_cli.brain.freerun import free_run
 from selfrep_cli.brain.ftdnn import FtdnnTopology, NumpyFtdnn
 from selfrep_cli.brain.genome import Genome, load_genome
@@ -33,6 +34,8 @@ def __getattr__(name: str) -> Any:
 
 __all__ = [
     "JUDGE_PERIODS",
+    "Brain",
+    "ComposedBrain",
     "EpochReport",
     "FocusedTDNN",
     "FreeRunJudgement",
@@ -48,6 +51,7 @@ __all__ = [
     "free_run",
     "judge_free_run",
     "load_genome",
+    "plan_parts",
     "select_genome",
     "train_genome",
     "train_network",

@@ -9,7 +9,7 @@ network was trained on. JSON keeps it readable and diffable; Python writes float
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -19,6 +19,7 @@ from selfrep_cli.brain.ftdnn import FtdnnTopology, NumpyFtdnn
 from selfrep_cli.brain.lrn import LrnTopology, NumpyLrn, lrn_weight_shapes
 from selfrep_cli.brain.scaling import MinMaxScaling
 from selfrep_cli.errors import UserError
+from selfrep_cli.signals import fundamental_period, generate, wave_from_dict
 
 if TYPE_CHECKING:  # torch is imported only where a genome is trained
     from selfrep_cli.brain.ftdnn_torch import FocusedTDNN
@@ -61,6 +62,34 @@ class Genome:
         if self.kind == "lrn":
             return NumpyLrn(self.topology, self.weights, self.scaling)
         return NumpyFtdnn(self.topology, self.weights, self.scaling)
+
+    def mirrored(self) -> Genome:
+        """The network whose every output is the negation of this one's on negated inputs:
+        g(x) = −f(−x). For a tanh layer that is the same weights with both biases negated,
+        and the scaling's range mirrored (so the scaled values simply change sign). A
+        clockwise genome is the mirror of an anticlockwise one, exactly, without training.
+        """
+        if self.kind == "lrn":
+            raise ValueError("mirroring is defined here for the feedforward networks")
+        weights = {**self.weights, "b1": -self.weights["b1"], "b2": -self.weights["b2"]}
+        scaling = MinMaxScaling(lo=-self.scaling.hi, hi=-self.scaling.lo)
+        signal = {**self.signal, "mirror": not self.signal.get("mirror", False)}
+        if "name" in signal:
+            signal["name"] = f"mirror of {self.signal['name']}"
+        training = {**self.training, "mirrored_from": self.signal.get("name")}
+        return Genome(
+            self.kind, self.topology, weights, scaling, self.servo_limit, signal, training
+        )
+
+    def seed_window(self) -> np.ndarray:
+        """The first `delays + 1` samples of the noise-free training wave: how a controller
+        running this genome starts its delay line."""
+        wave = replace(wave_from_dict(self.signal), noise=0.0)
+        return generate(wave, self.topology.delays + 1)
+
+    def period_ticks(self) -> float:
+        """The period of the training wave, in control ticks."""
+        return fundamental_period(wave_from_dict(self.signal))
 
     def flat_weights(self) -> np.ndarray:
         """Every weight in one vector, in the sorted order of the weight names: what an

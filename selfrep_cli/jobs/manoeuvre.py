@@ -96,7 +96,7 @@ def _pulse(plan: ManoeuvrePlan, servos: int, genome: Genome) -> dict[str, Any] |
     return {
         "servo_thesis_numbering": servos - index,
         "servo_index_head_first": index,
-        "level_rad": wave_from_dict(genome.signal).pulse_level,
+        "level_rad": wave_from_dict(genome.signal).held_level,
     }
 
 

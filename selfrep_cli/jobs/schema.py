@@ -36,6 +36,8 @@ class SignalConfig:
     pulse_level: float = 0.3
     noise: float = 0.0
     servo_limit: float = 0.5
+    # Added to every oscillating servo (a wave bent to one side, which steers).
+    offset: float = 0.0
     # Seconds per control step: the time axis of the logs and figures.
     dt: float = 0.1
     # Length of the training trajectory, in periods of the wave.

@@ -47,6 +47,12 @@ class WaveSpec:
     pulse_level: float = 0.3
     noise: float = 0.0
     servo_limit: float = 0.5
+    # Added to every oscillating servo: a wave bent to one side, which steers a chain as it
+    # walks (replicate's 2-servo turns; a 3-module chain cannot turn on a held pulse).
+    offset: float = 0.0
+    # The wave negated (pulses and offset too): a clockwise turn is the mirror image of an
+    # anticlockwise one, and `Genome.mirrored` makes the matching network exactly.
+    mirror: bool = False
 
     def validate(self) -> None:
         """Raise UserError naming the first field that is out of range."""
@@ -67,10 +73,10 @@ class WaveSpec:
             raise UserError(f"signal.x_step must be positive, got {self.x_step}")
         if self.lag < 0:
             raise UserError(f"signal.lag must be ≥ 0 steps, got {self.lag}")
-        if self.noise < 0 or self.amplitude + self.noise > self.servo_limit:
+        if self.noise < 0 or self.amplitude + abs(self.offset) + self.noise > self.servo_limit:
             raise UserError(
-                f"signal.noise must be ≥ 0 with amplitude + noise ≤ {self.servo_limit}, "
-                f"got {self.noise}"
+                f"signal.noise must be ≥ 0 with amplitude + |offset| + noise ≤ "
+                f"{self.servo_limit}, got noise {self.noise}, offset {self.offset}"
             )
         order = self.dispatch_order()
         if sorted(order) != list(range(self.servos)):
@@ -88,6 +94,11 @@ class WaveSpec:
             raise UserError(f"signal.pulse_servos lists a servo twice: {list(self.pulse_servos)}")
         if len(self.pulse_servos) >= self.servos:
             raise UserError("signal.pulse_servos leaves no servo oscillating")
+
+    @property
+    def held_level(self) -> float:
+        """The level the pulse servos hold, mirror included."""
+        return -self.pulse_level if self.mirror else self.pulse_level
 
     def dispatch_order(self) -> tuple[int, ...]:
         return tuple(range(self.servos)) if self.order is None else tuple(self.order)
@@ -113,8 +124,11 @@ def generate(spec: WaveSpec, steps: int, seed: int = 0, start: float = 0.0) -> n
             out[:, servo] = spec.amplitude * np.sin(2 * np.pi * shifted / spec.period)
         else:
             out[:, servo] = spec.amplitude * _mixture(shifted * spec.x_step) / _MIXTURE_PEAK
+    out += spec.offset
     for servo in spec.pulse_servos:
         out[:, servo] = spec.pulse_level
+    if spec.mirror:
+        out = -out
     if spec.noise > 0:
         rng = np.random.default_rng(seed)
         out += rng.uniform(-spec.noise, spec.noise, size=out.shape)
@@ -135,6 +149,8 @@ def wave_to_dict(spec: WaveSpec) -> dict[str, object]:
         "pulse_level": spec.pulse_level,
         "noise": spec.noise,
         "servo_limit": spec.servo_limit,
+        "offset": spec.offset,
+        "mirror": spec.mirror,
     }
 
 

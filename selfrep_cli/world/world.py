@@ -98,6 +98,11 @@ class World:
         self.bodies.append(body)
         return body
 
+    def remove_body(self, body: BuiltBody) -> None:
+        """Take a body out of the world (Bullet recycles its id: keep your own ids)."""
+        pb.removeBody(body.body_id, physicsClientId=self.client)
+        self.bodies.remove(body)
+
     def step(self) -> None:
         """Advance one physics step, the friction model applied to every body first."""
         for body in self.bodies:

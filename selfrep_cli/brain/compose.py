@@ -1,0 +1,153 @@
+"""A brain for N servos composed of 2- and 3-servo sub-networks (thesis eq. 4.2).
+
+    New nervous system = α·(2-servo topology) + β·(3-servo topology)
+
+Each sub-network drives its own run of consecutive servos from its own delay line, so the
+composed brain's outputs are its parts' outputs side by side (tested: the same numbers as
+the parts run apart). `plan_parts` picks α and β: as many 3-servo parts as leave an even
+remainder, the rest 2-servo (4 servos: α = 2, β = 0, as the thesis says; 5: one of each),
+3-servo parts at the head end, where a turn's pulse sits.
+
+Anything that runs a brain needs three things of it: `numpy_brain()` (taps → next
+targets), `seed_window()` (how its delay line starts) and `period_ticks()` (its wave's
+period); a Genome and a ComposedBrain both have them (the `Brain` protocol).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from selfrep_cli.brain.genome import Genome, genome_from_dict
+from selfrep_cli.errors import UserError
+
+FORMAT = "selfrep-composed-brain"
+VERSION = 1
+
+
+class Brain(Protocol):
+    def numpy_brain(self) -> Callable[[np.ndarray], np.ndarray]: ...
+
+    def seed_window(self) -> np.ndarray: ...
+
+    def period_ticks(self) -> float: ...
+
+
+def plan_parts(servos: int) -> tuple[int, ...]:
+    """Sub-network sizes from the head: β 3-servo parts, then α 2-servo parts."""
+    if servos < 2:
+        raise UserError(f"a composed brain needs at least 2 servos, got {servos}")
+    threes = max(b for b in range(servos // 3 + 1) if (servos - 3 * b) % 2 == 0)
+    return (3,) * threes + (2,) * ((servos - 3 * threes) // 2)
+
+
+@dataclass(frozen=True)
+class Part:
+    name: str  # the sub-network's name, e.g. "forward-3"
+    genome: Genome
+    first: int  # its first servo in the composed body (0 = head joint)
+
+    @property
+    def servos(self) -> slice:
+        return slice(self.first, self.first + self.genome.topology.servos)
+
+
+class _ComposedForward:
+    """The parts' numpy forward passes, each on its own servos' taps."""
+
+    def __init__(self, parts: tuple[Part, ...]) -> None:
+        self.runs = [(p.servos, p.genome.numpy_brain()) for p in parts]
+
+    def __call__(self, taps: np.ndarray) -> np.ndarray:
+        return np.concatenate([brain(taps[servos]) for servos, brain in self.runs])
+
+
+@dataclass(frozen=True)
+class ComposedBrain:
+    behaviour: str
+    parts: tuple[Part, ...]
+
+    def __post_init__(self) -> None:
+        at, taps, periods = 0, set(), set()
+        for part in self.parts:
+            if part.first != at:
+                raise ValueError("composed parts must cover consecutive servos from 0")
+            at += part.genome.topology.servos
+            taps.add(part.genome.topology.delays)
+            periods.add(part.genome.period_ticks())
+        if len(taps) > 1 or len(periods) > 1:
+            raise ValueError("composed parts must share their delays and their wave period")
+
+    @classmethod
+    def compose(cls, behaviour: str, named: list[tuple[str, Genome]]) -> ComposedBrain:
+        parts, at = [], 0
+        for name, genome in named:
+            parts.append(Part(name, genome, at))
+            at += genome.topology.servos
+        return cls(behaviour, tuple(parts))
+
+    @property
+    def servos(self) -> int:
+        return sum(p.genome.topology.servos for p in self.parts)
+
+    def numpy_brain(self) -> _ComposedForward:
+        return _ComposedForward(self.parts)
+
+    def seed_window(self) -> np.ndarray:
+        return np.concatenate([p.genome.seed_window() for p in self.parts], axis=1)
+
+    def period_ticks(self) -> float:
+        return self.parts[0].genome.period_ticks()
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": FORMAT,
+            "version": VERSION,
+            "behaviour": self.behaviour,
+            "eq_4_2": {
+                "alpha_2_servo": sum(p.genome.topology.servos == 2 for p in self.parts),
+                "beta_3_servo": sum(p.genome.topology.servos == 3 for p in self.parts),
+            },
+            "parts": [
+                {"name": p.name, "first_servo": p.first, "genome": p.genome.to_dict()}
+                for p in self.parts
+            ],
+        }
+
+
+def composed_from_dict(doc: dict[str, Any]) -> ComposedBrain:
+    if doc.get("format") != FORMAT or doc.get("version") != VERSION:
+        raise ValueError(f"not a {FORMAT} version {VERSION} document")
+    parts = tuple(
+        Part(str(p["name"]), genome_from_dict(p["genome"]), int(p["first_servo"]))
+        for p in doc["parts"]
+    )
+    return ComposedBrain(str(doc["behaviour"]), parts)
+
+
+def save_brains(path: Path, brains: dict[str, ComposedBrain], extra: dict[str, Any]) -> None:
+    """An organism's genome: one composed brain per behaviour, in one JSON file."""
+    doc = {
+        "format": "selfrep-organism-genome",
+        "version": 1,
+        **extra,
+        "brains": {name: b.to_dict() for name, b in sorted(brains.items())},
+    }
+    path.write_text(json.dumps(doc, indent=1) + "\n")
+
+
+def load_brains(path: Path) -> dict[str, ComposedBrain]:
+    try:
+        doc = json.loads(Path(path).read_text())
+        if doc.get("format") != "selfrep-organism-genome":
+            raise ValueError("not a selfrep-organism-genome file")
+        return {name: composed_from_dict(b) for name, b in doc["brains"].items()}
+    except FileNotFoundError:
+        raise UserError(f"organism genome {path} does not exist") from None
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+        raise UserError(f"organism genome {path} is malformed: {exc}") from None

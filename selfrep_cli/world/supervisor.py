@@ -1,0 +1,144 @@
+"""The supervisor: the only code that changes bodies mid-run (thesis §4.2: "a Supervisor
+aided with a touch sensor for the purpose of docking").
+
+Both operations rebuild multibodies, which keeps Bullet's native motors and hard joint
+limits (a constraint hinge overshoots a ±0.5 rad limit to 0.66 rad), and set the new
+bodies' base pose and velocity and joint states so that every existing module keeps its
+pose and velocity exactly: a multibody's links are where forward kinematics puts them, so
+a rebuilt body with the same base state and joint states has the same links.
+
+- `dock_at_head`: the spare module joins at the **head**. It becomes the new head (module
+  0, the camera's module) in line with the old head, joined by a new servo at 0 rad; the
+  old head is module 1 and every old servo's index goes up by one. The spare itself is
+  where the docking magnets pull it: in line, wherever it lay within the touch tolerance.
+- `split`: binary fission at a servo. The front half keeps the head (and the camera); the
+  rear half's head is the module just behind the cut, facing the same way.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from selfrep_cli.body import BodyGenotype, BuiltBody, ModuleGene
+from selfrep_cli.body.genotype import Edge
+from selfrep_cli.body.pybullet_quiet import pb
+from selfrep_cli.world.world import World
+
+
+@dataclass(frozen=True)
+class ModuleState:
+    position: tuple[float, float, float]  # centre of mass (= module centre)
+    orientation: tuple[float, float, float, float]  # xyzw
+    linear: tuple[float, float, float]
+    angular: tuple[float, float, float]
+
+
+def module_states(body: BuiltBody) -> list[ModuleState]:
+    """Pose and velocity of every module, head first."""
+    c = body.client
+    pos, orn = pb.getBasePositionAndOrientation(body.body_id, physicsClientId=c)
+    lin, ang = pb.getBaseVelocity(body.body_id, physicsClientId=c)
+    states = [ModuleState(pos, orn, lin, ang)]
+    if body.module_count > 1:
+        for s in pb.getLinkStates(
+            body.body_id,
+            body.links[1:],
+            computeLinkVelocity=1,
+            computeForwardKinematics=1,
+            physicsClientId=c,
+        ):
+            states.append(ModuleState(s[0], s[1], s[6], s[7]))
+    return states
+
+
+def _joint_states(body: BuiltBody) -> list[tuple[float, float]]:
+    return [
+        (s[0], s[1])
+        for s in pb.getJointStates(body.body_id, body.joints, physicsClientId=body.client)
+    ]
+
+
+def _place(
+    world: World,
+    genotype: BodyGenotype,
+    base: ModuleState,
+    joints: list[tuple[float, float]],
+) -> BuiltBody:
+    """A new body whose base and joints are in exactly the given states."""
+    x, y, z, w = base.orientation
+    yaw = math.atan2(2 * (x * y + w * z), 1 - 2 * (y * y + z * z))
+    body = world.add_body(genotype, (base.position[0], base.position[1]), yaw)
+    c = body.client
+    pb.resetBasePositionAndOrientation(
+        body.body_id, base.position, base.orientation, physicsClientId=c
+    )
+    pb.resetBaseVelocity(body.body_id, base.linear, base.angular, physicsClientId=c)
+    for joint, (angle, velocity) in zip(body.joints, joints, strict=True):
+        pb.resetJointState(body.body_id, joint, angle, velocity, physicsClientId=c)
+    return body
+
+
+def _axis(orientation: tuple[float, float, float, float]) -> np.ndarray:
+    """The module's long axis (its local x) in the world."""
+    x, y, z, w = orientation
+    return np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
+
+
+def dock_at_head(world: World, body: BuiltBody, spare: ModuleGene) -> BuiltBody:
+    """Rebuild `body` with `spare` as its new head; returns the new body (the old one is
+    removed from the world). The new servo is a copy of the old head servo."""
+    old = body.genotype
+    states = module_states(body)
+    head = states[0]
+    axis = _axis(head.orientation)
+    # The old head's link frame sits on its front end; the new head's centre is half a
+    # length and the gap further on, along the same axis (the new joint at 0 rad).
+    offset = (old.modules[0].length / 2 + old.gap + spare.length / 2) * axis
+    centre = np.asarray(head.position) + offset
+    linear = np.asarray(head.linear) + np.cross(np.asarray(head.angular), offset)
+    new_head = ModuleState(tuple(centre), head.orientation, tuple(linear), head.angular)
+    servo = old.edges[0].servo
+    n = len(old.modules) + 1
+    genotype = BodyGenotype(
+        modules=(spare, *old.modules),
+        edges=tuple(
+            Edge(i, i + 1, servo if i == 0 else old.edges[i - 1].servo) for i in range(n - 1)
+        ),
+        camera_on_head=old.camera_on_head,
+        gap=old.gap,
+        touch_sensors=old.touch_sensors,
+        name=f"chain{n}",
+    )
+    joints = [(0.0, 0.0), *_joint_states(body)]
+    grown = _place(world, genotype, new_head, joints)
+    world.remove_body(body)
+    return grown
+
+
+def split(world: World, body: BuiltBody, cut: int) -> tuple[BuiltBody, BuiltBody]:
+    """Let go at servo `cut` (0 = head joint): modules 0..cut and cut+1..N−1 become two
+    bodies in the poses and velocities they had; the old body is removed."""
+    old = body.genotype
+    if not 0 <= cut < old.servo_count:
+        raise ValueError(f"servo {cut} is not in a body of {old.servo_count} servos")
+    states, joints = module_states(body), _joint_states(body)
+
+    def half(first: int, last: int) -> BodyGenotype:
+        n = last - first + 1
+        return BodyGenotype(
+            modules=old.modules[first : last + 1],
+            edges=tuple(Edge(i, i + 1, old.edges[first + i].servo) for i in range(n - 1)),
+            camera_on_head=old.camera_on_head,
+            gap=old.gap,
+            touch_sensors=old.touch_sensors,
+            name=f"chain{n}",
+        )
+
+    n = len(old.modules)
+    front = _place(world, half(0, cut), states[0], joints[:cut])
+    rear = _place(world, half(cut + 1, n - 1), states[cut + 1], joints[cut + 1 :])
+    world.remove_body(body)
+    return front, rear
