@@ -7,7 +7,7 @@ command that only runs a genome (a replay, an evolve worker) never pays torch's 
 from importlib import import_module
 from typing import Any
 
-from selfrep_cli.brain.compose import Brain, ComposedBrain, plan_parts
+from selfrep_cli.brain.compose import Brain, ComposedBrain, GenomeLibrary, plan_parts
 from selfrep_cli.brain.freerun import free_run
 from selfrep_cli.brain.ftdnn import FtdnnTopology, NumpyFtdnn
 from selfrep_cli.brain.genome import Genome, load_genome
@@ -41,6 +41,7 @@ __all__ = [
     "FreeRunJudgement",
     "FtdnnTopology",
     "Genome",
+    "GenomeLibrary",
     "GenomeRecipe",
     "LayeredRecurrent",
     "LrnTopology",

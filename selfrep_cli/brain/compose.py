@@ -151,3 +151,64 @@ def load_brains(path: Path) -> dict[str, ComposedBrain]:
         raise UserError(f"organism genome {path} does not exist") from None
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
         raise UserError(f"organism genome {path} is malformed: {exc}") from None
+
+
+GROWTH = ("compose", "retrain")
+TURNS = ("anticlockwise", "clockwise")
+
+
+@dataclass(frozen=True)
+class GenomeLibrary:
+    """An organism's whole genome: the trained networks it builds its brains from.
+
+    `compose` (eq. 4.2): sub-networks `forward-2`, `forward-3`, `anticlockwise-2`,
+    `anticlockwise-3`; the brain for N servos is `plan_parts(N)` of them, a turn's
+    sub-network at the head (where its bend sits) and forward ones behind it.
+    `retrain`: one whole network per servo count, `forward-N` and `anticlockwise-N`.
+    Clockwise is always the mirror of the whole anticlockwise brain (`Genome.mirrored` of
+    every part). A copy made at
+    fission is this library, unchanged: both halves carry identical genomes.
+    """
+
+    growth: str
+    genomes: dict[str, Genome]
+
+    def needs(self, servos: int) -> list[str]:
+        if self.growth == "retrain":
+            return [f"forward-{servos}", f"anticlockwise-{servos}"]
+        sizes = plan_parts(servos)
+        return sorted({f"forward-{k}" for k in sizes} | {f"anticlockwise-{sizes[0]}"})
+
+    def brains(self, servos: int) -> dict[str, Brain]:
+        """forward, anticlockwise and clockwise brains for a body of `servos` servos."""
+        missing = [n for n in self.needs(servos) if n not in self.genomes]
+        if missing:
+            raise UserError(f"the genome library lacks {', '.join(missing)} for {servos} servos")
+        g = self.genomes
+        if self.growth == "retrain":
+            turn = g[f"anticlockwise-{servos}"]
+            parts = {
+                "forward": [(f"forward-{servos}", g[f"forward-{servos}"])],
+                "anticlockwise": [(f"anticlockwise-{servos}", turn)],
+                "clockwise": [(f"mirror of anticlockwise-{servos}", turn.mirrored())],
+            }
+        else:
+            sizes = plan_parts(servos)
+            rest = [(f"forward-{k}", g[f"forward-{k}"]) for k in sizes[1:]]
+            head = f"anticlockwise-{sizes[0]}"
+            turn = [(head, g[head]), *rest]
+            parts = {
+                "forward": [(f"forward-{k}", g[f"forward-{k}"]) for k in sizes],
+                "anticlockwise": turn,
+                # The whole turn mirrored, so that clockwise is its exact mirror image.
+                "clockwise": [(f"mirror of {name}", genome.mirrored()) for name, genome in turn],
+            }
+        return {b: ComposedBrain.compose(b, named) for b, named in parts.items()}
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "format": "selfrep-genome-library",
+            "version": 1,
+            "growth": self.growth,
+            "genomes": {name: genome.to_dict() for name, genome in sorted(self.genomes.items())},
+        }

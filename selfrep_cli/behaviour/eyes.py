@@ -1,0 +1,106 @@
+"""What an organism's eye reports: is a spare module in view, where, and how near.
+
+`CameraEye` (the default) renders the head camera and runs the classifier of train-vision
+on the image: that is all the organism knows. The renderer's segmentation mask says what
+was really in view; it is kept beside the verdict for the run's accuracy report and never
+reaches a decision. `OracleEye` reads the spare modules' true positions (`sensing=oracle`,
+for tests and debugging only).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from selfrep_cli.body import BuiltBody
+from selfrep_cli.vision.camera import CameraSpec, head_pose, render
+from selfrep_cli.vision.pipeline import Detector
+from selfrep_cli.world import World
+from selfrep_cli.world.factory import Factory
+
+# A spare module counts as in view when it covers at least this many pixels.
+MIN_TRUE_PIXELS = 4
+
+
+@dataclass(frozen=True)
+class Sighting:
+    seen: bool
+    bearing: float | None  # rad, anticlockwise positive
+    near: bool  # close enough that losing it from view means it is right ahead
+    posterior: float | None  # the classifier's p(module | image); None for the oracle
+    size: float  # area share of the image (camera) or 1 / distance in m (oracle)
+    truth_in_view: bool  # a spare module was in the field of view (bookkeeping only)
+    truth_bearing: float | None
+    image: np.ndarray | None = None
+
+
+class Eye(Protocol):
+    sensing: str
+
+    def look(self, world: World, body: BuiltBody) -> Sighting: ...
+
+
+def _truth(factory: Factory, eye: tuple[float, float, float], yaw: float, fov: float):
+    """Nearest presented spare inside the horizontal field of view: (bearing, distance)."""
+    best = None
+    for spare in factory.presented.values():
+        dx, dy = spare.position[0] - eye[0], spare.position[1] - eye[1]
+        bearing = math.atan2(dy, dx) - yaw
+        bearing = math.atan2(math.sin(bearing), math.cos(bearing))
+        distance = math.hypot(dx, dy)
+        if abs(bearing) <= fov / 2 and (best is None or distance < best[1]):
+            best = (bearing, distance)
+    return best
+
+
+@dataclass
+class CameraEye:
+    detector: Detector
+    factory: Factory
+    near_share: float = 0.04  # area share above which a module is taken to be close
+    sensing: str = "camera"
+
+    def look(self, world: World, body: BuiltBody) -> Sighting:
+        camera: CameraSpec = self.detector.camera
+        eye, yaw = head_pose(body)
+        rgb, seg = render(world.client, camera, eye, yaw)
+        d = self.detector.detect(rgb)
+        ids = {s.body_id for s in self.factory.presented.values()}
+        counts = np.isin(seg, list(ids)).sum() if ids else 0
+        truth = _truth(self.factory, eye, yaw, math.radians(camera.fov_deg))
+        return Sighting(
+            d.seen,
+            d.bearing if d.seen else None,
+            d.seen and d.area_share >= self.near_share,
+            d.posterior.get("module"),
+            d.area_share,
+            bool(counts >= MIN_TRUE_PIXELS),
+            truth[0] if truth else None,
+            rgb,
+        )
+
+
+@dataclass
+class OracleEye:
+    factory: Factory
+    fov_deg: float = 60.0
+    range_m: float = 1.5
+    near_m: float = 0.3
+    sensing: str = "oracle"
+
+    def look(self, world: World, body: BuiltBody) -> Sighting:
+        eye, yaw = head_pose(body)
+        truth = _truth(self.factory, eye, yaw, math.radians(self.fov_deg))
+        seen = truth is not None and truth[1] <= self.range_m
+        return Sighting(
+            seen,
+            truth[0] if seen else None,
+            seen and truth[1] <= self.near_m,
+            None,
+            1.0 / truth[1] if seen else 0.0,
+            truth is not None,
+            truth[0] if truth else None,
+        )

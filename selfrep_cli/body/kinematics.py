@@ -1,0 +1,33 @@
+"""Where a chain's parts are, from its own joint angles: what proprioception knows.
+
+The camera sits on the head, and the head swings with every wave; the body as a whole
+points along the line from its tail to its head, which swings much less. An organism
+knows its joint angles and its own geometry, so it can turn what its camera sees into a
+bearing from the body's heading without knowing where it is in the world.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from selfrep_cli.body.genotype import BodyGenotype
+
+
+def body_heading_in_head_frame(genotype: BodyGenotype, angles: Sequence[float]) -> float:
+    """The tail → head direction, in rad from the head's own axis (anticlockwise positive).
+
+    Each module's yaw is the head's plus the sum of the joint angles before it (a child
+    frame turns by its joint angle); centres follow from the lengths and the gap.
+    """
+    mods, gap = genotype.modules, genotype.gap
+    yaw = 0.0
+    x, y = -(mods[0].length / 2 + gap), 0.0  # joint 0, behind the head's centre
+    tail = (0.0, 0.0)
+    for k in range(1, len(mods)):
+        yaw += angles[k - 1]
+        half = mods[k].length / 2
+        tail = (x - half * math.cos(yaw), y - half * math.sin(yaw))
+        x -= (mods[k].length + gap) * math.cos(yaw)
+        y -= (mods[k].length + gap) * math.sin(yaw)
+    return math.atan2(-tail[1], -tail[0])

@@ -1,0 +1,156 @@
+"""The factory: dispensers that present spare modules, one at a time, while stock lasts
+(thesis §4.2, fig. 4.8–4.9: "a factory which manufactures the detached constituent copies").
+
+A presented module is **held by its dispenser**: a static body (no mass) of the organism's
+own module shape and colour, lying on the floor along the dispenser's yaw, until the
+supervisor docks it. Loose, it would not stay put: a free cylinder lying on Bullet's
+ground plane starts to roll by itself within seconds (0.33 m/s after 10 s, untouched;
+tests/test_factory.py shows a held one does not move). A dispenser presents its next
+module once the taken one's spot is clear of every organism (`clearance`), while its stock
+lasts.
+
+Touch is the docking sensor: the organism's head module within `tolerance` of a presented
+module, on its front half (the end the camera looks out of).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from selfrep_cli.body import BuiltBody, ModuleGene
+from selfrep_cli.body.pybullet_quiet import pb
+from selfrep_cli.errors import UserError
+from selfrep_cli.world.world import World
+
+_ALONG_X = pb.getQuaternionFromEuler([0.0, math.pi / 2, 0.0])
+
+
+@dataclass(frozen=True)
+class DispenserSpec:
+    x: float
+    y: float
+    yaw: float = 0.0  # rad: the presented module's long axis
+    stock: int = 1
+
+    def validate(self, index: int) -> None:
+        if self.stock < 0:
+            raise UserError(f"factory.dispensers[{index}].stock must be ≥ 0, got {self.stock}")
+        if not all(math.isfinite(v) for v in (self.x, self.y, self.yaw)):
+            raise UserError(f"factory.dispensers[{index}] needs finite x, y and yaw")
+
+
+@dataclass
+class Presented:
+    """A module a dispenser holds out: `name` is its entity in the logs."""
+
+    dispenser: int
+    serial: int
+    body_id: int
+    position: tuple[float, float, float]
+    yaw: float
+
+    @property
+    def name(self) -> str:
+        return f"spare-{self.dispenser}-{self.serial}"
+
+
+class Factory:
+    def __init__(
+        self,
+        world: World,
+        dispensers: list[DispenserSpec],
+        module: ModuleGene,
+        clearance: float = 0.3,
+        tolerance: float = 0.005,
+    ) -> None:
+        if not dispensers:
+            raise UserError("factory.dispensers lists no dispenser")
+        for i, d in enumerate(dispensers):
+            d.validate(i)
+        if sum(d.stock for d in dispensers) == 0:
+            raise UserError("the factory has no stock: every dispenser's stock is 0")
+        if not 0 < tolerance <= 0.05:
+            raise UserError(f"factory.touch_tolerance must be in (0, 0.05] m, got {tolerance}")
+        if clearance < 0:
+            raise UserError(f"factory.clearance must be ≥ 0 m, got {clearance}")
+        self.world = world
+        self.specs = list(dispensers)
+        self.module = module
+        self.clearance = clearance
+        self.tolerance = tolerance
+        self.stock = [d.stock for d in dispensers]
+        self.handed_out = [0] * len(dispensers)
+        self.presented: dict[int, Presented] = {}  # by dispenser
+        c = world.client
+        self._collision = pb.createCollisionShape(
+            pb.GEOM_CYLINDER,
+            radius=module.radius,
+            height=module.length,
+            collisionFrameOrientation=_ALONG_X,
+            physicsClientId=c,
+        )
+        self._visual = pb.createVisualShape(
+            pb.GEOM_CYLINDER,
+            radius=module.radius,
+            length=module.length,
+            rgbaColor=list(module.colour),
+            visualFrameOrientation=_ALONG_X,
+            physicsClientId=c,
+        )
+
+    @property
+    def remaining(self) -> int:
+        """Modules still to be handed out, presented ones included."""
+        return sum(self.stock) + len(self.presented)
+
+    def _clear(self, spec: DispenserSpec, bodies: list[BuiltBody]) -> bool:
+        spot = np.array([spec.x, spec.y])
+        for body in bodies:
+            positions, _ = body.module_poses()
+            if np.min(np.linalg.norm(positions[:, :2] - spot, axis=1)) < self.clearance:
+                return False
+        return True
+
+    def restock(self, bodies: list[BuiltBody]) -> list[Presented]:
+        """Present a module at every empty dispenser whose spot is clear; returns them."""
+        new = []
+        for i, spec in enumerate(self.specs):
+            if i in self.presented or self.stock[i] == 0 or not self._clear(spec, bodies):
+                continue
+            position = (spec.x, spec.y, self.module.radius)
+            body_id = pb.createMultiBody(
+                0,
+                self._collision,
+                self._visual,
+                position,
+                pb.getQuaternionFromEuler([0.0, 0.0, spec.yaw]),
+                physicsClientId=self.world.client,
+            )
+            pb.changeDynamics(body_id, -1, lateralFriction=0.5, physicsClientId=self.world.client)
+            self.stock[i] -= 1
+            self.handed_out[i] += 1
+            self.presented[i] = Presented(i, self.handed_out[i], body_id, position, spec.yaw)
+            new.append(self.presented[i])
+        return new
+
+    def touched_by(self, body: BuiltBody) -> Presented | None:
+        """The presented module the body's head touches on its front half, if any."""
+        c = self.world.client
+        head_pos, head_orn = pb.getBasePositionAndOrientation(body.body_id, physicsClientId=c)
+        x, y, z, w = head_orn
+        axis = np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
+        for spare in self.presented.values():
+            points = pb.getClosestPoints(
+                body.body_id, spare.body_id, self.tolerance, -1, -1, physicsClientId=c
+            )
+            for p in points:
+                if (np.asarray(p[5]) - np.asarray(head_pos)) @ axis > 0:
+                    return spare
+        return None
+
+    def take(self, spare: Presented) -> None:
+        pb.removeBody(spare.body_id, physicsClientId=self.world.client)
+        del self.presented[spare.dispenser]
