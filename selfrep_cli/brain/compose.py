@@ -15,10 +15,8 @@ period); a Genome and a ComposedBrain both have them (the `Brain` protocol).
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -128,29 +126,6 @@ def composed_from_dict(doc: dict[str, Any]) -> ComposedBrain:
         for p in doc["parts"]
     )
     return ComposedBrain(str(doc["behaviour"]), parts)
-
-
-def save_brains(path: Path, brains: dict[str, ComposedBrain], extra: dict[str, Any]) -> None:
-    """An organism's genome: one composed brain per behaviour, in one JSON file."""
-    doc = {
-        "format": "selfrep-organism-genome",
-        "version": 1,
-        **extra,
-        "brains": {name: b.to_dict() for name, b in sorted(brains.items())},
-    }
-    path.write_text(json.dumps(doc, indent=1) + "\n")
-
-
-def load_brains(path: Path) -> dict[str, ComposedBrain]:
-    try:
-        doc = json.loads(Path(path).read_text())
-        if doc.get("format") != "selfrep-organism-genome":
-            raise ValueError("not a selfrep-organism-genome file")
-        return {name: composed_from_dict(b) for name, b in doc["brains"].items()}
-    except FileNotFoundError:
-        raise UserError(f"organism genome {path} does not exist") from None
-    except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
-        raise UserError(f"organism genome {path} is malformed: {exc}") from None
 
 
 GROWTH = ("compose", "retrain")

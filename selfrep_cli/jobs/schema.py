@@ -17,6 +17,7 @@ from hydra.core.config_store import ConfigStore
 
 from selfrep_cli.body.genotype import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 
 
@@ -236,14 +237,7 @@ class CompareConfig(TrainCpgConfig):
     compare: CompareSettings = field(default_factory=CompareSettings)
 
 
-@dataclass
-class VisionSettings:
-    threshold: str = "below-background"
-    scenes_per_class: int = 400
-    held_out: float = 0.3
-    ridge: float = 1e-3
-    min_distance: float = 0.3
-    max_distance: float = 1.5
+VisionSettings = schema_of(VisionTraining, "VisionSettings")
 
 
 @dataclass
