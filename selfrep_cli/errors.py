@@ -8,3 +8,8 @@ escapes is a bug and keeps its traceback.
 
 class UserError(Exception):
     """Bad input from the user: an option, override, value or file. Message is one line."""
+
+
+class RunFailed(Exception):
+    """A run that did its work and wrote its outputs, but did not reach its end (a
+    replication stage out of time). The CLI prints the one-line reason, exit status 1."""

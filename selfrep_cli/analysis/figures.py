@@ -339,3 +339,109 @@ def plot_paths(paths: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str, 
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", loc="best")
     return _save(fig, path)
+
+
+STATE_COLOURS = {
+    "scan": "tab:orange",
+    "home": "tab:blue",
+    "split": "tab:purple",
+    "depart": "tab:green",
+    "done": "0.8",
+}
+
+
+def plot_timeline(
+    intervals: dict[str, list[tuple[float, float, str]]],
+    marks: list[tuple[str, float, str]],
+    title: str,
+    path: Path,
+) -> Path:
+    """One row per organism: its state over simulated time, and its docks and split."""
+    names = list(intervals)
+    fig, ax = plt.subplots(figsize=(10, 0.6 * len(names) + 1.6), constrained_layout=True)
+    for row, name in enumerate(names):
+        for start, end, state in intervals[name]:
+            ax.barh(row, end - start, left=start, color=STATE_COLOURS.get(state, "0.5"), height=0.6)
+    for name, t, label in marks:
+        row = names.index(name)
+        ax.plot(t, row, "kv" if label == "docked" else "k*", ms=8)
+    ax.set_yticks(range(len(names)), names)
+    ax.invert_yaxis()
+    ax.set_xlabel("simulated time (s)")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in STATE_COLOURS.values()]
+    handles += [
+        plt.Line2D([], [], marker="v", color="k", ls=""),
+        plt.Line2D([], [], marker="*", color="k", ls=""),
+    ]
+    ax.legend(
+        handles,
+        [*STATE_COLOURS, "docked", "split"],
+        fontsize="small",
+        ncol=7,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.25),
+    )
+    ax.set_title(title)
+    ax.grid(True, axis="x", alpha=0.3)
+    return _save(fig, path)
+
+
+def plot_replication_paths(
+    paths: dict[str, np.ndarray],
+    colours: dict[str, tuple[float, float, float, float]],
+    dispensers: list[tuple[float, float]],
+    docks: list[tuple[float, float]],
+    title: str,
+    path: Path,
+) -> Path:
+    """Every organism's centre-of-mass path in the plane, the dispensers and the docks."""
+    fig, ax = plt.subplots(figsize=(7.5, 6.5), constrained_layout=True)
+    for name, xy in paths.items():
+        if len(xy):
+            ax.plot(xy[:, 0], xy[:, 1], color=colours[name][:3], lw=1.3, label=name)
+            ax.plot(*xy[0], "o", color=colours[name][:3], ms=4)
+    if dispensers:
+        d = np.array(dispensers)
+        ax.plot(d[:, 0], d[:, 1], "s", mfc="none", mec="k", ms=11, label="dispenser")
+    if docks:
+        k = np.array(docks)
+        ax.plot(k[:, 0], k[:, 1], "kx", ms=8, label="dock")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", loc="best")
+    return _save(fig, path)
+
+
+def plot_stage_distance(
+    table: pd.DataFrame, thesis: dict[int, float], title: str, path: Path
+) -> Path:
+    """Forward distance per 100 iterations at each stage (the fig. 5.6 analogue), one line
+    per brain growth, with the thesis's values."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    for growth, rows in table.groupby("growth"):
+        ax.plot(
+            rows["stage"], rows["distance_per_100_iterations_m"], "o-", label=f"ours ({growth})"
+        )
+    stages = sorted(thesis)
+    ax.plot(stages, [thesis[s] for s in stages], "ks--", mfc="none", label="thesis (§5.2, §5.4)")
+    ax.set_xticks(sorted(table["stage"].unique()))
+    ax.set_xlabel("stage (modules − 2)")
+    ax.set_ylabel("forward distance per 100 iterations (m)")
+    ax.set_yscale("log")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return _save(fig, path)
+
+
+def plot_population(times: np.ndarray, counts: np.ndarray, title: str, path: Path) -> Path:
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), constrained_layout=True)
+    ax.step(times, counts, where="post", color="tab:blue")
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("organisms")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    return _save(fig, path)

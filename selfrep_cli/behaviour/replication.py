@@ -272,7 +272,7 @@ class Population:
                 "organism": organism.name,
                 "generation": organism.generation,
                 "stage": mind.stage,
-                "modules": organism.modules,
+                "modules": mind.stage + 2,
                 "ended_by": ended_by,
                 "started_s": mind.stage_started_s,
                 "simulated_s": self.time_s - mind.stage_started_s,
@@ -297,7 +297,14 @@ class Population:
             history_map=lambda old: [old[0], *old],  # in phase with its neighbour, as trained
             manoeuvre="forward",
         )
-        self.event(organism, "docked", spare=spare.name, modules=body.module_count)
+        head = body.module_poses()[0][0]
+        self.event(
+            organism,
+            "docked",
+            spare=spare.name,
+            modules=body.module_count,
+            com=[float(head[0]), float(head[1])],
+        )
         self.event(organism, "grown", modules=body.module_count, servos=organism.servos)
         self._finish_stage(organism, mind, "dock")
         mind.stage += 1

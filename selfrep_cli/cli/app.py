@@ -10,7 +10,7 @@ import typer
 
 from selfrep_cli import __version__
 from selfrep_cli.cli.hydra_bridge import Task, Validator, quote_value, run_hydra
-from selfrep_cli.errors import UserError
+from selfrep_cli.errors import RunFailed, UserError
 
 CFG_CHOICES = ("job", "hydra", "all")
 
@@ -303,6 +303,76 @@ def evolve(
     _launch("evolve", "evolve", job.main, overrides, multirun, cfg, job.parse_evolve)
 
 
+StagesOption = typer.Option(
+    None, "--stages", help="Stages to run, 1 to 4 (default 4: three docks, then fission)."
+)
+ReplicateGenerationsOption = typer.Option(
+    None, "--generations", help="Generations: after fission each copy replicates again (default 1)."
+)
+ClassifierOption = typer.Option(
+    None, "--classifier", help="A classifier.json from train-vision; default: train one first."
+)
+GenomesOption = typer.Option(
+    None,
+    "--genomes",
+    help="A directory of sub-network genomes (forward-2.json, anticlockwise-3.json, …); "
+    "missing ones are trained.",
+)
+LiveOption = typer.Option(
+    False, "--live", help="Also stream the run to Foxglove over WebSocket (ws://127.0.0.1:8765)."
+)
+
+
+@app.command("replicate", context_settings=HYDRA_ARGS)
+def replicate(
+    ctx: typer.Context,
+    stages: int | None = StagesOption,
+    generations: int | None = ReplicateGenerationsOption,
+    classifier: Path | None = ClassifierOption,
+    genomes: Path | None = GenomesOption,
+    live: bool = LiveOption,
+    seed: int | None = ManoeuvreSeedOption,
+    out: Path | None = OutOption,
+    multirun: bool = MultirunOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Self-replication (thesis §4.2): see a spare module, home, dock, grow from 3 to 6
+    modules, split into two copies that carry the genome.
+
+    A 3-module organism finds spare modules that a factory presents, with its head camera
+    and the Gaussian classifier of train-vision (trained first, in this world, unless
+    --classifier is given); it scans in discrete turns, homes forward, and docks when its
+    head touches one. Its brain grows by eq. 4.2 from 2- and 3-servo sub-networks. At six
+    modules it splits at the middle servo; with --generations 2 both copies replicate
+    again. Writes log.mcap (every organism in 3D, events, camera frames), figures/
+    (timeline, paths, distance per stage), stages.csv, organisms/<name>/genome.json and
+    summary.json. Exit status 1 if a stage runs out of its time budget.
+
+      selfrep replicate --stages 4
+
+      selfrep replicate --stages 4 --generations 2
+
+      selfrep replicate --stages 4 brain.growth=retrain      (a whole network per stage)
+
+      selfrep replicate --stages 2 sensing=oracle            (true positions: debugging)
+
+      selfrep replicate --classifier runs/train-vision/<stamp>/classifier.json --live
+    """
+    from selfrep_cli.jobs import replicate as job
+
+    overrides = list(ctx.args) + _out_override(out, multirun)
+    for key, value in (("stages", stages), ("generations", generations)):
+        if value is not None:
+            overrides.append(f"{key}={value}")
+    for key, path in (("classifier", classifier), ("genomes", genomes)):
+        if path is not None:
+            overrides.append(f"{key}={quote_value(str(path.resolve()))}")
+    if live:
+        overrides.append("live=true")
+    overrides += _seed_override(seed, "seed", overrides)
+    _launch("replicate", "replicate", job.main, overrides, multirun, cfg, job.parse_replicate)
+
+
 @app.command("compare-lrn-mlp", context_settings=HYDRA_ARGS)
 def compare_lrn_mlp(
     ctx: typer.Context,
@@ -382,6 +452,9 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"selfrep: error: {exc}", file=sys.stderr)
         return 2
+    except RunFailed as exc:
+        print(f"selfrep: run failed: {exc}", file=sys.stderr)
+        return 1
     except typer.Exit as exc:
         return exc.exit_code
     except typer.TyperException as exc:

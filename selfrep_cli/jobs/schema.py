@@ -15,10 +15,12 @@ from typing import Any
 
 from hydra.core.config_store import ConfigStore
 
+from selfrep_cli.behaviour.replication import ReplicationSettings
 from selfrep_cli.body.genotype import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
+from selfrep_cli.world.factory import DispenserSpec
 
 
 @dataclass
@@ -80,15 +82,17 @@ class TrainCpgConfig:
     freerun: FreeRunConfig = field(default_factory=FreeRunConfig)
 
 
-def schema_of(room: type, name: str, **extra: Any) -> type:
+def schema_of(room: type, name: str, exclude: tuple[str, ...] = (), **extra: Any) -> type:
     """A structured-config dataclass with the fields, types and defaults of a room's own
     dataclass, so that a default lives in one place and cannot drift between the room and
     the config. Tuples become lists (what YAML and OmegaConf hold); `extra` adds nested
-    nodes, as `name=(type, default_factory)`.
+    nodes, as `name=(type, default_factory)`; `exclude` leaves fields out (set elsewhere).
     """
     hints = typing.get_type_hints(room)
     fields: list[tuple[str, Any, Any]] = []
     for f in dataclasses.fields(room):
+        if f.name in exclude:
+            continue
         kind = hints[f.name]
         if typing.get_origin(kind) is tuple:
             items = f.default
@@ -111,6 +115,7 @@ ServoConfig = schema_of(ServoGene, "ServoConfig")
 FrictionConfig = schema_of(FrictionModel, "FrictionConfig")
 WorldConfig = schema_of(PhysicsSettings, "WorldConfig", friction=(FrictionConfig, FrictionConfig))
 CameraConfig = schema_of(CameraSpec, "CameraConfig")
+VisionSettings = schema_of(VisionTraining, "VisionSettings")
 
 
 @dataclass
@@ -209,6 +214,80 @@ class EvolveConfig(RolloutConfig):
     resume: str | None = None
 
 
+DispenserConfig = schema_of(DispenserSpec, "DispenserConfig")
+
+
+def _default_dispensers() -> list[Any]:
+    """Stage 1's module dead ahead; each later one about 35° to the left of where the last
+    dock leaves the body, outside the camera's ±30° view, so stages 2 and 3 must scan
+    (thesis §4.2), and far enough for the wide arcs in which our chains turn."""
+    return [
+        DispenserConfig(x=0.45, y=0.0, yaw=1.5708, stock=1),
+        DispenserConfig(x=1.5, y=0.75, yaw=0.3, stock=1),
+        DispenserConfig(x=1.9, y=2.0, yaw=1.0, stock=1),
+    ]
+
+
+@dataclass
+class FactoryConfig:
+    dispensers: list[DispenserConfig] = field(default_factory=_default_dispensers)
+    # A dispenser presents its next module once no organism is this close to its spot (m).
+    clearance: float = 0.3
+    # Docking: the head's front half this close to a presented module (m).
+    touch_tolerance: float = 0.005
+
+
+ReplicationConfig = schema_of(
+    ReplicationSettings, "ReplicationConfig", exclude=("stages", "generations")
+)
+
+
+@dataclass
+class TurnConfig:
+    """How the turning sub-networks are trained: the 3-servo turn holds its head servo at
+    a pulse (as manoeuvre's); the 2-servo turn bends both waves by an offset, because a
+    3-module chain with a held joint does not move (README, replicate)."""
+
+    pulse_level: float = 0.3
+    steer_amplitude: float = 0.32
+    steer_offset: float = 0.16
+
+
+@dataclass
+class ReplicateBrainConfig(BrainConfig):
+    # compose: eq. 4.2 from 2- and 3-servo sub-networks; retrain: a whole network per stage.
+    growth: str = "compose"
+
+
+@dataclass
+class ReplicateConfig(TrainCpgConfig):
+    """Everything of a replication run: the organisms' body and brains, the world and the
+    factory, the camera and its classifier, and the stage machine's knobs."""
+
+    stages: int = 4
+    generations: int = 1
+    seed: int = 0
+    # camera: the head camera and the classifier decide; oracle: true positions (tests).
+    sensing: str = "camera"
+    classifier: str | None = None
+    genomes: str | None = None
+    brain: ReplicateBrainConfig = field(default_factory=ReplicateBrainConfig)
+    genome_attempts: int = 10
+    turn: TurnConfig = field(default_factory=TurnConfig)
+    body: BodyConfig = field(default_factory=BodyConfig)
+    world: WorldConfig = field(default_factory=WorldConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    record: RecordConfig = field(default_factory=RecordConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    vision: VisionSettings = field(default_factory=VisionSettings)
+    factory: FactoryConfig = field(default_factory=FactoryConfig)
+    replication: ReplicationConfig = field(default_factory=ReplicationConfig)
+    # Stream the log's channels to Foxglove over WebSocket while the run goes on.
+    live: bool = False
+    live_host: str = "127.0.0.1"
+    live_port: int = 8765
+
+
 @dataclass
 class CompareSettings:
     seeds: int = 10
@@ -237,9 +316,6 @@ class CompareConfig(TrainCpgConfig):
     compare: CompareSettings = field(default_factory=CompareSettings)
 
 
-VisionSettings = schema_of(VisionTraining, "VisionSettings")
-
-
 @dataclass
 class TrainVisionConfig:
     seed: int = 0
@@ -253,5 +329,6 @@ def register() -> None:
     cs.store(name="train_cpg_schema", node=TrainCpgConfig)
     cs.store(name="manoeuvre_schema", node=ManoeuvreConfig)
     cs.store(name="evolve_schema", node=EvolveConfig)
+    cs.store(name="replicate_schema", node=ReplicateConfig)
     cs.store(name="compare_schema", node=CompareConfig)
     cs.store(name="train_vision_schema", node=TrainVisionConfig)

@@ -126,3 +126,37 @@ EVOLVE_GENERATION: JsonSchema = {
     },
     "required": ["generation", "best", "mean", "sigma"],
 }
+
+REPLICATION_EVENT: JsonSchema = {
+    "title": "selfrep.ReplicationEvent",
+    "description": "Something that happened to an organism (born, scan started, detected, "
+    "homing, lost, touched, docked, grown, waiting to split, split, rests, budget exhausted), "
+    "at simulated time_s, with its details.",
+    "type": "object",
+    "properties": {
+        "time_s": {"type": "number"},
+        "organism": {"type": ["string", "null"]},
+        "event": {"type": "string"},
+    },
+    "required": ["time_s", "event"],
+}
+
+VISION_SNAPSHOT: JsonSchema = {
+    "title": "selfrep.VisionSnapshot",
+    "description": "One snapshot of an organism's head camera during replication: what the "
+    "classifier decided, and (for the accuracy report only) whether a spare module was "
+    "really in view.",
+    "type": "object",
+    "properties": {
+        "organism": {"type": "string"},
+        "sensing": {"type": "string"},
+        "seen": {"type": "boolean"},
+        "posterior_module": {"type": ["number", "null"]},
+        "bearing_deg": {"type": ["number", "null"]},
+        "size": {"type": "number"},
+        "truth_in_view": {"type": "boolean"},
+        "truth_bearing_deg": {"type": ["number", "null"]},
+        "correct": {"type": "boolean"},
+    },
+    "required": ["organism", "seen", "truth_in_view"],
+}

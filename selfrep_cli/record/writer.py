@@ -33,6 +33,12 @@ class RunLog:
         for name, values in (metadata or {}).items():
             self._writer.write_metadata(name, {k: str(v) for k, v in values.items()})
 
+    @property
+    def context(self) -> foxglove.Context:
+        """The log's own foxglove context: a live WebSocket server started on it streams
+        the same channels the file records."""
+        return self._context
+
     def json_channel(self, topic: str, schema: JsonSchema) -> foxglove.Channel:
         """Declare (once) a JSON channel with its schema; later calls return the same one."""
         if topic not in self._channels:

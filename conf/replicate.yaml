@@ -1,0 +1,32 @@
+# selfrep replicate: see, home, dock, grow from 3 to 6 modules, split (thesis §4.2, stages 1–4).
+defaults:
+  - replicate_schema
+  - common/run_dirs
+  - signal: travelling
+  - brain: ftdnn
+  - train: lm
+  - body: cylinder
+  - world: lateral
+  - _self_
+  - debug: null
+  - override hydra/job_logging: none
+
+hydra:
+  job:
+    name: replicate
+
+stages: 4
+generations: 1
+sensing: camera
+classifier: null
+genomes: null
+
+brain:
+  growth: compose
+
+# The sub-networks are trained as manoeuvre trains its genomes: in phase (the dispatch makes
+# the travelling wave), with bounded noise that keeps them on their cycle closed loop.
+signal:
+  name: subnet
+  lag: 0
+  noise: 0.02

@@ -1,0 +1,709 @@
+"""`selfrep replicate`: a 3-module organism sees spare modules, homes, docks, grows to 6
+modules and splits into two copies that carry its genome (thesis §4.2, stages 1–4).
+
+The job composes the rooms: it trains (or loads) the classifier in the world the organisms
+live in and the sub-networks their brains are composed of, builds the world, the factory
+and the first organism, steps the population until every organism rests, logs the whole
+run for Foxglove, and measures each stage's forward gait with the rollout manoeuvre uses
+(the fig. 5.6 analogue).
+"""
+
+from __future__ import annotations
+
+import colorsys
+import hashlib
+import json
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import foxglove
+import foxglove.channels as fch
+import numpy as np
+import pandas as pd
+from omegaconf import DictConfig, OmegaConf
+
+from selfrep_cli.analysis.figures import (
+    plot_population,
+    plot_replication_paths,
+    plot_stage_distance,
+    plot_timeline,
+)
+from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
+from selfrep_cli.behaviour.eyes import CameraEye, OracleEye, Sighting
+from selfrep_cli.behaviour.loop import heading_of
+from selfrep_cli.behaviour.organism import Organism
+from selfrep_cli.behaviour.replication import Population, ReplicationSettings
+from selfrep_cli.body import BodyGenotype, ModuleGene
+from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe, load_genome
+from selfrep_cli.brain.compose import GROWTH
+from selfrep_cli.errors import RunFailed, UserError
+from selfrep_cli.jobs.common import (
+    console,
+    from_config,
+    progress_bar,
+    require_finite,
+    run_metadata,
+    start_run,
+    write_json,
+)
+from selfrep_cli.jobs.parts import chain_genotype, parse_recipe, parse_world
+from selfrep_cli.record import RunLog
+from selfrep_cli.record.images import compressed_png
+from selfrep_cli.record.organism import module_shapes
+from selfrep_cli.record.scene import EntityPose, ModuleShape, PopulationScene
+from selfrep_cli.record.schemas import (
+    JOINTS,
+    ORGANISM_POSE,
+    REPLICATION_EVENT,
+    VISION_SNAPSHOT,
+)
+from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
+from selfrep_cli.vision.features import FEATURE_NAMES
+from selfrep_cli.vision.pipeline import Detector
+from selfrep_cli.vision.training import VisionTraining, train_vision
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+from selfrep_cli.world.factory import DispenserSpec, Factory
+
+COMMAND = "replicate"
+SENSING = ("camera", "oracle")
+MAX_SERVOS = 5  # stage 4: six modules
+START_MODULES = 3
+# What the thesis reports of the forward gait per stage (§5.2: stage 2 covers 0.05 m in 100
+# iterations; §5.4: stage 4 about twice that).
+THESIS_FORWARD = {2: 0.05, 4: 0.1}
+ROLLOUT_ITERATIONS = 100
+
+
+@dataclass(frozen=True)
+class ReplicateParts:
+    seed: int
+    stages: int
+    generations: int
+    sensing: str
+    growth: str
+    module: ModuleGene
+    start: BodyGenotype
+    physics: PhysicsSettings
+    friction: FrictionModel
+    tick_steps: int
+    lag_periods: float | None
+    sample_every: int
+    camera: CameraSpec
+    vision: VisionTraining
+    classifier: GaussianBayes | None
+    given: dict[str, Genome]
+    recipes: dict[str, GenomeRecipe]
+    attempts: int
+    dispensers: list[DispenserSpec]
+    clearance: float
+    tolerance: float
+    settings: ReplicationSettings
+    live: tuple[str, int] | None
+
+
+def _subnet_names(growth: str, stages: int) -> list[str]:
+    """Every network a run may need: the organism grows to 2 + stages modules at most,
+    and copies after fission start again at 3."""
+    top = min(MAX_SERVOS, 1 + stages)
+    servos = range(2, top + 1)
+    if growth == "retrain":
+        return [f"{b}-{n}" for n in servos for b in ("forward", "anticlockwise")]
+    library = GenomeLibrary("compose", {})
+    return sorted({name for n in servos for name in library.needs(n)})
+
+
+def _recipe(cfg: DictConfig, name: str) -> GenomeRecipe:
+    """The training set-up of one network, from the signal, brain and train groups."""
+    behaviour, servos = name.rsplit("-", 1)
+    n = int(servos)
+    trained = OmegaConf.structured(OmegaConf.to_object(cfg))
+    s, t = trained.signal, cfg.turn
+    s.servos, s.name = n, name
+    if behaviour == "anticlockwise" and n == 2:
+        # A 3-module chain with a held joint does not move; both waves bent to one side
+        # steer it (negative: a negative joint angle bends the front anticlockwise).
+        s.amplitude, s.offset = t.steer_amplitude, -t.steer_offset
+    elif behaviour == "anticlockwise":
+        s.pulse_servos, s.pulse_level = [0], -t.pulse_level  # the head joint, as manoeuvre
+    trained.train.seed = cfg.seed
+    return parse_recipe(trained)
+
+
+def _load_given(directory: str, names: list[str], delays: int) -> dict[str, Genome]:
+    root = Path(directory)
+    if not root.is_dir():
+        raise UserError(f"--genomes {root} is not a directory")
+    given = {}
+    for name in names:
+        path = root / f"{name}.json"
+        if not path.exists():
+            continue
+        genome = load_genome(path)
+        servos = int(name.rsplit("-", 1)[1])
+        if genome.topology.servos != servos or genome.kind == "lrn":
+            raise UserError(
+                f"genome {path} is a {genome.topology.servos}-servo {genome.kind}; "
+                f"{name} needs a {servos}-servo FTDNN"
+            )
+        if genome.topology.delays != delays:
+            raise UserError(f"genome {path} has {genome.topology.delays} delays, not {delays}")
+        given[name] = genome
+    if not given:
+        raise UserError(f"--genomes {root} holds none of {', '.join(f'{n}.json' for n in names)}")
+    return given
+
+
+def _load_classifier(path: str) -> GaussianBayes:
+    model = load_classifier(path)
+    if "module" not in model.classes:
+        raise UserError(f"classifier {path} has no 'module' class (it has {model.classes})")
+    if model.mean.shape[1] != len(FEATURE_NAMES):
+        raise UserError(
+            f"classifier {path} takes {model.mean.shape[1]} features; this pipeline makes "
+            f"{len(FEATURE_NAMES)} (train one with selfrep train-vision)"
+        )
+    return model
+
+
+def parse_replicate(cfg: DictConfig) -> ReplicateParts:
+    """Validate everything before any work; UserError names the bad value."""
+    require_finite(cfg)
+    if not 1 <= cfg.stages <= 4:
+        raise UserError(f"--stages must be 1 to 4 (stage 4 ends with fission), got {cfg.stages}")
+    if not 1 <= cfg.generations <= 6:
+        raise UserError(f"--generations must be 1 to 6, got {cfg.generations}")
+    if cfg.generations > 1 and cfg.stages < 4:
+        raise UserError("--generations > 1 needs --stages 4: only fission makes a new generation")
+    if cfg.sensing not in SENSING:
+        raise UserError(f"sensing must be one of {', '.join(SENSING)}, got {cfg.sensing!r}")
+    if cfg.brain.growth not in GROWTH:
+        raise UserError(
+            f"brain.growth must be one of {', '.join(GROWTH)}, got {cfg.brain.growth!r}"
+        )
+    if not 1 <= cfg.genome_attempts <= 50:
+        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    start = chain_genotype(cfg, START_MODULES)
+    physics, friction = parse_world(cfg)
+    tick_steps = round(cfg.controller.tick / physics.dt)
+    if tick_steps < 1:
+        raise UserError(f"controller.tick must be at least one physics step ({physics.dt:.4g} s)")
+    lag = cfg.controller.lag_periods
+    if lag is not None and not 0 <= lag <= 1:
+        raise UserError(f"controller.lag_periods must be in [0, 1], got {lag}")
+    if not 30 <= cfg.record.rate_hz <= 1 / physics.dt:
+        raise UserError(
+            f"record.rate_hz must be 30 to {1 / physics.dt:g}, got {cfg.record.rate_hz}"
+        )
+    camera = from_config(CameraSpec, cfg.camera)
+    camera.validate()
+    vision = from_config(VisionTraining, cfg.vision)
+    vision.validate(camera)
+    settings = replace(
+        from_config(ReplicationSettings, cfg.replication),
+        stages=cfg.stages,
+        generations=cfg.generations,
+    )
+    for key in ("stage_budget_s", "look_s", "scan_turn_s", "depart_s"):
+        if getattr(settings, key) <= 0:
+            raise UserError(f"replication.{key} must be positive seconds")
+    t = cfg.turn
+    if not 0 < t.pulse_level <= start.edges[0].servo.upper:
+        raise UserError(f"turn.pulse_level must be in (0, the servo range], got {t.pulse_level}")
+    dispensers = [from_config(DispenserSpec, d) for d in cfg.factory.dispensers]
+    for i, d in enumerate(dispensers):
+        d.validate(i)
+    if not dispensers or sum(d.stock for d in dispensers) == 0:
+        raise UserError("the factory has no stock: give factory.dispensers with stock ≥ 1")
+    if not 0 < cfg.factory.touch_tolerance <= 0.05:
+        raise UserError("factory.touch_tolerance must be in (0, 0.05] m")
+    names = _subnet_names(cfg.brain.growth, cfg.stages)
+    if cfg.brain.growth == "retrain":  # the summary compares it with composition
+        names += _subnet_names("compose", cfg.stages)
+    given = _load_given(cfg.genomes, names, cfg.brain.delays) if cfg.genomes else {}
+    recipes = {name: _recipe(cfg, name) for name in sorted(set(names)) if name not in given}
+    classifier = None
+    if cfg.classifier is not None:
+        if cfg.sensing != "camera":
+            raise UserError("--classifier is the camera's; sensing=oracle uses none")
+        classifier = _load_classifier(cfg.classifier)
+    return ReplicateParts(
+        cfg.seed,
+        cfg.stages,
+        cfg.generations,
+        cfg.sensing,
+        cfg.brain.growth,
+        start.modules[0],
+        start,
+        physics,
+        friction,
+        tick_steps,
+        lag,
+        max(1, round(1.0 / (cfg.record.rate_hz * physics.dt))),
+        camera,
+        vision,
+        classifier,
+        given,
+        recipes,
+        cfg.genome_attempts,
+        dispensers,
+        cfg.factory.clearance,
+        cfg.factory.touch_tolerance,
+        settings,
+        (cfg.live_host, cfg.live_port) if cfg.live else None,
+    )
+
+
+def _palette(k: int) -> tuple[float, float, float, float]:
+    r, g, b = colorsys.hsv_to_rgb((0.58 + 0.27 * k) % 1.0, 0.65, 0.85)
+    return (r, g, b, 1.0)
+
+
+class RunRecorder:
+    """Everything replicate logs: scene, poses, joints, events and snapshots."""
+
+    def __init__(self, log: RunLog, parts: ReplicateParts) -> None:
+        self.log = log
+        self.scene = PopulationScene(log)
+        self.colours: dict[str, tuple[float, float, float, float]] = {}
+        self.known: set[str] = set()
+        self.paths: dict[str, list[tuple[float, float]]] = {}
+        self.events: list[dict[str, Any]] = []
+        self.snapshots: list[dict[str, Any]] = []
+        self.camera_log = parts.sensing == "camera"
+        m = parts.module
+        self.spare_shape = [ModuleShape(m.radius, m.length, m.colour)]
+        log.json_channel("/events", REPLICATION_EVENT)
+        log.json_channel("/vision/snapshot", VISION_SNAPSHOT)
+
+    def colour(self, name: str) -> tuple[float, float, float, float]:
+        if name not in self.colours:
+            self.colours[name] = _palette(len(self.colours))
+            self.log.json_channel(f"/organism/{name}/pose", ORGANISM_POSE)
+            self.log.json_channel(f"/organism/{name}/joints", JOINTS)
+            if self.camera_log:
+                self.log.typed_channel(f"/camera/{name}/image", fch.CompressedImageChannel)
+        return self.colours[name]
+
+    def on_event(self, event: dict[str, Any]) -> None:
+        self.events.append(event)
+        self.log.log("/events", event, event["time_s"])
+        if event["event"] == "born":
+            self.colour(event["organism"])
+
+    def on_snapshot(self, t: float, organism: Organism, s: Sighting, sensing: str) -> None:
+        record = {
+            "time_s": t,
+            "organism": organism.name,
+            "sensing": sensing,
+            "seen": s.seen,
+            "posterior_module": s.posterior,
+            "bearing_deg": None if s.bearing is None else float(np.degrees(s.bearing)),
+            "size": s.size,
+            "truth_in_view": s.truth_in_view,
+            "truth_bearing_deg": None
+            if s.truth_bearing is None
+            else float(np.degrees(s.truth_bearing)),
+            "correct": s.seen == s.truth_in_view,
+        }
+        self.snapshots.append(record)
+        self.log.log("/vision/snapshot", record, t)
+        if s.image is not None:
+            self.log.log(f"/camera/{organism.name}/image", compressed_png(s.image), t)
+
+    def sample(self, t: float, organisms: list[Organism], factory: Factory) -> None:
+        entities, alive = [], set()
+        for o in organisms:
+            positions, orientations = o.body.module_poses()
+            colour = self.colour(o.name)
+            entities.append(
+                EntityPose(
+                    o.name,
+                    module_shapes(o.body.genotype),
+                    positions.tolist(),
+                    orientations.tolist(),
+                    colour,
+                )
+            )
+            alive.add(o.name)
+            com = o.body.centre_of_mass()
+            heading = heading_of(positions)
+            self.paths.setdefault(o.name, []).append((float(com[0]), float(com[1])))
+            self.log.log(
+                f"/organism/{o.name}/pose", {"x": com[0], "y": com[1], "heading": heading}, t
+            )
+            self.log.log(
+                f"/organism/{o.name}/joints",
+                {"angle": o.body.joint_angles(), "target": list(o.last_targets)},
+                t,
+            )
+        for spare in factory.presented.values():
+            orn = _yaw_quaternion(spare.yaw)
+            entities.append(EntityPose(spare.name, self.spare_shape, [list(spare.position)], [orn]))
+            alive.add(spare.name)
+        gone = sorted(self.known - alive)
+        self.known = alive
+        self.scene.record(t, entities, gone)
+
+
+def _yaw_quaternion(yaw: float) -> list[float]:
+    return [0.0, 0.0, float(np.sin(yaw / 2)), float(np.cos(yaw / 2))]
+
+
+def _train_networks(parts: ReplicateParts, advance) -> tuple[dict[str, Genome], dict]:
+    """The given networks, and the rest trained (each until it holds its wave closed
+    loop, as manoeuvre's genomes are)."""
+    from selfrep_cli.brain import select_genome  # torch: only when something is trained
+
+    genomes, attempts = dict(parts.given), {}
+    for name, recipe in parts.recipes.items():
+        genomes[name], attempts[name] = select_genome(recipe, parts.attempts)
+        advance(1)
+    return genomes, attempts
+
+
+def _lag(parts: ReplicateParts, servos: int) -> float:
+    return 1.0 / max(servos, 3) if parts.lag_periods is None else parts.lag_periods
+
+
+def _stage_rollouts(parts: ReplicateParts, libraries: dict[str, GenomeLibrary]) -> list[dict]:
+    """Each stage's brains on their body, alone, for 100 iterations from rest: the same
+    rollout as `selfrep manoeuvre` (forward distance per stage is the thesis's fig. 5.6)."""
+    rows = []
+    for growth, library in libraries.items():
+        for stage in range(1, parts.stages + 1):
+            servos = stage + 1
+            brains = library.brains(servos)
+            genotype = BodyGenotype.chain(
+                servos + 1, parts.module, parts.start.edges[0].servo, gap=parts.start.gap
+            )
+            row = {"growth": growth, "stage": stage, "modules": servos + 1}
+            for behaviour in ("forward", "anticlockwise"):
+                spec = RolloutSpec(
+                    genotype,
+                    parts.physics,
+                    parts.friction,
+                    manoeuvre_plan("forward", servos),
+                    _lag(parts, servos),
+                    parts.tick_steps,
+                    ROLLOUT_ITERATIONS,
+                    sample_every=parts.sample_every,
+                )
+                m = rollout(spec, brains[behaviour]).metrics
+                if behaviour == "forward":
+                    row["distance_per_100_iterations_m"] = m["progress_per_100_iterations_m"]
+                    row["forward_lateral_drift_m"] = m["lateral_drift_m"]
+                else:
+                    row["turn_per_100_iterations_deg"] = m["heading_change_per_100_iterations_deg"]
+                    row["turn_com_travel_m"] = m["displacement_m"]
+            row["composition"] = {b: [p.name for p in brain.parts] for b, brain in brains.items()}
+            rows.append(row)
+    return rows
+
+
+def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: RunLog):
+    """The world, the factory, the first organism, and the population stepped to its end."""
+    recorder = RunRecorder(log, parts)
+    world = World(parts.physics, parts.friction)
+    try:
+        factory = Factory(world, parts.dispensers, parts.module, parts.clearance, parts.tolerance)
+        if parts.sensing == "camera":
+            eye = CameraEye(Detector(classifier, parts.camera), factory)
+        else:
+            eye = OracleEye(factory, parts.camera.fov_deg)
+        population = Population(
+            world,
+            factory,
+            eye,
+            library,
+            parts.settings,
+            parts.tick_steps,
+            recorder.on_event,
+            lambda o, s: recorder.on_snapshot(world.time, o, s, eye.sensing),
+        )
+        blend = max(1, round(parts.settings.blend_s / parts.physics.dt))
+        body = world.add_body(parts.start)
+        population.add(
+            Organism(
+                "o1",
+                body,
+                library.brains(body.genotype.servo_count),
+                tick_steps=parts.tick_steps,
+                lag_periods=parts.lag_periods,
+                blend_steps=blend,
+            )
+        )
+        expected = parts.stages * (2**parts.generations - 1)
+        with progress_bar(f"replicate ({parts.stages} stages)", expected) as advance:
+            done = 0
+            while not population.done():
+                if world.steps % parts.sample_every == 0:
+                    recorder.sample(world.time, population.organisms, factory)
+                population.step()
+                if len(population.finished) > done:
+                    advance(len(population.finished) - done)
+                    done = len(population.finished)
+            recorder.sample(world.time, population.organisms, factory)
+        return population, recorder, factory, world.time
+    finally:
+        world.close()
+
+
+def _intervals(events: list[dict], end: float) -> tuple[dict, list]:
+    """States over time per organism, from the events; and the docks and splits."""
+    starts = {
+        "born": None,
+        "scan started": "scan",
+        "homing": "home",
+        "waiting to split": "split",
+        "rests": "done",
+        "split": "done",
+    }
+    current: dict[str, tuple[float, str]] = {}
+    intervals: dict[str, list[tuple[float, float, str]]] = {}
+    marks = []
+    for e in events:
+        name, kind, t = e["organism"], e["event"], e["time_s"]
+        if kind in ("docked", "split"):
+            marks.append((name, t, kind))
+        if kind not in starts:
+            continue
+        state = starts[kind] or ("depart" if "." in (name or "") else "scan")
+        if name in current:
+            t0, s0 = current[name]
+            intervals.setdefault(name, []).append((t0, t, s0))
+        current[name] = (t, state)
+    for name, (t0, s0) in current.items():
+        intervals.setdefault(name, []).append((t0, end, s0))
+    return intervals, marks
+
+
+def _file_digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _write_organisms(run_dir: Path, names: list[str], library: GenomeLibrary) -> dict[str, str]:
+    """Per organism: its genome (the library of networks it builds its brains from) and the
+    sub-networks, as files; returns each genome file's SHA-256."""
+    text = json.dumps(library.to_dict(), indent=1) + "\n"
+    digests = {}
+    for name in names:
+        folder = run_dir / "organisms" / name
+        (folder / "subnets").mkdir(parents=True, exist_ok=True)
+        (folder / "genome.json").write_text(text)
+        for subnet, genome in sorted(library.genomes.items()):
+            genome.save(folder / "subnets" / f"{subnet}.json")
+        digests[name] = _file_digest(folder / "genome.json")
+    return digests
+
+
+def _snapshot_report(snapshots: list[dict]) -> dict[str, Any]:
+    if not snapshots:
+        return {"count": 0}
+    seen = np.array([s["seen"] for s in snapshots])
+    truth = np.array([s["truth_in_view"] for s in snapshots])
+    return {
+        "count": len(snapshots),
+        "accuracy": float(np.mean(seen == truth)),
+        "module_in_view": int(truth.sum()),
+        "detected_when_in_view": float(seen[truth].mean()) if truth.any() else None,
+        "false_detections_when_none_in_view": float(seen[~truth].mean())
+        if (~truth).any()
+        else None,
+    }
+
+
+def main(cfg: DictConfig) -> dict[str, Any]:
+    """The Hydra task of `selfrep replicate`."""
+    run_dir, parts = start_run(parse_replicate, cfg)
+    timing: dict[str, float] = {}
+    vision_metrics = None
+    with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
+        server = None
+        if parts.live is not None:
+            server = foxglove.start_server(
+                name="selfrep replicate",
+                host=parts.live[0],
+                port=parts.live[1],
+                context=log.context,
+            )
+            console.print(f"live: Foxglove → Open connection → ws://{parts.live[0]}:{server.port}")
+        try:
+            clock = time.perf_counter()
+            classifier = parts.classifier
+            if parts.sensing == "camera" and classifier is None:
+                scenes = parts.vision.scenes_per_class * 5
+                with progress_bar("train the eye (render scenes)", scenes) as advance:
+                    trained = train_vision(
+                        parts.camera, parts.vision, parts.seed, parts.module, advance
+                    )
+                classifier, vision_metrics = trained.model, trained.metrics()
+                classifier.save(run_dir / "classifier.json")
+            timing["vision_training_s"] = time.perf_counter() - clock
+            clock = time.perf_counter()
+            with progress_bar("train the sub-networks", len(parts.recipes)) as advance:
+                genomes, attempts = _train_networks(parts, advance)
+            timing["brain_training_s"] = time.perf_counter() - clock
+            libraries = {
+                growth: GenomeLibrary(
+                    growth, {n: genomes[n] for n in _subnet_names(growth, parts.stages)}
+                )
+                for growth in dict.fromkeys(
+                    [parts.growth, *(["compose"] if parts.growth == "retrain" else [])]
+                )
+            }
+            library = libraries[parts.growth]
+            clock = time.perf_counter()
+            population, recorder, factory, simulated_s = _simulate(parts, library, classifier, log)
+            timing["simulation_s"] = time.perf_counter() - clock
+        finally:
+            if server is not None:
+                server.stop()
+
+    clock = time.perf_counter()
+    stage_rows = _stage_rollouts(parts, libraries)
+    timing["stage_rollouts_s"] = time.perf_counter() - clock
+    clock = time.perf_counter()
+    names = [e["organism"] for e in recorder.events if e["event"] == "born"]
+    digests = _write_organisms(run_dir, names, library)
+    alive = [o.name for o in population.organisms]
+    stages = pd.DataFrame(population.finished)
+    stages.to_csv(run_dir / "stages.csv", index=False)
+    rollouts = pd.DataFrame(stage_rows)
+    rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
+    _figures(run_dir, parts, recorder, population, rollouts, simulated_s)
+    timing["writing_s"] = time.perf_counter() - clock
+    final = {o.name: o.modules for o in population.organisms}
+    summary = {
+        "command": COMMAND,
+        "stages": parts.stages,
+        "generations": parts.generations,
+        "sensing": parts.sensing,
+        "growth": parts.growth,
+        "outcome": "failed" if population.failure else "completed",
+        "failure": population.failure,
+        "organisms": {
+            "final": final,
+            "count": len(final),
+            "genome_sha256": {n: digests[n] for n in alive},
+            "identical_genomes": len({digests[n] for n in alive}) <= 1,
+            "parents": population.parent_of,
+        },
+        "factory": {
+            "dispensers": [d.__dict__ for d in parts.dispensers],
+            "modules_taken": sum(e["event"] == "docked" for e in recorder.events),
+            "left": factory.remaining,
+        },
+        "detections": {
+            "by": parts.sensing,
+            "count": sum(e["event"] == "detected" for e in recorder.events),
+        },
+        "snapshots": _snapshot_report(recorder.snapshots),
+        "vision_training": vision_metrics,
+        "stages_table": population.finished,
+        "stage_rollouts": stage_rows,
+        "thesis_forward_per_100_iterations_m": THESIS_FORWARD,
+        "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
+        "timing": {
+            **timing,
+            "simulated_s": simulated_s,
+            "real_time_factor": simulated_s / timing["simulation_s"]
+            if timing["simulation_s"]
+            else None,
+            "camera": parts.sensing == "camera",
+        },
+        "run_directory": str(run_dir),
+    }
+    write_json(run_dir / "summary.json", summary)
+    print_report(summary)
+    if population.failure:
+        raise RunFailed(f"{population.failure}; the log and summary are in {run_dir}")
+    return summary
+
+
+def _figures(run_dir: Path, parts, recorder: RunRecorder, population, rollouts, end: float) -> None:
+    figures = run_dir / "figures"
+    intervals, marks = _intervals(recorder.events, end)
+    plot_timeline(
+        intervals,
+        marks,
+        f"replication, {parts.stages} stages: states per organism",
+        figures / "timeline.png",
+    )
+    docks = [tuple(e["com"]) for e in recorder.events if e["event"] == "docked" and "com" in e]
+    plot_replication_paths(
+        {n: np.array(p) for n, p in recorder.paths.items()},
+        recorder.colours,
+        [(d.x, d.y) for d in parts.dispensers],
+        docks,
+        f"centre-of-mass paths ({parts.sensing} sensing)",
+        figures / "paths.png",
+    )
+    plot_stage_distance(
+        rollouts,
+        {s: v for s, v in THESIS_FORWARD.items() if s <= parts.stages},
+        "forward distance per stage (fig. 5.6 analogue)",
+        figures / "stage_distance.png",
+    )
+    if parts.generations > 1:
+        times, counts, alive = [0.0], [1], 1
+        for e in recorder.events:
+            if e["event"] == "split":
+                alive += 1
+                times.append(e["time_s"])
+                counts.append(alive)
+        times.append(end)
+        counts.append(alive)
+        plot_population(
+            np.array(times), np.array(counts), "population over time", figures / "population.png"
+        )
+
+
+def print_report(summary: dict[str, Any]) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"replication: {summary['outcome']}")
+    columns = ("who", "stage", "modules", "end", "sim s", "walked m", "scans", "looks", "seen")
+    for col in columns:
+        table.add_column(col, justify="right")
+    for r in summary["stages_table"]:
+        table.add_row(
+            r["organism"],
+            str(r["stage"]),
+            str(r["modules"]),
+            r["ended_by"],
+            f"{r['simulated_s']:.1f}",
+            f"{r['walked_m']:.2f}",
+            str(r["scan_turns"]),
+            str(r["snapshots"]),
+            str(r["seen"]),
+        )
+    console.print(table)
+    o = summary["organisms"]
+    console.print(
+        f"organisms at the end: {', '.join(f'{n} ({m} modules)' for n, m in o['final'].items())}; "
+        f"genomes {'identical' if o['identical_genomes'] else 'differ'}"
+    )
+    s = summary["snapshots"]
+    if s["count"]:
+        console.print(
+            f"snapshots: {s['count']}, classifier agrees with what was in view in "
+            f"{s['accuracy']:.0%} ({summary['detections']['count']} detections by "
+            f"{summary['detections']['by']})"
+        )
+    rows = [r for r in summary["stage_rollouts"] if r["growth"] == summary["growth"]]
+    console.print(
+        "forward per 100 iterations by stage: "
+        + ", ".join(f"{r['stage']}: {r['distance_per_100_iterations_m']:.3f} m" for r in rows)
+        + " (thesis: stage 2 0.05, stage 4 0.1)"
+    )
+    t = summary["timing"]
+    console.print(
+        f"{t['simulated_s']:.0f} s simulated in {t['simulation_s']:.1f} s "
+        f"({t['real_time_factor']:.0f}× real time, camera {'on' if t['camera'] else 'off'})"
+    )
+    if summary["failure"]:
+        console.print(f"[bold red]failed[/bold red]: {summary['failure']}")
+    console.print(f"run directory: {summary['run_directory']}")
