@@ -93,6 +93,9 @@ GenomeOption = typer.Option(
     None, "--genome", help="A genome.json to drive the body; default: train one first."
 )
 ManoeuvreSeedOption = typer.Option(None, "--seed", help="Seed of the run (sets seed).")
+LiveOption = typer.Option(
+    False, "--live", help="Also stream the run to Foxglove over WebSocket (ws://127.0.0.1:8765)."
+)
 
 
 def _seed_override(seed: int | None, key: str, overrides: list[str]) -> list[str]:
@@ -158,6 +161,7 @@ def manoeuvre(
     modules: int | None = ModulesOption,
     iterations: int | None = IterationsOption,
     genome: Path | None = GenomeOption,
+    live: bool = LiveOption,
     seed: int | None = ManoeuvreSeedOption,
     out: Path | None = OutOption,
     multirun: bool = MultirunOption,
@@ -192,6 +196,8 @@ def manoeuvre(
             overrides.append(f"{key}={value}")
     if genome is not None:
         overrides.append(f"genome={quote_value(str(genome.resolve()))}")
+    if live:
+        overrides.append("live=true")
     overrides += _seed_override(seed, "seed", overrides)
     _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg, job.parse_manoeuvre)
 
@@ -317,9 +323,6 @@ GenomesOption = typer.Option(
     "--genomes",
     help="A directory of sub-network genomes (forward-2.json, anticlockwise-3.json, …); "
     "missing ones are trained.",
-)
-LiveOption = typer.Option(
-    False, "--live", help="Also stream the run to Foxglove over WebSocket (ws://127.0.0.1:8765)."
 )
 
 

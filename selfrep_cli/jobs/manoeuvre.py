@@ -24,6 +24,7 @@ from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
     console,
     from_config,
+    live_server,
     progress_bar,
     run_metadata,
     start_run,
@@ -187,7 +188,10 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     run_dir, parts = start_run(parse_manoeuvre, cfg)
     rp, spec = parts.rollout, parts.rollout.spec
     clock = time.perf_counter()
-    with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, rp.seed)) as log:
+    with (
+        RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, rp.seed)) as log,
+        live_server(log, cfg.live_host, cfg.live_port, cfg.live, "selfrep manoeuvre"),
+    ):
         genome, attempts = rp.genome, []
         if genome is None:
             from selfrep_cli.brain import select_genome  # torch: a replay never imports it

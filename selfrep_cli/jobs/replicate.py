@@ -18,7 +18,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import foxglove
 import foxglove.channels as fch
 import numpy as np
 import pandas as pd
@@ -42,6 +41,7 @@ from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.jobs.common import (
     console,
     from_config,
+    live_server,
     progress_bar,
     require_finite,
     run_metadata,
@@ -105,9 +105,10 @@ class ReplicateParts:
 
 
 def _subnet_names(growth: str, stages: int) -> list[str]:
-    """Every network a run may need: the organism grows to 2 + stages modules at most,
-    and copies after fission start again at 3."""
-    top = min(MAX_SERVOS, 1 + stages)
+    """Every network a run may need: a body of 2 + stages modules after its last dock (5
+    servos at most: the sixth module is the one fission follows), and copies after fission
+    start again at 3 modules."""
+    top = min(MAX_SERVOS, 2 + stages)
     servos = range(2, top + 1)
     if growth == "retrain":
         return [f"{b}-{n}" for n in servos for b in ("forward", "anticlockwise")]
@@ -521,16 +522,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     timing: dict[str, float] = {}
     vision_metrics = None
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.seed)) as log:
-        server = None
-        if parts.live is not None:
-            server = foxglove.start_server(
-                name="selfrep replicate",
-                host=parts.live[0],
-                port=parts.live[1],
-                context=log.context,
-            )
-            console.print(f"live: Foxglove → Open connection → ws://{parts.live[0]}:{server.port}")
-        try:
+        host, port = parts.live or ("", 0)
+        with live_server(log, host, port, parts.live is not None, "selfrep replicate"):
             clock = time.perf_counter()
             classifier = parts.classifier
             if parts.sensing == "camera" and classifier is None:
@@ -558,9 +551,6 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             clock = time.perf_counter()
             population, recorder, factory, simulated_s = _simulate(parts, library, classifier, log)
             timing["simulation_s"] = time.perf_counter() - clock
-        finally:
-            if server is not None:
-                server.stop()
 
     clock = time.perf_counter()
     stage_rows = _stage_rollouts(parts, libraries)
@@ -693,12 +683,13 @@ def print_report(summary: dict[str, Any]) -> None:
             f"{s['accuracy']:.0%} ({summary['detections']['count']} detections by "
             f"{summary['detections']['by']})"
         )
-    rows = [r for r in summary["stage_rollouts"] if r["growth"] == summary["growth"]]
-    console.print(
-        "forward per 100 iterations by stage: "
-        + ", ".join(f"{r['stage']}: {r['distance_per_100_iterations_m']:.3f} m" for r in rows)
-        + " (thesis: stage 2 0.05, stage 4 0.1)"
-    )
+    for growth in dict.fromkeys(r["growth"] for r in summary["stage_rollouts"]):
+        rows = [r for r in summary["stage_rollouts"] if r["growth"] == growth]
+        console.print(
+            f"forward per 100 iterations by stage ({growth}): "
+            + ", ".join(f"{r['stage']}: {r['distance_per_100_iterations_m']:.3f} m" for r in rows)
+            + " (thesis: stage 2 0.05, stage 4 0.1)"
+        )
     t = summary["timing"]
     console.print(
         f"{t['simulated_s']:.0f} s simulated in {t['simulation_s']:.1f} s "

@@ -174,6 +174,10 @@ class ManoeuvreConfig(RolloutConfig):
     # The head camera, rendered at its own rate (0 = off) and logged to /camera/image.
     camera: CameraConfig = field(default_factory=CameraConfig)
     camera_rate_hz: float = 5.0
+    # Stream the log's channels to Foxglove over WebSocket while the run goes on.
+    live: bool = False
+    live_host: str = "127.0.0.1"
+    live_port: int = 8765
 
 
 @dataclass

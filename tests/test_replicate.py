@@ -1,0 +1,276 @@
+"""`selfrep replicate` end to end: docking, fission, the camera, the log, determinism, errors."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from selfrep_cli.record import read_messages, topic_counts
+
+
+def summary(run: Path) -> dict:
+    return json.loads((run / "summary.json").read_text())
+
+
+@pytest.fixture(scope="module")
+def oracle_run(tmp_path_factory) -> Path:
+    """The whole default replication with true positions: trains the sub-networks once."""
+    from selfrep_cli.cli.app import main
+
+    out = tmp_path_factory.mktemp("replicate") / "oracle"
+    assert main(["replicate", "--stages", "4", "sensing=oracle", "--out", str(out)]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def genomes(oracle_run: Path) -> Path:
+    """The sub-networks the oracle run trained, for the shorter runs below."""
+    return oracle_run / "organisms" / "o1" / "subnets"
+
+
+def test_four_stages_end_in_two_three_module_copies_with_identical_genomes(oracle_run):
+    s = summary(oracle_run)
+    assert s["outcome"] == "completed"
+    assert s["organisms"]["final"] == {"o1.1": 3, "o1.2": 3}
+    a, b = (oracle_run / "organisms" / n / "genome.json" for n in ("o1.1", "o1.2"))
+    assert a.read_bytes() == b.read_bytes()
+    assert s["factory"]["modules_taken"] == 3
+    assert [r["ended_by"] for r in s["stages_table"]] == ["dock", "dock", "dock", "fission"]
+    assert [r["modules"] for r in s["stages_table"]] == [3, 4, 5, 6]
+    # eq. 4.2: stage 2 one 3-servo net, stage 3 two 2-servo nets, stage 4 one of each.
+    forward = {r["stage"]: r["composition"]["forward"] for r in s["stage_rollouts"]}
+    assert forward == {
+        1: ["forward-2"],
+        2: ["forward-3"],
+        3: ["forward-2", "forward-2"],
+        4: ["forward-3", "forward-2"],
+    }
+    assert s["timing"]["real_time_factor"] > 1 and s["timing"]["simulated_s"] > 0
+    for fig in ("timeline", "paths", "stage_distance"):
+        assert (oracle_run / "figures" / f"{fig}.png").is_file()
+
+
+def test_the_log_replays_every_organism_and_spare(oracle_run):
+    log = oracle_run / "log.mcap"
+    counts = topic_counts(log)
+    assert {"/scene", "/tf", "/events", "/organism/o1/pose", "/organism/o1.2/joints"} <= set(counts)
+    events = [m.data["event"] for m in read_messages(log, ["/events"])]
+    for kind in ("born", "detected", "homing", "touched", "docked", "grown", "split"):
+        assert kind in events, kind
+    scenes = [m.data for m in read_messages(log, ["/scene"])]
+    ids = {e.id for s in scenes for e in s.entities}
+    assert {"o1", "o1.1", "o1.2", "spare-0-1", "spare-1-1", "spare-2-1"} <= ids
+    deleted = {d.id for s in scenes for d in s.deletions}
+    assert {"o1", "spare-0-1"} <= deleted  # taken modules and the split parent go away
+    sizes = {len(e.cylinders) for s in scenes for e in s.entities if e.id == "o1"}
+    assert sizes == {3, 4, 5, 6}
+
+
+def run(selfrep, tmp_path: Path, name: str, *args: str) -> tuple[int, str, str, Path]:
+    out = tmp_path / name
+    code, stdout, err = selfrep("replicate", "--out", str(out), *args)
+    return code, stdout, err, out
+
+
+def test_a_spare_close_by_is_docked_with_oracle_sensing(selfrep, genomes, tmp_path):
+    code, _, err, out = run(
+        selfrep, tmp_path, "dock", "--stages", "1", "sensing=oracle", "--genomes", str(genomes)
+    )
+    assert code == 0, err
+    s = summary(out)
+    assert s["organisms"]["final"] == {"o1": 4}
+    assert s["sub_networks"] == {}  # nothing trained: every network came from --genomes
+
+
+def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
+    code, _, err, out = run(
+        selfrep, tmp_path, "camera", "--stages", "1", "--genomes", str(genomes), "debug=replicate"
+    )
+    assert code == 0, err
+    s = summary(out)
+    assert s["detections"]["by"] == "camera" and s["detections"]["count"] >= 1
+    assert s["vision_training"]["scenes"] == 300
+    snaps = [m.data for m in read_messages(out / "log.mcap", ["/vision/snapshot"])]
+    assert snaps and all(m["sensing"] == "camera" for m in snaps)
+    assert any(m["seen"] and m["truth_in_view"] for m in snaps)
+    assert topic_counts(out / "log.mcap")["/camera/o1/image"] == len(snaps)
+    assert (out / "classifier.json").is_file()
+
+
+def test_the_same_seed_gives_the_same_event_times(selfrep, genomes, tmp_path):
+    times = []
+    for k in range(2):
+        code, _, err, out = run(
+            selfrep,
+            tmp_path,
+            f"same{k}",
+            "--stages",
+            "2",
+            "sensing=oracle",
+            "--genomes",
+            str(genomes),
+        )
+        assert code == 0, err
+        times.append(
+            [
+                (m.data["event"], m.data["time_s"])
+                for m in read_messages(out / "log.mcap", ["/events"])
+            ]
+        )
+    assert times[0] == times[1]
+
+
+def test_running_out_of_time_is_exit_1_with_a_report(selfrep, genomes, tmp_path):
+    code, _, err, out = run(
+        selfrep,
+        tmp_path,
+        "late",
+        "--stages",
+        "1",
+        "sensing=oracle",
+        "--genomes",
+        str(genomes),
+        "replication.stage_budget_s=3",
+    )
+    assert code == 1
+    assert "ran out of its stage budget" in err and len(err.strip().splitlines()) == 1
+    assert summary(out)["outcome"] == "failed"
+    assert "budget exhausted" in [
+        m.data["event"] for m in read_messages(out / "log.mcap", ["/events"])
+    ]
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--stages", "0"], "--stages must be 1 to 4"),
+        (["--stages", "5"], "--stages must be 1 to 4"),
+        (["--stages", "abc"], "Invalid value for '--stages'"),
+        (["--generations", "0"], "--generations must be 1 to 6"),
+        (["sensing=lidar"], "sensing must be one of camera, oracle"),
+        (["brain.growth=graft"], "brain.growth must be one of compose, retrain"),
+        (["factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"], "the factory has no stock"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(selfrep, tmp_path, args, message):
+    code, _, err, out = run(selfrep, tmp_path, "bad", *args)
+    assert code == 2, err
+    assert message in err and len(err.strip().splitlines()) == 1, err
+    assert not out.exists()
+
+
+def test_bad_files_are_one_line_and_exit_2(selfrep, genomes, tiny_run, tmp_path):
+    wrong = tmp_path / "wrong"
+    wrong.mkdir()
+    (wrong / "forward-2.json").write_text((genomes / "forward-3.json").read_text())
+    broken = tmp_path / "broken"
+    broken.mkdir()
+    (broken / "forward-3.json").write_text("{not json")
+    bad_classifier = tmp_path / "classifier.json"
+    bad_classifier.write_text('{"format": "selfrep-vision-classifier"}')
+    cases = [
+        (["--genomes", str(wrong)], "forward-2 needs a 2-servo FTDNN"),
+        (["--genomes", str(broken)], "is not readable JSON"),
+        (["--genomes", str(tmp_path / "nowhere")], "is not a directory"),
+        (["--classifier", str(bad_classifier)], "is unreadable"),
+        (["--classifier", str(tmp_path / "none.json")], "does not exist"),
+        (["--classifier", str(tiny_run / "genome.json")], "is unreadable"),
+    ]
+    for args, message in cases:
+        code, _, err, _ = run(selfrep, tmp_path, "badfile", *args)
+        assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+
+
+def _replicate_process(*args: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "selfrep_cli.cli.app", "replicate", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "CI": "1"},
+    )
+
+
+def test_ctrl_c_leaves_a_readable_log(genomes, tmp_path):
+    out = tmp_path / "interrupted"
+    proc = _replicate_process(
+        "--out",
+        str(out),
+        "--stages",
+        "4",
+        "sensing=oracle",
+        "--genomes",
+        str(genomes),
+        "replication.stage_budget_s=1000",
+        "factory.dispensers=[{x:3,y:3,yaw:0,stock:1}]",
+    )
+    time.sleep(8)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert topic_counts(out / "log.mcap")["/scene"] > 0
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
+    websockets = pytest.importorskip("websockets")
+    port = _free_port()
+    proc = _replicate_process(
+        "--out",
+        str(tmp_path / "live"),
+        "--live",
+        f"live_port={port}",
+        "--stages",
+        "4",
+        "sensing=oracle",
+        "--genomes",
+        str(genomes),
+        "factory.dispensers=[{x:3,y:3,yaw:0,stock:1}]",
+    )
+
+    async def first_scene() -> bytes:
+        for _ in range(200):
+            try:
+                ws = await websockets.connect(
+                    f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]
+                )
+                break
+            except OSError:
+                await asyncio.sleep(0.1)
+        async with ws:
+            while True:
+                raw = await ws.recv()
+                message = json.loads(raw) if isinstance(raw, str) else None
+                if isinstance(message, dict) and message.get("op") == "advertise":
+                    scene = next((c for c in message["channels"] if c["topic"] == "/scene"), None)
+                    if scene is not None:
+                        break
+            await ws.send(
+                json.dumps(
+                    {"op": "subscribe", "subscriptions": [{"id": 1, "channelId": scene["id"]}]}
+                )
+            )
+            while True:
+                frame = await ws.recv()
+                if isinstance(frame, bytes) and frame[0] == 1:
+                    return frame
+
+    try:
+        frame = asyncio.run(asyncio.wait_for(first_scene(), timeout=60))
+        assert len(frame) > 13  # opcode, subscription id, log time, then a SceneUpdate
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=60)
