@@ -274,3 +274,25 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
     finally:
         proc.send_signal(signal.SIGINT)
         proc.communicate(timeout=60)
+
+
+def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
+    code, _, err, out = run(
+        selfrep,
+        tmp_path,
+        "gen2",
+        "--stages",
+        "4",
+        "--generations",
+        "2",
+        "sensing=oracle",
+        "--genomes",
+        str(genomes),
+    )
+    assert code == 0, err
+    s = summary(out)
+    assert sorted(s["organisms"]["final"]) == ["o1.1.1", "o1.1.2", "o1.2.1", "o1.2.2"]
+    assert set(s["organisms"]["final"].values()) == {3}
+    assert s["organisms"]["identical_genomes"]
+    assert s["factory"]["modules_taken"] == 9
+    assert (out / "figures" / "population.png").is_file()

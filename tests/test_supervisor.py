@@ -7,7 +7,7 @@ import pytest
 
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
-from selfrep_cli.world.supervisor import dock_at_head, module_states, split
+from selfrep_cli.world.supervisor import _axis, dock_at_head, module_states, split
 
 
 def moving_body(world: World, modules: int):
@@ -55,15 +55,21 @@ def test_fission_gives_two_bodies_in_the_parents_poses():
         front, rear = split(world, body, cut=2)
         assert (front.module_count, rear.module_count) == (3, 3)
         assert world.bodies == [front, rear]
+        # The rear half is turned round: its head is the parent's tail.
         joined = [
-            np.vstack([a, b])
+            np.vstack([a, b[::-1]])
             for a, b in zip(poses(module_states(front)), poses(module_states(rear)), strict=True)
         ]
         assert np.abs(joined[0] - before[0]).max() < 1e-6
         assert np.abs(joined[1] - before[1]).max() < 1e-6
         assert np.abs(joined[2] - before[2]).max() < 1e-6
         np.testing.assert_allclose(front.joint_angles(), angles[:2], atol=1e-9)
-        np.testing.assert_allclose(rear.joint_angles(), angles[3:], atol=1e-9)
+        np.testing.assert_allclose(rear.joint_angles(), -np.array(angles[3:][::-1]), atol=1e-9)
+        # Its head looks the other way: away from its sibling.
+        head_f, head_r = (module_states(b)[0] for b in (front, rear))
+        apart = np.subtract(head_f.position, head_r.position)
+        assert _axis(head_f.orientation) @ apart > 0.4  # the front head looks forward
+        assert _axis(head_r.orientation) @ apart < -0.4  # the rear head looks back
 
 
 def test_rebuilt_bodies_keep_the_servo_limits_and_motors():

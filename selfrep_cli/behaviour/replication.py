@@ -11,7 +11,8 @@ Each organism runs a small explicit state machine, chosen from what its own eye 
     dock   the supervisor: the head touches a presented spare → the body grows by one
            module at the head and the brain is recomposed for one more servo
     split  at 6 modules: walk on until the middle servo is near 0 rad, then binary fission
-    depart the two halves walk apart (front forward, rear backward) for `depart_s`, then
+    depart the two halves walk apart, head first (the rear half is turned round at the
+           split, so its camera looks away from its sibling), for `depart_s`, then
            replicate again if generations and stock remain, else rest (done)
 
 All organisms step together in one world and collide with each other. A stage that runs
@@ -324,11 +325,17 @@ class Population:
         self.organisms.remove(parent)
         self.event(parent, "split", into=[f"{parent.name}.1", f"{parent.name}.2"])
         mind.state = "done"
-        halves = (
-            (front_body, "forward", slice(0, SPLIT_SERVO)),
-            (rear_body, "backward", slice(SPLIT_SERVO + 1, None)),
-        )
-        for k, (body, walk, keep) in enumerate(halves, start=1):
+
+        # The rear half is turned round (its head is the parent's tail): its servos are the
+        # parent's last ones, in reverse, with their angles' signs flipped.
+        def rear(old: list[float]) -> list[float]:
+            return [-v for v in old[SPLIT_SERVO + 1 :][::-1]]
+
+        def front(old: list[float]) -> list[float]:
+            return old[:SPLIT_SERVO]
+
+        halves = ((front_body, front), (rear_body, rear))
+        for k, (body, keep) in enumerate(halves, start=1):
             # A copy of the parent: the same brains' recipe (library), its gait carried on.
             child = Organism(
                 f"{parent.name}.{k}",
@@ -345,9 +352,9 @@ class Population:
                 body,
                 self.library.brains(body.genotype.servo_count),
                 self.now,
-                targets_map=lambda old, keep=keep: old[keep],
-                history_map=lambda old, keep=keep: old[keep],
-                manoeuvre=walk,
+                targets_map=keep,
+                history_map=keep,
+                manoeuvre="forward",  # both walk away head first
             )
             self.add(child, state="depart", generation=parent.generation + 1)
             self.minds[child.name].depart_until_s = self.time_s + self.settings.depart_s

@@ -1,9 +1,11 @@
 """Building a genotype into one PyBullet multibody.
 
 The head (module 0) is the base; every other module is a link whose frame sits on its
-joint, at the front end of the module, with the shape and inertial frames half a length
-behind it (notes/pybullet-docking.md). The base's inertial offset stays zero, because
-PyBullet reports and resets base poses at the centre of mass.
+joint, in the middle of the gap in front of the module, with the shape and inertial frames
+half a length and half a gap behind it. Joints midway between neighbours make the chain the
+same read from either end, which is what lets fission turn the rear half round exactly.
+The base's inertial offset stays zero, because PyBullet reports and resets base poses at
+the centre of mass.
 """
 
 from __future__ import annotations
@@ -158,7 +160,7 @@ def build_body(
 
     def shapes(index: int) -> tuple[int, int]:
         m = mods[index]
-        offset = [0.0, 0.0, 0.0] if index == 0 else [-m.length / 2, 0.0, 0.0]
+        offset = [0.0, 0.0, 0.0] if index == 0 else [-(m.length + genotype.gap) / 2, 0.0, 0.0]
         col = pb.createCollisionShape(
             pb.GEOM_CYLINDER,
             radius=m.radius,
@@ -182,8 +184,9 @@ def build_body(
     link_shapes = [shapes(i) for i in range(1, len(mods))]
     link_positions = []
     for i in range(1, len(mods)):
-        back = mods[0].length / 2 if i == 1 else mods[i - 1].length
-        link_positions.append([-(back + genotype.gap), 0.0, 0.0])
+        # From the head's centre to the first joint; then from joint to joint.
+        back = (mods[0].length + genotype.gap) / 2 if i == 1 else mods[i - 1].length + genotype.gap
+        link_positions.append([-back, 0.0, 0.0])
     n_links = len(mods) - 1
     body = pb.createMultiBody(
         baseMass=mods[0].mass,
@@ -196,7 +199,7 @@ def build_body(
         linkVisualShapeIndices=[v for _, v in link_shapes],
         linkPositions=link_positions,
         linkOrientations=[[0, 0, 0, 1]] * n_links,
-        linkInertialFramePositions=[[-m.length / 2, 0.0, 0.0] for m in mods[1:]],
+        linkInertialFramePositions=[[-(m.length + genotype.gap) / 2, 0.0, 0.0] for m in mods[1:]],
         linkInertialFrameOrientations=[[0, 0, 0, 1]] * n_links,
         linkParentIndices=list(range(n_links)),
         linkJointTypes=[pb.JOINT_REVOLUTE] * n_links,

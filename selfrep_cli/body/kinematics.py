@@ -22,11 +22,11 @@ def body_heading_in_head_frame(genotype: BodyGenotype, angles: Sequence[float]) 
     """
     mods, gap = genotype.modules, genotype.gap
     yaw = 0.0
-    x, y = -(mods[0].length / 2 + gap), 0.0  # joint 0, behind the head's centre
+    x, y = -(mods[0].length + gap) / 2, 0.0  # joint 0, mid-gap behind the head
     tail = (0.0, 0.0)
     for k in range(1, len(mods)):
         yaw += angles[k - 1]
-        half = mods[k].length / 2
+        half = (mods[k].length + gap) / 2
         tail = (x - half * math.cos(yaw), y - half * math.sin(yaw))
         x -= (mods[k].length + gap) * math.cos(yaw)
         y -= (mods[k].length + gap) * math.sin(yaw)

@@ -222,13 +222,22 @@ DispenserConfig = schema_of(DispenserSpec, "DispenserConfig")
 
 
 def _default_dispensers() -> list[Any]:
-    """Stage 1's module dead ahead; each later one about 35° to the left of where the last
-    dock leaves the body, outside the camera's ±30° view, so stages 2 and 3 must scan
-    (thesis §4.2), and far enough for the wide arcs in which our chains turn."""
+    """Generation 1: stage 1's module dead ahead; each later one about 35° to the left of
+    where the last dock leaves the body, outside the camera's ±30° view, so stages 2 and 3
+    must scan (thesis §4.2), and far enough for the wide arcs in which our chains turn.
+    Generation 2 (`--generations 2`): the same pattern again from where each copy stands
+    after fission (the second dispenser presents a second module once the first organism
+    has left it), placed out of the first organism's sight. Nine modules in all."""
+    d = DispenserConfig
     return [
-        DispenserConfig(x=0.45, y=0.0, yaw=1.5708, stock=1),
-        DispenserConfig(x=1.5, y=0.75, yaw=0.3, stock=1),
-        DispenserConfig(x=1.9, y=2.0, yaw=1.0, stock=1),
+        d(x=0.45, y=0.0, yaw=1.5708, stock=1),
+        d(x=1.5, y=0.75, yaw=0.3, stock=2),
+        d(x=1.9, y=2.0, yaw=1.0, stock=1),
+        d(x=2.02, y=2.52, yaw=2.95, stock=1),
+        d(x=1.48, y=3.69, yaw=1.68, stock=1),
+        d(x=0.33, y=4.32, yaw=2.38, stock=1),
+        d(x=1.4, y=-0.9, yaw=0.0, stock=1),
+        d(x=2.09, y=-2.0, yaw=0.5, stock=1),
     ]
 
 

@@ -11,8 +11,11 @@ a rebuilt body with the same base state and joint states has the same links.
   0, the camera's module) in line with the old head, joined by a new servo at 0 rad; the
   old head is module 1 and every old servo's index goes up by one. The spare itself is
   where the docking magnets pull it: in line, wherever it lay within the touch tolerance.
-- `split`: binary fission at a servo. The front half keeps the head (and the camera); the
-  rear half's head is the module just behind the cut, facing the same way.
+- `split`: binary fission at a servo. The front half keeps the head (and the camera). The
+  rear half is turned round: its head is the parent's tail module, so its camera looks
+  away from its sibling and both can walk away head first. (Joints sit midway between
+  neighbours, so a chain read from the other end is the same chain: every joint angle
+  and velocity changes sign, and every module keeps its pose.)
 """
 
 from __future__ import annotations
@@ -118,27 +121,42 @@ def dock_at_head(world: World, body: BuiltBody, spare: ModuleGene) -> BuiltBody:
     return grown
 
 
+def _turned_round(state: ModuleState) -> ModuleState:
+    """The same module with its frame turned by 180° about the vertical."""
+    x, y, z, w = state.orientation
+    # q ⊗ (0, 0, 1, 0): a half turn about z in the module's own frame.
+    return ModuleState(state.position, (y, -x, w, -z), state.linear, state.angular)
+
+
 def split(world: World, body: BuiltBody, cut: int) -> tuple[BuiltBody, BuiltBody]:
-    """Let go at servo `cut` (0 = head joint): modules 0..cut and cut+1..N−1 become two
-    bodies in the poses and velocities they had; the old body is removed."""
+    """Let go at servo `cut` (0 = head joint): modules 0..cut become the front body, and
+    modules N−1..cut+1 (turned round) the rear body, in the poses and velocities they
+    had; the old body is removed."""
     old = body.genotype
     if not 0 <= cut < old.servo_count:
         raise ValueError(f"servo {cut} is not in a body of {old.servo_count} servos")
     states, joints = module_states(body), _joint_states(body)
 
-    def half(first: int, last: int) -> BodyGenotype:
-        n = last - first + 1
+    def chain(modules: tuple, servos: list) -> BodyGenotype:
         return BodyGenotype(
-            modules=old.modules[first : last + 1],
-            edges=tuple(Edge(i, i + 1, old.edges[first + i].servo) for i in range(n - 1)),
+            modules=modules,
+            edges=tuple(Edge(i, i + 1, servo) for i, servo in enumerate(servos)),
             camera_on_head=old.camera_on_head,
             gap=old.gap,
             touch_sensors=old.touch_sensors,
-            name=f"chain{n}",
+            name=f"chain{len(modules)}",
         )
 
     n = len(old.modules)
-    front = _place(world, half(0, cut), states[0], joints[:cut])
-    rear = _place(world, half(cut + 1, n - 1), states[cut + 1], joints[cut + 1 :])
+    servos = [e.servo for e in old.edges]
+    front = _place(world, chain(old.modules[: cut + 1], servos[:cut]), states[0], joints[:cut])
+    rear_modules = old.modules[cut + 1 :][::-1]
+    rear_joints = [(-q, -v) for q, v in joints[cut + 1 :][::-1]]
+    rear = _place(
+        world,
+        chain(rear_modules, servos[cut + 1 :][::-1]),
+        _turned_round(states[n - 1]),
+        rear_joints,
+    )
     world.remove_body(body)
     return front, rear
