@@ -8,7 +8,7 @@ import platform
 import sys
 from pathlib import Path
 
-from bench import brain_bench, evolve_bench, loop_bench, vision_bench
+from bench import brain_bench, evolve_bench, loop_bench, replicate_bench, vision_bench
 
 HERE = Path(__file__).resolve().parent
 
@@ -23,7 +23,13 @@ def machine() -> dict[str, str]:
 
 
 def main() -> int:
-    results = brain_bench.run() + loop_bench.run() + evolve_bench.run() + vision_bench.run()
+    results = (
+        brain_bench.run()
+        + loop_bench.run()
+        + evolve_bench.run()
+        + replicate_bench.run()
+        + vision_bench.run()
+    )
     doc = {"machine": machine(), "benchmarks": results}
     (HERE / "results.json").write_text(json.dumps(doc, indent=2) + "\n")
     lines = [
