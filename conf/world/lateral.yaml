@@ -1,4 +1,4 @@
-# Low contact μ plus an explicit lateral friction force per module (DESIGN.md physics).
+# Low contact μ plus an explicit lateral friction force per module (docs/physics.md).
 dt: 0.004166666666666667
 solver_iterations: 10
 gui: false

@@ -4,7 +4,7 @@ Every control tick the brain (numpy forward pass) computes the next target of ev
 servo from its tapped delay line. The targets are then dispatched to the servos one at a
 time in a chosen order, with a lag between consecutive servos, and each servo's target is
 interpolated per physics step from its previous value to the new one over one tick.
-Holding targets instead makes the joints move in bursts (DESIGN.md).
+Holding targets instead makes the joints move in bursts (docs/physics.md).
 
 The controller never touches the simulator: `control(step, sense)` calls `sense()` for
 what the sensors read, when it needs it, and returns the targets, so the same brain runs

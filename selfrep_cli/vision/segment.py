@@ -1,6 +1,6 @@
 """Greyscale → histogram → Gaussian-smoothed histogram → threshold → largest region (§3.2).
 
-The default threshold rule follows the measured note (notes/vision.md): from a camera 5 cm
+The default threshold rule follows the measured note (docs/physics.md): from a camera 5 cm
 above the floor the two big histogram modes are sky and floor, so a valley or Otsu
 threshold splits sky from floor. Objects are darker than both, so the threshold sits just
 below the darkest large mode of the smoothed histogram. Otsu and adaptive thresholding are

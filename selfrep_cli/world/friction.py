@@ -1,13 +1,13 @@
 """How the ground pushes back on a module: the choice that decides locomotion.
 
 With isotropic Coulomb friction a chain driven by a travelling wave barely moves; snake
-motion needs low friction along a module and high friction across it (DESIGN.md,
+motion needs low friction along a module and high friction across it (docs/physics.md,
 "Physics defaults"). Three models, so the difference can be shown:
 
 - `lateral` (default): a low contact μ plus an explicit force per module across its long
   axis, −μ_lat·m·g·tanh(v_lat/v0). v0 ≥ 0.025 m/s keeps it from flipping sign every step.
 - `anisotropic`: Bullet's own anisotropic friction, scaled down along the module. It is
-  weak and not symmetric (DESIGN.md), under Bullet's friction cone and under its pyramid
+  weak and not symmetric (docs/physics.md), under Bullet's friction cone and under its pyramid
   alike. A 120°-per-servo wave for 10 s, forward / backward (x displacement, m; the
   anisotropic model at μ 1, ratio 0.02; scratch measurement, not a test):
 

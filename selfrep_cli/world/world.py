@@ -21,7 +21,7 @@ FLOOR_HALF_SIZE = 30.0  # m
 
 @dataclass(frozen=True)
 class PhysicsSettings:
-    """DESIGN.md's measured defaults: 1/240 s, no substeps, 10 solver iterations."""
+    """The measured defaults (docs/physics.md): 1/240 s, no substeps, 10 solver iterations."""
 
     dt: float = 1.0 / 240.0
     solver_iterations: int = 10
