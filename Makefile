@@ -47,6 +47,11 @@ reproduce-figures: setup
 	$(VENV)/bin/selfrep manoeuvre -m controller.feedback=commanded,measured  # what the brain is fed
 	$(VENV)/bin/selfrep compare-lrn-mlp                # fig. 5.3: FTDNN against MLP and LRN
 	$(VENV)/bin/selfrep train-vision                   # fig. 3.4-3.5: recognition of self
+	$(VENV)/bin/selfrep evolve                         # §3.4, eq. 4.1: evolution after training
+	$(VENV)/bin/selfrep evolve --behaviour anticlockwise  # §4.2: a turn by evolution
+	$(VENV)/bin/selfrep replicate --stages 4           # §4.2 stages 1-4, fig. 4.8-4.14, fig. 5.6
+	$(VENV)/bin/selfrep replicate --stages 4 --generations 2  # the population 1 -> 2 -> 4
+	$(VENV)/bin/selfrep replicate --stages 4 brain.growth=retrain  # eq. 4.2 against retraining
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache
