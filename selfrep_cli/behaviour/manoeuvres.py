@@ -8,8 +8,9 @@ The thesis's orders for the 4-module, 3-servo body:
     anticlockwise  2 → 1 → 3, with a constant pulse on servo 1
 
 Reading of the thesis used here (§4.2: the robot server's 0.1 s command latency "implicitly
-takes care of" the travelling wave): the brain is trained on in-phase CPG waves and the travelling wave
-comes from the dispatch alone, each servo in the order one lag after the one before. With a
+takes care of" the travelling wave): the brain is trained on in-phase CPG waves and the
+travelling wave comes from the dispatch alone, each servo in the order one lag after the
+one before. With a
 lag of 1/max(N, 3) period, forward and backward are exact mirror images: phase steps of
 equal size and opposite sign along the body (for three servos, ∓120°).
 
