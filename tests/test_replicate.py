@@ -93,7 +93,15 @@ def test_a_spare_close_by_is_docked_with_oracle_sensing(selfrep, genomes, tmp_pa
 
 def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     code, _, err, out = run(
-        selfrep, tmp_path, "camera", "--stages", "1", "--genomes", str(genomes), "debug=replicate"
+        selfrep,
+        tmp_path,
+        "camera",
+        "--stages",
+        "1",
+        "--genomes",
+        str(genomes),
+        "debug=replicate",
+        "obstacle_cue=true",
     )
     assert code == 0, err
     s = summary(out)
@@ -102,6 +110,7 @@ def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     snaps = [m.data for m in read_messages(out / "log.mcap", ["/vision/snapshot"])]
     assert snaps and all(m["sensing"] == "camera" for m in snaps)
     assert any(m["seen"] and m["truth_in_view"] for m in snaps)
+    assert {m["avoid"] for m in snaps} <= {-1, 0, 1}  # the flow cue, computed per snapshot
     assert topic_counts(out / "log.mcap")["/camera/o1/image"] == len(snaps)
     assert (out / "classifier.json").is_file()
 

@@ -1,7 +1,8 @@
 """What an organism's eye reports: is a spare module in view, where, and how near.
 
 `CameraEye` (the default) renders the head camera and runs the classifier of train-vision
-on the image: that is all the organism knows. The renderer's segmentation mask says what
+on the image, and (with its stereo rig) the optical-flow obstacle cue between this snapshot
+and the last: that is all the organism knows. The renderer's segmentation mask says what
 was really in view; it is kept beside the verdict for the run's accuracy report and never
 reaches a decision. `OracleEye` reads the spare modules' true positions (`sensing=oracle`,
 for tests and debugging only).
@@ -10,13 +11,14 @@ for tests and debugging only).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
 
 from selfrep_cli.body import BuiltBody
 from selfrep_cli.vision.camera import CameraSpec, head_pose, render
+from selfrep_cli.vision.flow import StereoRig, avoidance_turn, flow_magnitude
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory
@@ -35,6 +37,9 @@ class Sighting:
     truth_in_view: bool  # a spare module was in the field of view (bookkeeping only)
     truth_bearing: float | None
     image: np.ndarray | None = None
+    # The stereo optical-flow cue (vision/flow.py) between this snapshot and the last:
+    # +1 turn left, −1 turn right (something near on the other side), 0 nothing to avoid.
+    avoid: int = 0
 
 
 class Eye(Protocol):
@@ -62,10 +67,26 @@ class CameraEye:
     factory: Factory
     near_share: float = 0.04  # area share above which a module is taken to be close
     sensing: str = "camera"
+    # The obstacle cue's two small cameras, or None for no cue.
+    rig: StereoRig | None = None
+    _previous: dict[int, tuple[np.ndarray, ...]] = field(default_factory=dict)
+
+    def _avoid(self, world: World, body: BuiltBody, eye, yaw: float) -> int:
+        """Turn away from the side whose camera sees more flow since the last snapshot."""
+        if self.rig is None:
+            return 0
+        frames = self.rig.frames(world.client, eye[0], eye[1], yaw)
+        previous = self._previous.get(body.body_id)
+        self._previous[body.body_id] = frames
+        if previous is None:
+            return 0
+        left, right = (flow_magnitude(p, c) for p, c in zip(previous, frames, strict=True))
+        return avoidance_turn(left, right, margin=0.3)
 
     def look(self, world: World, body: BuiltBody) -> Sighting:
         camera: CameraSpec = self.detector.camera
         eye, yaw = head_pose(body)
+        avoid = self._avoid(world, body, eye, yaw)
         rgb, seg = render(world.client, camera, eye, yaw)
         d = self.detector.detect(rgb)
         ids = {s.body_id for s in self.factory.presented.values()}
@@ -80,6 +101,7 @@ class CameraEye:
             bool(counts >= MIN_TRUE_PIXELS),
             truth[0] if truth else None,
             rgb,
+            avoid,
         )
 
 

@@ -5,9 +5,10 @@ Each organism runs a small explicit state machine, chosen from what its own eye 
     scan   turn in discrete turns (`scan_turn_s`), a snapshot after each, towards the side
            where a module was last seen (anticlockwise at first); a module seen → home
     home   forward, a snapshot every `look_s`; steer towards the module when its bearing is
-           off by more than `steer_deg` (a turn until the next snapshot); lost for
-           `lost_looks` snapshots → scan (unless it was near: then it is right ahead and
-           homing goes on blind for `blind_s`)
+           off by more than `steer_deg` (a turn until the next snapshot); with no module in
+           view and other organisms about, turn away from the side the optical-flow cue
+           says is near; lost for `lost_looks` snapshots → scan (unless it was near: then
+           it is right ahead and homing goes on blind for `blind_s`)
     dock   the supervisor: the head touches a presented spare → the body grows by one
            module at the head and the brain is recomposed for one more servo
     split  at 6 modules: walk on until the middle servo is near 0 rad, then binary fission
@@ -211,7 +212,13 @@ class Population:
             return
         mind.misses += 1
         mind.next_look = now + self._steps(s.look_s)
-        if t - mind.last_near_s <= s.blind_s:
+        if sighting.avoid and len(self.organisms) > 1:
+            # No module in view and something near on one side (another organism):
+            # turn away from it until the next snapshot.
+            side = "anticlockwise" if sighting.avoid > 0 else "clockwise"
+            self.event(organism, "avoiding", turn=side)
+            organism.run(side, now)
+        elif t - mind.last_near_s <= s.blind_s:
             organism.run("forward", now)  # right ahead, too close to see whole: go on
         elif mind.misses >= s.lost_looks:
             self.event(organism, "lost", after_looks=mind.misses)

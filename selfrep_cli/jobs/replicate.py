@@ -62,6 +62,7 @@ from selfrep_cli.record.schemas import (
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
 from selfrep_cli.vision.features import FEATURE_NAMES
+from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.vision.training import VisionTraining, train_vision
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
@@ -102,6 +103,7 @@ class ReplicateParts:
     tolerance: float
     settings: ReplicationSettings
     live: tuple[str, int] | None
+    obstacle_cue: bool
 
 
 def _subnet_names(growth: str, stages: int) -> list[str]:
@@ -254,6 +256,7 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         cfg.factory.touch_tolerance,
         settings,
         (cfg.live_host, cfg.live_port) if cfg.live else None,
+        cfg.obstacle_cue,
     )
 
 
@@ -308,6 +311,7 @@ class RunRecorder:
             if s.truth_bearing is None
             else float(np.degrees(s.truth_bearing)),
             "correct": s.seen == s.truth_in_view,
+            "avoid": s.avoid,
         }
         self.snapshots.append(record)
         self.log.log("/vision/snapshot", record, t)
@@ -411,7 +415,12 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
     try:
         factory = Factory(world, parts.dispensers, parts.module, parts.clearance, parts.tolerance)
         if parts.sensing == "camera":
-            eye = CameraEye(Detector(classifier, parts.camera), factory)
+            rig = (
+                StereoRig(replace(parts.camera, width=64, height=64))
+                if parts.obstacle_cue
+                else None
+            )
+            eye = CameraEye(Detector(classifier, parts.camera), factory, rig=rig)
         else:
             eye = OracleEye(factory, parts.camera.fov_deg)
         population = Population(

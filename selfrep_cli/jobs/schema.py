@@ -295,6 +295,11 @@ class ReplicateConfig(TrainCpgConfig):
     vision: VisionSettings = field(default_factory=VisionSettings)
     factory: FactoryConfig = field(default_factory=FactoryConfig)
     replication: ReplicationConfig = field(default_factory=ReplicationConfig)
+    # The stereo optical-flow obstacle cue (two 64 px cameras on the head), used while homing
+    # with no module in view and other organisms about. Off: between snapshots a second
+    # apart the head's own turning dominates the flow, and the cue saw obstacles that were
+    # not there (README, replicate).
+    obstacle_cue: bool = False
     # Stream the log's channels to Foxglove over WebSocket while the run goes on.
     live: bool = False
     live_host: str = "127.0.0.1"

@@ -130,7 +130,8 @@ EVOLVE_GENERATION: JsonSchema = {
 REPLICATION_EVENT: JsonSchema = {
     "title": "selfrep.ReplicationEvent",
     "description": "Something that happened to an organism (born, scan started, detected, "
-    "homing, lost, touched, docked, grown, waiting to split, split, rests, budget exhausted), "
+    "homing, avoiding, lost, touched, docked, grown, waiting to split, split, rests, budget "
+    "exhausted), "
     "at simulated time_s, with its details.",
     "type": "object",
     "properties": {
@@ -157,6 +158,7 @@ VISION_SNAPSHOT: JsonSchema = {
         "truth_in_view": {"type": "boolean"},
         "truth_bearing_deg": {"type": ["number", "null"]},
         "correct": {"type": "boolean"},
+        "avoid": {"type": "integer"},
     },
     "required": ["organism", "seen", "truth_in_view"],
 }
