@@ -29,6 +29,11 @@ def comparison_table(runs: pd.DataFrame) -> pd.DataFrame:
                 "fixed point": float((group["verdict"] == "fixed_point").mean()),
                 "decaying": float((group["verdict"] == "decaying").mean()),
                 "inside ±limit": float(group["within_limit"].astype(bool).mean()),
+                "attractor stable (Floquet)": (
+                    float((group["stability"] == "attracting").mean())
+                    if "stability" in group and group["stability"].notna().any()
+                    else "—"
+                ),
                 "late/early amplitude": _median_iqr(group["amplitude_ratio"]),
                 "period error": _median_iqr(group["period_error"].abs()),
                 "fixed at ±1": float(group["fixed_at_limit"].astype(bool).mean()),

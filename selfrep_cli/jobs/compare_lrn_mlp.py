@@ -23,6 +23,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.compare import comparison_table
 from selfrep_cli.analysis.figures import plot_compare_traces, plot_sustained_rates
+from selfrep_cli.analysis.floquet import cycle_stability
 from selfrep_cli.behaviour import ManoeuvrePlan, RolloutSpec, rollout
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import (
@@ -174,6 +175,12 @@ def run_task(task: Task) -> dict[str, Any]:
         ),
         "early_mse_rad2": early_mse if math.isfinite(early_mse) else None,
         "within_limit": osc.within_limit,
+        # The FTDNN and MLP: is the attractor the free run ends on stable (Floquet)?
+        "stability": (
+            None
+            if genome.kind == "lrn"
+            else cycle_stability(genome, trajectory[: genome.topology.delays + 1]).verdict
+        ),
         "distance_m": (
             drive_forward(genome, task.physics_iterations) if task.physics_iterations else None
         ),

@@ -51,7 +51,7 @@ from selfrep_cli.jobs.common import (
 from selfrep_cli.jobs.parts import RolloutParts, parse_rollout
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.organism import sample_logger
-from selfrep_cli.record.schemas import EVOLVE_GENERATION
+from selfrep_cli.record.schemas import EVOLVE_GENERATION, EVOLVE_RESULT
 from selfrep_cli.record.training import loss_logger
 from selfrep_cli.signals import wave_from_dict
 
@@ -317,10 +317,23 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         best.save(run_dir / "genome.json")
         start_replay, start_s = _replay(parts, state.start, None)
         best_replay, best_s = _replay(parts, best, log)
+        verdict = _verdict(best)
+        judged = verdict.pop("_judged")
+        log.json_channel("/evolve/result", EVOLVE_RESULT)
+        log.log(
+            "/evolve/result",
+            {
+                "behaviour": parts.rollout.spec.plan.behaviour,
+                "fitness_kind": parts.fitness.kind,
+                "start": {"fitness": state.start_evaluation.fitness, **start_replay.metrics},
+                "evolved": {"fitness": state.best.fitness, **best_replay.metrics},
+                "generations": state.generation,
+                "evolved_free_run": verdict["in_words"],
+            },
+            best_replay.simulated_s,
+        )
     replay_s = start_s + best_s
 
-    verdict = _verdict(best)
-    judged = verdict.pop("_judged")
     table = pd.DataFrame(state.history)
     table.to_csv(run_dir / "generations.csv", index=False)
     units = UNITS[parts.fitness.kind]

@@ -57,6 +57,7 @@ from selfrep_cli.record.schemas import (
     JOINTS,
     ORGANISM_POSE,
     REPLICATION_EVENT,
+    STAGE_ROLLOUT,
     VISION_SNAPSHOT,
 )
 from selfrep_cli.vision.camera import CameraSpec
@@ -560,10 +561,12 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             clock = time.perf_counter()
             population, recorder, factory, simulated_s = _simulate(parts, library, classifier, log)
             timing["simulation_s"] = time.perf_counter() - clock
-
-    clock = time.perf_counter()
-    stage_rows = _stage_rollouts(parts, libraries)
-    timing["stage_rollouts_s"] = time.perf_counter() - clock
+            clock = time.perf_counter()
+            stage_rows = _stage_rollouts(parts, libraries)
+            log.json_channel("/replicate/stage_rollout", STAGE_ROLLOUT)
+            for row in stage_rows:
+                log.log("/replicate/stage_rollout", row, simulated_s)
+            timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
     names = [e["organism"] for e in recorder.events if e["event"] == "born"]
     digests = _write_organisms(run_dir, names, library)

@@ -18,6 +18,7 @@ from omegaconf import DictConfig
 from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_free_run, plot_mse_curve
+from selfrep_cli.analysis.floquet import cycle_stability
 from selfrep_cli.brain import EpochReport, Genome, GenomeRecipe, judge_free_run, train_genome
 from selfrep_cli.jobs.common import console, progress_bar, run_metadata, start_run, write_json
 from selfrep_cli.jobs.parts import parse_recipe
@@ -84,6 +85,7 @@ def _summary(parts: GenomeRecipe, result: CpgTraining, files: dict[str, str]) ->
             "final_val_mse": last.val_mse,
             "train_mse_reduction": first.train_mse / last.train_mse if last.train_mse else None,
         },
+        "stability": cycle_stability(result.genome, result.genome.seed_window()).to_dict(),
         "free_run": {
             "steps": len(result.generated),
             "periods": len(result.generated) / result.period,

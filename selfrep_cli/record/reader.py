@@ -82,3 +82,94 @@ def topic_counts(path: str | Path) -> Counter[str]:
         for channel_id, n in summary.statistics.channel_message_counts.items():
             counts[summary.channels[channel_id].topic] += n
         return counts
+
+
+MAGIC = b"\x89MCAP0\r\n"
+
+
+@dataclass
+class LogContents:
+    """Everything readable in a log: messages in log-time order, metadata, and whether the
+    file was whole (`complete`) or cut off, with what was wrong (`problem`)."""
+
+    path: Path
+    messages: list[LogMessage]
+    metadata: dict[str, dict[str, str]]
+    complete: bool
+    problem: str | None = None
+
+    def topic(self, name: str) -> list[Any]:
+        return [m.data for m in self.messages if m.topic == name]
+
+    def topics_starting(self, prefix: str) -> dict[str, list[Any]]:
+        out: dict[str, list[Any]] = {}
+        for m in self.messages:
+            if m.topic.startswith(prefix):
+                out.setdefault(m.topic, []).append(m.data)
+        return out
+
+
+def _stream(path: Path) -> LogContents:
+    """Read record by record, as MCAP's recover tool does: a log cut off by a crash (no
+    footer, a last chunk half written) still yields every complete chunk."""
+    from mcap.records import Channel, Message, Metadata, Schema
+    from mcap.stream_reader import StreamReader
+
+    factories = [JsonDecoderFactory(), ProtobufDecoderFactory()]
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    decoders: dict[int, Callable[[bytes], Any]] = {}
+    messages, metadata, problem = [], {}, None
+    with _open(path) as f:
+        try:
+            for record in StreamReader(f).records:
+                if isinstance(record, Schema):
+                    schemas[record.id] = record
+                elif isinstance(record, Channel):
+                    channels[record.id] = record
+                elif isinstance(record, Metadata):
+                    metadata[record.name] = dict(record.metadata)
+                elif isinstance(record, Message) and record.channel_id in channels:
+                    channel = channels[record.channel_id]
+                    if record.channel_id not in decoders:
+                        schema = schemas.get(channel.schema_id)
+                        decoder = None
+                        for factory in factories:
+                            decoder = factory.decoder_for(channel.message_encoding, schema)
+                            if decoder is not None:
+                                break
+                        decoders[record.channel_id] = decoder or (lambda b: b)
+                    schema = schemas.get(channel.schema_id)
+                    messages.append(
+                        LogMessage(
+                            channel.topic,
+                            schema.name if schema else "",
+                            record.log_time,
+                            decoders[record.channel_id](record.data),
+                        )
+                    )
+        except Exception as exc:  # whatever a torn record raises, what came before stands
+            problem = f"cut off after {len(messages)} messages ({type(exc).__name__})"
+    messages.sort(key=lambda m: m.log_time_ns)
+    return LogContents(path, messages, metadata, complete=problem is None, problem=problem)
+
+
+def read_log(path: str | Path) -> LogContents:
+    """The whole of a log: through its index when it was finalized, else record by record.
+
+    UserError if the file is missing or is not MCAP at all.
+    """
+    path = Path(path)
+    with _open(path) as f:
+        head = f.read(len(MAGIC))
+    if head != MAGIC:
+        raise UserError(f"{path} is not an MCAP file (it does not start with MCAP's magic bytes)")
+    try:
+        messages = list(read_messages(path))
+        metadata = read_metadata(path)
+        return LogContents(path, messages, metadata, complete=True)
+    except UserError:
+        contents = _stream(path)
+        if contents.complete:  # read whole record by record, but its index was unusable
+            contents.complete, contents.problem = False, "its index or summary is unreadable"
+        return contents

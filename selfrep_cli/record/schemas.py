@@ -162,3 +162,35 @@ VISION_SNAPSHOT: JsonSchema = {
     },
     "required": ["organism", "seen", "truth_in_view"],
 }
+
+STAGE_ROLLOUT: JsonSchema = {
+    "title": "selfrep.StageRollout",
+    "description": "One replication stage's brains alone on their body for 100 iterations "
+    "from rest (manoeuvre's rollout): forward distance and turn per 100 iterations.",
+    "type": "object",
+    "properties": {
+        "growth": {"type": "string"},
+        "stage": {"type": "integer"},
+        "modules": {"type": "integer"},
+        "distance_per_100_iterations_m": {"type": "number"},
+        "turn_per_100_iterations_deg": {"type": "number"},
+        "composition": {"type": "object"},
+    },
+    "required": ["growth", "stage", "distance_per_100_iterations_m"],
+}
+
+EVOLVE_RESULT: JsonSchema = {
+    "title": "selfrep.EvolveResult",
+    "description": "The starting and the evolved genome measured by the same rollout, and the "
+    "fitness they scored.",
+    "type": "object",
+    "properties": {
+        "behaviour": {"type": "string"},
+        "fitness_kind": {"type": "string"},
+        "start": {"type": "object"},
+        "evolved": {"type": "object"},
+        "generations": {"type": "integer"},
+        "evolved_free_run": {"type": "string"},
+    },
+    "required": ["behaviour", "start", "evolved"],
+}
