@@ -376,6 +376,54 @@ def replicate(
     _launch("replicate", "replicate", job.main, overrides, multirun, cfg, job.parse_replicate)
 
 
+ReportOption = typer.Option(
+    None,
+    "--report",
+    help="Write the report into this directory (it may hold the runs themselves, e.g. a "
+    "reproduction folder), instead of runs/evaluate/<stamp>/.",
+)
+
+
+@app.command("evaluate", context_settings=HYDRA_ARGS)
+def evaluate(
+    ctx: typer.Context,
+    report: Path | None = ReportOption,
+    out: Path | None = OutOption,
+    cfg: str | None = CfgOption,
+) -> None:
+    """Rebuild the thesis's evaluation from runs' logs: selfrep evaluate [RUN_DIR ...].
+
+    Reads each run's log.mcap (a log cut off by a crash is read as far as it goes, with a
+    warning), recomputes MSE curves, free-run verdicts, the network comparison, metres and
+    degrees per 100 iterations, distance against length, fitness curves, replication
+    outcomes and vision accuracy from the logged channels, and writes REPRODUCTION.md (each
+    thesis claim beside ours, a verdict and the runs it came from), tables/*.csv and
+    figures/. Without run directories: the latest reproduction, or else the newest run of
+    each command under runs/.
+
+      selfrep evaluate
+
+      selfrep evaluate runs/manoeuvre/<stamp> runs/train-cpg/<stamp>
+
+      selfrep evaluate runs/reproduction/<stamp>/runs --report runs/reproduction/<stamp>
+    """
+    from selfrep_cli.jobs import evaluate as job
+
+    paths = [a for a in ctx.args if "=" not in a and not a.startswith("-")]
+    overrides = [a for a in ctx.args if a not in paths]
+    if paths:
+        overrides.append("runs=[" + ",".join(quote_value(str(Path(p))) for p in paths) + "]")
+    if report is not None and out is not None:
+        raise UserError("--report and --out both say where to write; give one")
+    if report is not None:
+        if (report / "REPRODUCTION.md").exists():
+            raise UserError(f"--report {report} already holds a REPRODUCTION.md")
+        report.mkdir(parents=True, exist_ok=True)
+        overrides.append(f"hydra.run.dir={quote_value(str(report))}")
+    overrides += _out_override(out, False)
+    _launch("evaluate", "evaluate", job.main, overrides, False, cfg, job.parse_evaluate)
+
+
 @app.command("compare-lrn-mlp", context_settings=HYDRA_ARGS)
 def compare_lrn_mlp(
     ctx: typer.Context,

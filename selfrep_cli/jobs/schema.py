@@ -341,6 +341,13 @@ class TrainVisionConfig:
     vision: VisionSettings = field(default_factory=VisionSettings)
 
 
+@dataclass
+class EvaluateConfig:
+    # Run directories (or folders of them, or log files) to read; empty = the latest
+    # reproduction's runs, or else the newest run of each command under runs/.
+    runs: list[str] = field(default_factory=list)
+
+
 def register() -> None:
     """Make the schemas known to Hydra; safe to call more than once."""
     cs = ConfigStore.instance()
@@ -348,5 +355,6 @@ def register() -> None:
     cs.store(name="manoeuvre_schema", node=ManoeuvreConfig)
     cs.store(name="evolve_schema", node=EvolveConfig)
     cs.store(name="replicate_schema", node=ReplicateConfig)
+    cs.store(name="evaluate_schema", node=EvaluateConfig)
     cs.store(name="compare_schema", node=CompareConfig)
     cs.store(name="train_vision_schema", node=TrainVisionConfig)

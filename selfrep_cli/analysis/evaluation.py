@@ -1,0 +1,245 @@
+"""Metrics recomputed from runs' logs (not from their summaries), one extractor per command.
+
+Each extractor takes a run's `LogContents` (and its directory, for the genome file a run
+wrote) and returns tidy rows, one per thing measured, each naming the run it came from. A
+log cut off by a crash gives what it holds; what it lacks is simply not there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from omegaconf import DictConfig, OmegaConf
+
+from selfrep_cli.behaviour.locomotion import locomotion_metrics
+from selfrep_cli.record import LogContents
+from selfrep_cli.signals.oscillation import compare_to_target, measure_oscillation
+
+Row = dict[str, Any]
+
+
+def run_config(log: LogContents) -> DictConfig:
+    yaml = log.metadata.get("config", {}).get("yaml")
+    return OmegaConf.create(yaml) if yaml else OmegaConf.create({})
+
+
+def run_command(log: LogContents) -> str | None:
+    return log.metadata.get("run", {}).get("command")
+
+
+def _seed(log: LogContents) -> int | None:
+    seed = log.metadata.get("run", {}).get("seed")
+    return int(seed) if seed not in (None, "") else None
+
+
+def _base(log: LogContents, run_dir: Path) -> Row:
+    return {"run": str(run_dir), "seed": _seed(log), "complete_log": log.complete}
+
+
+def train_cpg_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    cfg = run_config(log)
+    loss = log.topic("/train/loss")
+    target = np.array([m["angles"] for m in log.topic("/cpg/target")])
+    generated = np.array([m["angles"] for m in log.topic("/cpg/generated")])
+    row = {
+        **_base(log, run_dir),
+        "signal": OmegaConf.select(cfg, "signal.name"),
+        "servos": OmegaConf.select(cfg, "signal.servos"),
+        "epochs": max((m["epoch"] for m in loss), default=None),
+        "initial_mse": loss[0]["train_mse"] if loss else None,
+        "final_mse": loss[-1]["train_mse"] if loss else None,
+    }
+    if row["initial_mse"] and row["final_mse"]:
+        row["mse_reduction"] = row["initial_mse"] / row["final_mse"]
+    if len(generated) >= 20 and len(target) == len(generated):
+        limit = float(OmegaConf.select(cfg, "signal.servo_limit") or 0.5)
+        run, wave = measure_oscillation(generated, limit), measure_oscillation(target, limit)
+        row["free_run_verdict"] = run.verdict
+        row["holds_the_trained_wave"] = bool(compare_to_target(run, wave)["matches_target"])
+    genome = run_dir / "genome.json"
+    if genome.is_file():
+        row.update(_stability(genome))
+    return [row]
+
+
+def _stability(path: Path) -> Row:
+    from selfrep_cli.analysis.floquet import cycle_stability
+    from selfrep_cli.brain import load_genome
+
+    genome = load_genome(path)
+    if genome.kind == "lrn":
+        return {}
+    s = cycle_stability(genome, genome.seed_window())
+    return {
+        "attractor": s.kind,
+        "floquet_verdict": s.verdict,
+        "largest_other_multiplier": s.largest_other,
+    }
+
+
+def loss_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    cfg = run_config(log)
+    return [
+        {"run": str(run_dir), "signal": OmegaConf.select(cfg, "signal.name"), **m}
+        for m in log.topic("/train/loss")
+    ]
+
+
+def manoeuvre_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    cfg = run_config(log)
+    poses = [m for m in log.messages if m.topic == "/organism/pose"]
+    if len(poses) < 4:
+        return []
+    time = np.array([m.log_time_ns for m in poses]) / 1e9
+    com = np.array([[m.data["x"], m.data["y"]] for m in poses])
+    heading = np.array([m.data["heading"] for m in poses])
+    iterations = int(OmegaConf.select(cfg, "iterations") or round(time[-1] / 0.1))
+    tick = float(OmegaConf.select(cfg, "controller.tick") or 0.1)
+    period_ticks = float(OmegaConf.select(cfg, "signal.period") or 24)
+    genome = run_dir / "genome.json"
+    if genome.is_file():
+        from selfrep_cli.brain import load_genome
+
+        period_ticks = load_genome(genome).period_ticks()
+    m = locomotion_metrics(time, com, heading, iterations, period_ticks * tick)
+    return [
+        {
+            **_base(log, run_dir),
+            "behaviour": OmegaConf.select(cfg, "behaviour"),
+            "modules": OmegaConf.select(cfg, "modules"),
+            "friction": OmegaConf.select(cfg, "world.friction.model"),
+            "pulse_servo": OmegaConf.select(cfg, "pulse_servo"),
+            "given_genome": OmegaConf.select(cfg, "genome") is not None,
+            "displacement_per_100_iterations_m": m["displacement_per_100_iterations_m"],
+            "progress_per_100_iterations_m": m["progress_per_100_iterations_m"],
+            "turn_per_100_iterations_deg": m["heading_change_per_100_iterations_deg"],
+            "lateral_drift_m": m["lateral_drift_m"],
+            "drift_share": abs(m["lateral_drift_m"]) / max(m["displacement_m"], 1e-9),
+            "com_travel_m": m["displacement_m"],
+            "straightness": m["straightness"],
+        }
+    ]
+
+
+def compare_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    return [{"run": str(run_dir), **m} for m in log.topic("/compare/result")]
+
+
+def vision_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    samples = log.topic("/vision/sample")
+    if not samples:
+        return []
+    binary = [(s["label"] == "module") == (s["predicted"] == "module") for s in samples]
+    errors = [
+        abs(math.degrees(s["bearing_estimate"] - s["bearing"]))
+        for s in samples
+        if s["label"] == "module"
+        and s["predicted"] == "module"
+        and s["bearing_estimate"] is not None
+    ]
+    cfg = run_config(log)
+    return [
+        {
+            **_base(log, run_dir),
+            "width_px": OmegaConf.select(cfg, "camera.width"),
+            "threshold": OmegaConf.select(cfg, "vision.threshold"),
+            "held_out": len(samples),
+            "accuracy_module_vs_rest": float(np.mean(binary)),
+            "accuracy_5_classes": float(np.mean([s["label"] == s["predicted"] for s in samples])),
+            "bearing_error_median_deg": float(np.median(errors)) if errors else None,
+        }
+    ]
+
+
+def evolve_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    results = log.topic("/evolve/result")
+    if not results:
+        return []
+    r = results[-1]
+    start, evolved = r["start"], r["evolved"]
+    return [
+        {
+            **_base(log, run_dir),
+            "behaviour": r["behaviour"],
+            "fitness_kind": r["fitness_kind"],
+            "generations": r["generations"],
+            "start_fitness": start["fitness"],
+            "evolved_fitness": evolved["fitness"],
+            "start_progress_per_100_iterations_m": start["progress_per_100_iterations_m"],
+            "evolved_progress_per_100_iterations_m": evolved["progress_per_100_iterations_m"],
+            "start_turn_per_100_iterations_deg": start["heading_change_per_100_iterations_deg"],
+            "evolved_turn_per_100_iterations_deg": evolved["heading_change_per_100_iterations_deg"],
+            "evolved_com_travel_m": evolved["displacement_m"],
+            "evolved_drift_share": abs(evolved["lateral_drift_m"])
+            / max(evolved["displacement_m"], 1e-9),
+            "evolved_free_run": r.get("evolved_free_run"),
+        }
+    ]
+
+
+def evolve_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    results = log.topic("/evolve/result")
+    behaviour = results[-1]["behaviour"] if results else None
+    return [
+        {"run": str(run_dir), "behaviour": behaviour, **g} for g in log.topic("/evolve/generation")
+    ]
+
+
+def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    cfg = run_config(log)
+    events = log.topic("/events")
+    alive: dict[str, int] = {}
+    for e in events:
+        if e["event"] == "born":
+            alive[e["organism"]] = e.get("modules", 3)
+        elif e["event"] == "docked" and e["organism"] in alive:
+            alive[e["organism"]] = e.get("modules", alive[e["organism"]] + 1)
+        elif e["event"] == "split":
+            alive.pop(e["organism"], None)
+    snapshots = log.topic("/vision/snapshot")
+    digests = {
+        p.parent.name: p.read_bytes()
+        for p in (run_dir / "organisms").glob("*/genome.json")
+        if p.parent.name in alive
+    }
+    return [
+        {
+            **_base(log, run_dir),
+            "stages": OmegaConf.select(cfg, "stages"),
+            "generations": OmegaConf.select(cfg, "generations"),
+            "sensing": OmegaConf.select(cfg, "sensing"),
+            "growth": OmegaConf.select(cfg, "brain.growth"),
+            "organisms_at_end": len(alive),
+            "all_three_modules": bool(alive) and set(alive.values()) == {3},
+            "identical_genomes": len(set(digests.values())) == 1 and len(digests) == len(alive),
+            "docks": sum(e["event"] == "docked" for e in events),
+            "splits": sum(e["event"] == "split" for e in events),
+            "failed": any(e["event"] == "budget exhausted" for e in events),
+            "simulated_s": max((e["time_s"] for e in events), default=0.0),
+            "snapshot_agreement": float(np.mean([s["correct"] for s in snapshots]))
+            if snapshots
+            else None,
+        }
+    ]
+
+
+def stage_rollout_rows(log: LogContents, run_dir: Path) -> list[Row]:
+    return [
+        {"run": str(run_dir), **{k: v for k, v in m.items() if k != "composition"}}
+        for m in log.topic("/replicate/stage_rollout")
+    ]
+
+
+# Per command, the tables its logs feed: table name → extractor.
+EXTRACTORS: dict[str, dict[str, Callable[[LogContents, Path], list[Row]]]] = {
+    "train-cpg": {"train_cpg": train_cpg_rows, "mse_curves": loss_curve_rows},
+    "manoeuvre": {"manoeuvre": manoeuvre_rows},
+    "compare-lrn-mlp": {"compare": compare_rows},
+    "train-vision": {"vision": vision_rows},
+    "evolve": {"evolve": evolve_rows, "evolve_curves": evolve_curve_rows},
+    "replicate": {"replicate": replicate_rows, "stage_rollouts": stage_rollout_rows},
+}

@@ -1,0 +1,161 @@
+"""`selfrep evaluate`: metrics recomputed from small synthetic logs, verdicts that follow the
+numbers, and logs that are cut off, missing or not MCAP at all."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from selfrep_cli.analysis.claims import judge_claims
+from selfrep_cli.record import RunLog
+from selfrep_cli.record.schemas import ORGANISM_POSE, SERVO_ANGLES, TRAIN_LOSS
+
+MANOEUVRE_CONFIG = """
+behaviour: {behaviour}
+modules: 4
+iterations: 100
+genome: null
+pulse_servo: 3
+controller: {{tick: 0.1}}
+signal: {{period: 24, servo_limit: 0.5}}
+world: {{friction: {{model: lateral}}}}
+"""
+
+
+def manoeuvre_log(run: Path, behaviour: str, dx: float, turn_deg: float, seed: int = 0) -> Path:
+    """A 10 s manoeuvre at 30 Hz that moves the centre of mass `dx` along x and turns."""
+    run.mkdir(parents=True)
+    meta = {
+        "run": {"command": "manoeuvre", "seed": str(seed)},
+        "config": {"yaml": MANOEUVRE_CONFIG.format(behaviour=behaviour)},
+    }
+    with RunLog(run / "log.mcap", meta) as log:
+        log.json_channel("/organism/pose", ORGANISM_POSE)
+        for k in range(301):
+            t = k / 30
+            pose = {"x": dx * t / 10, "y": 0.0, "heading": math.radians(turn_deg) * t / 10}
+            log.log("/organism/pose", pose, t)
+    return run
+
+
+def train_cpg_log(run: Path, holds: bool) -> Path:
+    run.mkdir(parents=True)
+    meta = {
+        "run": {"command": "train-cpg", "seed": "0"},
+        "config": {"yaml": "signal: {name: travelling, servos: 2, servo_limit: 0.5}"},
+    }
+    t = np.arange(24 * 60)
+    wave = 0.4 * np.stack([np.sin(2 * np.pi * t / 24), np.sin(2 * np.pi * (t - 6) / 24)], 1)
+    generated = wave if holds else wave * np.exp(-t / 100)[:, None]
+    with RunLog(run / "log.mcap", meta) as log:
+        log.json_channel("/train/loss", TRAIN_LOSS)
+        for epoch in range(201):
+            log.log(
+                "/train/loss",
+                {"epoch": epoch, "train_mse": 0.9 * 10 ** (-epoch / 25), "val_mse": None},
+                float(epoch),
+            )
+        log.json_channel("/cpg/target", SERVO_ANGLES)
+        log.json_channel("/cpg/generated", SERVO_ANGLES)
+        for step in range(len(t)):
+            log.log("/cpg/target", {"step": step, "angles": wave[step].tolist()}, step * 0.1)
+            log.log(
+                "/cpg/generated", {"step": step, "angles": generated[step].tolist()}, step * 0.1
+            )
+    return run
+
+
+def evaluate(selfrep, out: Path, *runs: Path) -> tuple[int, str, dict]:
+    code, _, err = selfrep("evaluate", *map(str, runs), "--out", str(out))
+    summary = json.loads((out / "summary.json").read_text()) if code == 0 else {}
+    return code, err, summary
+
+
+def claim(summary: dict, key: str) -> dict:
+    return next(c for c in summary["claims"] if c["claim"] == key)
+
+
+def test_metres_and_degrees_are_recomputed_from_the_pose_channel(selfrep, tmp_path):
+    fwd = manoeuvre_log(tmp_path / "fwd", "forward", dx=0.1, turn_deg=0.0)
+    acw = manoeuvre_log(tmp_path / "acw", "anticlockwise", dx=0.0, turn_deg=30.0)
+    code, err, _ = evaluate(selfrep, tmp_path / "report", fwd, acw)
+    assert code == 0, err
+    rows = pd.read_csv(tmp_path / "report" / "tables" / "manoeuvre.csv").set_index("behaviour")
+    assert rows.loc["forward", "displacement_per_100_iterations_m"] == pytest.approx(0.1, rel=1e-3)
+    # The heading's ends are means over one wave period (2.4 s): 30° less 3.6° at each end.
+    assert rows.loc["anticlockwise", "turn_per_100_iterations_deg"] == pytest.approx(22.8, abs=0.3)
+    assert (tmp_path / "report" / "REPRODUCTION.md").is_file()
+    assert (tmp_path / "report" / "figures" / "fig5_4_manoeuvres.png").is_file()
+
+
+def test_verdicts_follow_the_numbers(selfrep, tmp_path):
+    near = manoeuvre_log(tmp_path / "near", "forward", dx=0.05, turn_deg=0.0)
+    far = manoeuvre_log(tmp_path / "far", "forward", dx=0.3, turn_deg=0.0)
+    _, _, at_thesis = evaluate(selfrep, tmp_path / "r1", near)
+    _, _, six_times = evaluate(selfrep, tmp_path / "r2", far)
+    assert claim(at_thesis, "forward")["verdict"] == "reproduced"
+    assert claim(six_times, "forward")["verdict"] == "not reproduced"
+    assert "6.00×" in claim(six_times, "forward")["reason"]
+    # A claim with no runs is listed, never dropped.
+    assert claim(six_times, "generations")["verdict"] == "not evaluated"
+
+
+def test_mse_curve_and_free_run_verdict(selfrep, tmp_path):
+    holds = train_cpg_log(tmp_path / "holds", holds=True)
+    fades = train_cpg_log(tmp_path / "fades", holds=False)
+    code, err, summary = evaluate(selfrep, tmp_path / "r", holds, fades)
+    assert code == 0, err
+    rows = pd.read_csv(tmp_path / "r" / "tables" / "train_cpg.csv").set_index("run")
+    assert bool(rows.loc[str(holds), "holds_the_trained_wave"]) is True
+    assert bool(rows.loc[str(fades), "holds_the_trained_wave"]) is False
+    assert rows.loc[str(holds), "mse_reduction"] == pytest.approx(1e8, rel=1e-6)
+    assert claim(summary, "wave_travelling")["verdict"] == "partly"  # one of two runs holds
+    assert (tmp_path / "r" / "figures" / "fig5_1_mse.png").is_file()
+
+
+def test_a_log_cut_off_by_a_crash_is_evaluated_with_a_warning(selfrep, tmp_path):
+    run = manoeuvre_log(tmp_path / "whole", "forward", dx=0.1, turn_deg=0.0)
+    data = (run / "log.mcap").read_bytes()
+    cut = tmp_path / "cut"
+    cut.mkdir()
+    (cut / "log.mcap").write_bytes(data[: len(data) - 200])  # no footer, no summary
+    code, _, err = selfrep("evaluate", str(cut), "--out", str(tmp_path / "r"))
+    assert code == 0, err
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["cut_off"] and "evaluated from what it holds" in summary["cut_off"][0]
+    assert summary["tables"]["manoeuvre"] == 1
+
+
+def test_bad_paths_are_one_line_and_exit_2_and_others_still_count(selfrep, tmp_path):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    fake = tmp_path / "fake"
+    fake.mkdir()
+    (fake / "log.mcap").write_text("not an mcap file")
+    for path, message in ((empty, "holds no log.mcap"), (tmp_path / "none", "does not exist")):
+        code, _, err = selfrep("evaluate", str(path), "--out", str(tmp_path / "x"))
+        assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    code, _, err = selfrep("evaluate", str(fake), "--out", str(tmp_path / "y"))
+    assert code == 2 and "is not an MCAP file" in err and len(err.strip().splitlines()) == 1
+    good = manoeuvre_log(tmp_path / "good", "forward", dx=0.1, turn_deg=0.0)
+    code, _, err = selfrep("evaluate", str(fake), str(good), "--out", str(tmp_path / "z"))
+    assert code == 0, err
+    summary = json.loads((tmp_path / "z" / "summary.json").read_text())
+    assert len(summary["skipped"]) == 1 and "not an MCAP file" in summary["skipped"][0]
+
+
+def test_the_report_reads_the_real_runs_of_other_commands(tiny_run):
+    from selfrep_cli.analysis.evaluation import EXTRACTORS
+    from selfrep_cli.record import read_log
+
+    contents = read_log(tiny_run / "log.mcap")
+    rows = EXTRACTORS["train-cpg"]["train_cpg"](contents, tiny_run)
+    assert rows[0]["epochs"] == 5 and rows[0]["final_mse"] < rows[0]["initial_mse"]
+    assert judge_claims({"train_cpg": pd.DataFrame(rows)}).set_index("claim").loc[
+        "mse", "verdict"
+    ] in ("reproduced", "not reproduced")
