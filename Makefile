@@ -35,23 +35,31 @@ lint: setup
 bench: setup
 	$(PY) -m bench
 
-# The thesis's figures from fresh runs on defaults; each run writes runs/<command>/<stamp>/,
-# each sweep a sweep.md table and figures/sweep.png in its directory.
+# The thesis's evaluation from fresh runs: every job at defaults over several seeds (each
+# figure's setting is one conf/experiment/ file), then `selfrep evaluate` over their logs.
+# Everything lands in runs/reproduction/<stamp>/ (runs/reproduction/latest points at it):
+# REPRODUCTION.md, figures/, tables/, and the runs themselves under runs/.
+REPRO    := runs/reproduction/$(shell date +%Y-%m-%d_%H-%M-%S)
+SELFREP  := $(VENV)/bin/selfrep
+PARALLEL := hydra/launcher=joblib hydra.launcher.n_jobs=2
+
 reproduce-figures: setup
-	$(VENV)/bin/selfrep train-cpg                      # fig. 5.1, fig. 5.2 (travelling wave)
-	$(VENV)/bin/selfrep train-cpg signal=mixture       # fig. 5.2 (eq. 5.1 mixture)
-	$(VENV)/bin/selfrep manoeuvre -m behaviour=forward,backward,clockwise,anticlockwise  # §5.3
-	$(VENV)/bin/selfrep manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3  # which bend steers
-	$(VENV)/bin/selfrep manoeuvre -m modules=3,4,5,6   # §5.4: distance against length
-	$(VENV)/bin/selfrep manoeuvre -m world=lateral,anisotropic,isotropic  # friction models
-	$(VENV)/bin/selfrep manoeuvre -m controller.feedback=commanded,measured  # what the brain is fed
-	$(VENV)/bin/selfrep compare-lrn-mlp                # fig. 5.3: FTDNN against MLP and LRN
-	$(VENV)/bin/selfrep train-vision                   # fig. 3.4-3.5: recognition of self
-	$(VENV)/bin/selfrep evolve                         # §3.4, eq. 4.1: evolution after training
-	$(VENV)/bin/selfrep evolve --behaviour anticlockwise  # §4.2: a turn by evolution
-	$(VENV)/bin/selfrep replicate --stages 4           # §4.2 stages 1-4, fig. 4.8-4.14, fig. 5.6
-	$(VENV)/bin/selfrep replicate --stages 4 --generations 2  # the population 1 -> 2 -> 4
-	$(VENV)/bin/selfrep replicate --stages 4 brain.growth=retrain  # eq. 4.2 against retraining
+	mkdir -p $(REPRO)/runs
+	$(SELFREP) train-cpg -m experiment=fig5_1_travelling $(PARALLEL) --out $(REPRO)/runs/train-cpg-travelling
+	$(SELFREP) train-cpg -m experiment=fig5_2_mixture signal=mixture $(PARALLEL) --out $(REPRO)/runs/train-cpg-mixture
+	$(SELFREP) manoeuvre -m experiment=fig5_4_manoeuvres $(PARALLEL) --out $(REPRO)/runs/manoeuvres
+	$(SELFREP) manoeuvre -m experiment=fig5_6_length $(PARALLEL) --out $(REPRO)/runs/length
+	$(SELFREP) manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3 camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/pulse-servo
+	$(SELFREP) manoeuvre -m world=lateral,anisotropic,isotropic camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/friction
+	$(SELFREP) manoeuvre -m controller.feedback=commanded,measured camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/feedback
+	$(SELFREP) compare-lrn-mlp experiment=fig5_3_networks --out $(REPRO)/runs/compare
+	$(SELFREP) train-vision -m experiment=fig3_4_vision $(PARALLEL) --out $(REPRO)/runs/vision
+	$(SELFREP) evolve -m experiment=evolution --out $(REPRO)/runs/evolve
+	$(SELFREP) replicate -m experiment=replication --out $(REPRO)/runs/replicate
+	$(SELFREP) replicate --stages 4 --generations 2 --out $(REPRO)/runs/replicate-generations
+	$(SELFREP) replicate --stages 4 brain.growth=retrain --out $(REPRO)/runs/replicate-retrain
+	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO)
+	@echo "reproduction report: $(REPRO)/REPRODUCTION.md"
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

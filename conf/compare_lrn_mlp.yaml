@@ -5,6 +5,8 @@ defaults:
   - signal: travelling
   - train: lm
   - _self_
+  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  - experiment: null
   - debug: null
   - override hydra/job_logging: none
 

@@ -8,6 +8,8 @@ defaults:
   - body: cylinder
   - world: lateral
   - _self_
+  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  - experiment: null
   - debug: null
   - override hydra/job_logging: none
 

@@ -6,6 +6,8 @@ defaults:
   - brain: ftdnn
   - train: lm
   - _self_
+  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  - experiment: null
   # after _self_, so that debug=tiny shrinks whatever came before it
   - debug: null
   - override hydra/job_logging: none

@@ -3,6 +3,8 @@ defaults:
   - train_vision_schema
   - common/run_dirs
   - _self_
+  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  - experiment: null
   - override hydra/job_logging: none
 
 hydra:

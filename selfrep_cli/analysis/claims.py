@@ -228,7 +228,14 @@ def _replication(generations: int, organisms: int):
 
 
 def _straight(tables: dict[str, pd.DataFrame]) -> Judgement | None:
-    rows = _rows(tables, "manoeuvre", behaviour="forward", friction="lateral", given_genome=False)
+    rows = _rows(
+        tables,
+        "manoeuvre",
+        behaviour="forward",
+        friction="lateral",
+        given_genome=False,
+        feedback="commanded",
+    )
     if rows is None:
         return None
     flags = rows["drift_share"].astype(float) < 0.05
@@ -243,6 +250,8 @@ def _straight(tables: dict[str, pd.DataFrame]) -> Judgement | None:
 
 
 def _turn_com(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+    """Reproduced when the turns keep the centre of mass within 5 cm (medians): partly when
+    only the evolved turn does."""
     trained = _rows(
         tables,
         "manoeuvre",
@@ -251,36 +260,30 @@ def _turn_com(tables: dict[str, pd.DataFrame]) -> Judgement | None:
         given_genome=False,
         pulse_servo=3,
         friction="lateral",
+        feedback="commanded",
     )
     evolved = _rows(tables, "evolve", behaviour="anticlockwise")
     if trained is None and evolved is None:
         return None
-    parts, runs, values = [], [], []
-    if trained is not None:
-        v = trained["com_travel_m"].astype(float)
-        parts.append(f"trained {v.median():.3f} m")
-        runs += list(trained["run"])
-        values += v.tolist()
-    if evolved is not None:
-        v = evolved["evolved_com_travel_m"].astype(float)
-        parts.append(f"evolved {v.median():.3f} m")
-        runs += list(evolved["run"])
-        values += v.tolist()
-    best = min(values)
-    verdict = REPRODUCED if best < 0.05 else NOT
-    reason = (
-        "the evolved turn keeps the centre of mass within 5 cm"
-        if evolved is not None and float(evolved["evolved_com_travel_m"].median()) < 0.05
-        else "the trained turn's centre of mass travels an arc"
-    )
-    if (
-        trained is not None
-        and float(trained["com_travel_m"].median()) >= 0.05
-        and verdict == REPRODUCED
+    medians, runs, values = {}, [], []
+    for name, rows, column in (
+        ("trained", trained, "com_travel_m"),
+        ("evolved", evolved, "evolved_com_travel_m"),
     ):
-        verdict = PARTLY
-        reason += "; the trained turn's does not"
-    return Judgement(", ".join(parts), verdict, reason, sorted(set(runs)), values)
+        if rows is not None:
+            v = rows[column].astype(float)
+            medians[name] = float(v.median())
+            runs += list(rows["run"])
+            values += v.tolist()
+    ours = ", ".join(f"{name} turn {m:.3f} m" for name, m in medians.items())
+    fixed = {name: m < 0.05 for name, m in medians.items()}
+    if all(fixed.values()):
+        verdict, reason = REPRODUCED, "every turn keeps its centre of mass within 5 cm"
+    elif fixed.get("evolved"):
+        verdict, reason = PARTLY, "the evolved turn does; the trained turn walks an arc"
+    else:
+        verdict, reason = NOT, "the centre of mass travels more than 5 cm in every turn (median)"
+    return Judgement(ours, verdict, reason, sorted(set(runs)), values)
 
 
 def _vision(tables: dict[str, pd.DataFrame]) -> Judgement | None:

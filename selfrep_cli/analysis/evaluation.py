@@ -112,6 +112,7 @@ def manoeuvre_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "behaviour": OmegaConf.select(cfg, "behaviour"),
             "modules": OmegaConf.select(cfg, "modules"),
             "friction": OmegaConf.select(cfg, "world.friction.model"),
+            "feedback": OmegaConf.select(cfg, "controller.feedback") or "commanded",
             "pulse_servo": OmegaConf.select(cfg, "pulse_servo"),
             "given_genome": OmegaConf.select(cfg, "genome") is not None,
             "displacement_per_100_iterations_m": m["displacement_per_100_iterations_m"],

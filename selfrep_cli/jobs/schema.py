@@ -107,7 +107,11 @@ def schema_of(room: type, name: str, exclude: tuple[str, ...] = (), **extra: Any
             fields.append((f.name, kind, field(default=f.default)))
     for key, (kind, factory) in extra.items():
         fields.append((key, kind, field(default_factory=factory)))
-    return dataclasses.make_dataclass(name, fields)
+    made = dataclasses.make_dataclass(name, fields)
+    # Importable by name, so that pickling a config (parallel launchers do) finds this very
+    # class again in the worker instead of a copy of it.
+    made.__module__ = __name__
+    return made
 
 
 ModuleConfig = schema_of(ModuleGene, "ModuleConfig")

@@ -1,0 +1,8 @@
+# @package _global_
+# §4.2 stages 1–4, fig. 4.8–4.14: replication to fission, two seeds.
+# selfrep replicate -m experiment=replication
+stages: 4
+hydra:
+  sweeper:
+    params:
+      seed: 0,1

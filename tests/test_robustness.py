@@ -1,0 +1,167 @@
+"""Property-based robustness: random overrides, option values and file contents, for every
+subcommand. Each call either runs (on tiny settings) or exits 2 with one line on stderr;
+never a traceback, never a hang. `replicate` may also exit 1 (a stage out of its time
+budget) with its one-line report.
+
+Examples per subcommand: 30 (the `ci` profile); `HYPOTHESIS_PROFILE=thorough` runs 300.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from selfrep_cli.cli.app import main
+from selfrep_cli.cli.hydra_bridge import config_dir
+from selfrep_cli.jobs import schema
+
+settings.register_profile(
+    "ci",
+    max_examples=30,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+settings.register_profile(
+    "thorough",
+    max_examples=300,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
+
+
+def leaf_keys(config_name: str) -> list[str]:
+    from hydra import compose, initialize_config_dir
+    from omegaconf import DictConfig, ListConfig
+
+    schema.register()
+    with initialize_config_dir(version_base="1.3", config_dir=str(config_dir())):
+        cfg = compose(config_name)
+
+    def walk(node, prefix: str) -> list[str]:
+        keys = []
+        for key, value in node.items_ex(resolve=False):
+            name = f"{prefix}{key}"
+            if isinstance(value, DictConfig):
+                keys += walk(value, name + ".")
+            elif (
+                not isinstance(value, ListConfig)
+                or not len(value)
+                or not isinstance(value[0], DictConfig)
+            ):
+                keys.append(name)
+        return keys
+
+    return walk(cfg, "")
+
+
+VALUES = st.one_of(
+    st.integers(-(10**9), 10**9).map(str),
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.sampled_from(["nan", "inf", "-inf", "true", "false", "null", "[]", "[1,2]", "{}", "''"]),
+    st.text(alphabet=st.characters(min_codepoint=32, max_codepoint=126), max_size=12),
+)
+
+
+def check(capsys, args: list[str], allowed: tuple[int, ...] = (0, 2)) -> None:
+    code = main(args)
+    _, err = capsys.readouterr()
+    assert code in allowed, (args, code, err)
+    assert "Traceback" not in err, (args, err)
+    if code in (1, 2):
+        assert len(err.strip().splitlines()) == 1, (args, err)
+        assert err.startswith("selfrep: "), err
+
+
+# Tiny settings per command: accepted draws run in about a second.
+TINY = {
+    "train-cpg": ("train_cpg", ["debug=tiny"]),
+    "manoeuvre": (
+        "manoeuvre",
+        ["debug=tiny", "iterations=5", "camera_rate_hz=0", "genome_attempts=1"],
+    ),
+    "evolve": ("evolve", ["debug=evolve", "evolve.backend=serial", "iterations=5"]),
+    "compare-lrn-mlp": (
+        "compare_lrn_mlp",
+        [
+            "compare.seeds=1",
+            "compare.datasets=[single]",
+            "compare.networks=[mlp]",
+            "compare.physics=false",
+            "train.epochs=3",
+            "freerun.periods=3",
+        ],
+    ),
+    "train-vision": (
+        "train_vision",
+        ["vision.scenes_per_class=4", "camera.width=16", "camera.height=16"],
+    ),
+}
+
+
+def _draw_key(name: str):
+    keys = leaf_keys(TINY[name][0])
+    return st.one_of(st.sampled_from(keys), st.sampled_from(["nokey", "brain.nokey", "+x"]))
+
+
+@pytest.mark.parametrize("command", sorted(TINY))
+def test_random_overrides_never_raise(command, capsys, tmp_path_factory):
+    keys = _draw_key(command)
+
+    @given(key=keys, value=VALUES)
+    def run(key: str, value: str) -> None:
+        out = tmp_path_factory.mktemp("h") / "run"
+        check(capsys, [command, "--out", str(out), *TINY[command][1], f"{key}={value}"])
+
+    run()
+
+
+OPTIONS = {
+    "train-cpg": ["--seed"],
+    "manoeuvre": ["--seed", "--iterations", "--modules", "--behaviour"],
+    "evolve": ["--seed", "--generations", "--behaviour", "--modules"],
+    "replicate": ["--stages", "--generations", "--seed"],
+}
+
+
+@pytest.mark.parametrize("command", sorted(OPTIONS))
+def test_random_option_values_never_raise(command, capsys, tmp_path_factory):
+    @given(option=st.sampled_from(OPTIONS[command]), value=VALUES)
+    def run(option: str, value: str) -> None:
+        out = tmp_path_factory.mktemp("h") / "run"
+        tiny = TINY.get(command, ("", []))[1]
+        if command == "replicate":  # an accepted draw must not start a whole replication
+            tiny = ["sensing=oracle", "replication.stage_budget_s=0.5", "genomes=/nonexistent"]
+        check(capsys, [command, "--out", str(out), option, value, *tiny], (0, 1, 2))
+
+    run()
+
+
+@given(content=st.one_of(st.binary(max_size=200), st.text(max_size=200)))
+def test_random_genome_and_classifier_files_are_refused_in_one_line(
+    capsys, tmp_path_factory, content
+):
+    folder = tmp_path_factory.mktemp("f")
+    path = folder / "file.json"
+    if isinstance(content, bytes):
+        path.write_bytes(content)
+    else:
+        path.write_text(content)
+    check(capsys, ["manoeuvre", "--genome", str(path), "--out", str(folder / "m"), "debug=tiny"])
+    check(capsys, ["replicate", "--classifier", str(path), "--out", str(folder / "r")])
+    check(capsys, ["evaluate", str(path), "--out", str(folder / "e")])
+    subnets = folder / "subnets"
+    subnets.mkdir()
+    (subnets / "forward-2.json").write_bytes(path.read_bytes())
+    check(capsys, ["replicate", "--genomes", str(subnets), "--out", str(folder / "g")])
+
+
+def test_evaluate_with_random_paths(capsys, tmp_path):
+    @given(name=st.text(alphabet="abc/._-", min_size=1, max_size=10))
+    def run(name: str) -> None:
+        check(capsys, ["evaluate", str(tmp_path / name), "--out", str(tmp_path / "out" / name)])
+
+    run()
