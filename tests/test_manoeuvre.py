@@ -105,7 +105,7 @@ def test_the_same_seed_gives_the_same_path(selfrep, forward_run, tmp_path):
 @pytest.mark.parametrize(
     "args, words",
     [
-        (["--modules", "0"], "at least 2 modules"),
+        (["--modules", "0"], "modules must be 3 to 12"),
         (["body.module.radius=-0.1"], "radius"),
         (["body.servo.upper=4"], "limits"),
         (["--behaviour", "sideways"], "behaviour must be one of"),

@@ -3,7 +3,10 @@ subcommand. Each call either runs (on tiny settings) or exits 2 with one line on
 never a traceback, never a hang. `replicate` may also exit 1 (a stage out of its time
 budget) with its one-line report.
 
-Examples per subcommand: 30 (the `ci` profile); `HYPOTHESIS_PROFILE=thorough` runs 300.
+Examples per test: 12 (the `ci` profile, so that `make test` stays within minutes);
+`HYPOTHESIS_PROFILE=thorough` runs 300. The suite found two bugs on its way in: a
+comparison whose runs all ended off the cycle crashed the table, and `--modules 6511`
+tried to allocate 150 GB.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ from selfrep_cli.jobs import schema
 
 settings.register_profile(
     "ci",
-    max_examples=30,
+    max_examples=12,
     deadline=None,
     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
 )

@@ -35,7 +35,9 @@ def comparison_table(runs: pd.DataFrame) -> pd.DataFrame:
                     else "—"
                 ),
                 "late/early amplitude": _median_iqr(group["amplitude_ratio"]),
-                "period error": _median_iqr(group["period_error"].abs()),
+                "period error": _median_iqr(
+                    pd.to_numeric(group["period_error"], errors="coerce").abs()
+                ),
                 "fixed at ±1": float(group["fixed_at_limit"].astype(bool).mean()),
                 "saturated, late half": _median_iqr(group["saturated_fraction"]),
                 "wave's own saturated": f"{group['wave_saturated_fraction'].median():.3g}",

@@ -124,8 +124,12 @@ def write_json(path: Path, data: Any) -> Path:
     return path
 
 
-def require_finite(cfg: DictConfig, prefix: str = "") -> None:
-    """Refuse NaN or infinite numbers anywhere in a config, naming the key.
+MAX_SEED = 2**32 - 1
+
+
+def require_valid_numbers(cfg: DictConfig, prefix: str = "") -> None:
+    """Refuse NaN or infinite numbers anywhere in a config, and seeds numpy cannot take,
+    naming the key.
 
     Every range check compares, and a comparison with NaN is always false, so without
     this a NaN would slip through all of them.
@@ -133,9 +137,11 @@ def require_finite(cfg: DictConfig, prefix: str = "") -> None:
     for key, value in cfg.items():
         name = f"{prefix}{key}"
         if isinstance(value, DictConfig):
-            require_finite(value, name + ".")
+            require_valid_numbers(value, name + ".")
         elif isinstance(value, float) and not math.isfinite(value):
             raise UserError(f"{name} must be a finite number, got {value}")
+        elif key == "seed" and isinstance(value, int) and not 0 <= value <= MAX_SEED:
+            raise UserError(f"{name} must be 0 to {MAX_SEED}, got {value}")
 
 
 def show_progress() -> bool:

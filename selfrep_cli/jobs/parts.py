@@ -16,7 +16,7 @@ from selfrep_cli.behaviour import RolloutSpec, check_genome_fits, manoeuvre_plan
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import from_config, require_finite
+from selfrep_cli.jobs.common import from_config, require_valid_numbers
 from selfrep_cli.jobs.schema import RolloutConfig, SignalConfig
 from selfrep_cli.signals import WaveSpec, fundamental_period
 from selfrep_cli.world import FrictionModel, PhysicsSettings
@@ -26,11 +26,12 @@ MAX_TRAIN_STEPS = 2_000_000
 MAX_ITERATIONS = 100_000
 MAX_PHYSICS_STEPS = 20_000_000
 MIN_RECORD_HZ = 30.0
+MAX_MODULES = 12  # a network per servo: beyond a dozen, training alone would take minutes
 
 
 def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
     """The signal, brain and train groups as a validated recipe; UserError names a bad value."""
-    require_finite(cfg)
+    require_valid_numbers(cfg)
     s, b, t = cfg.signal, cfg.brain, cfg.train
     if b.kind != "ftdnn":
         raise UserError(f"brain.kind must be ftdnn, got {b.kind!r}")
@@ -107,7 +108,9 @@ def parse_world(cfg: DictConfig) -> tuple[PhysicsSettings, FrictionModel]:
 def parse_rollout(cfg: DictConfig) -> RolloutParts:
     """Validate the rollout knobs (a RolloutConfig) before any work; UserError names the
     bad value."""
-    require_finite(cfg)
+    require_valid_numbers(cfg)
+    if not 3 <= cfg.modules <= MAX_MODULES:
+        raise UserError(f"modules must be 3 to {MAX_MODULES}, got {cfg.modules}")
     genotype = chain_genotype(cfg, cfg.modules)
     servos = genotype.servo_count
     plan = manoeuvre_plan(cfg.behaviour, servos, cfg.pulse_servo)

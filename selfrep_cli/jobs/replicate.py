@@ -43,7 +43,7 @@ from selfrep_cli.jobs.common import (
     from_config,
     live_server,
     progress_bar,
-    require_finite,
+    require_valid_numbers,
     run_metadata,
     start_run,
     write_json,
@@ -174,7 +174,7 @@ def _load_classifier(path: str) -> GaussianBayes:
 
 def parse_replicate(cfg: DictConfig) -> ReplicateParts:
     """Validate everything before any work; UserError names the bad value."""
-    require_finite(cfg)
+    require_valid_numbers(cfg)
     if not 1 <= cfg.stages <= 4:
         raise UserError(f"--stages must be 1 to 4 (stage 4 ends with fission), got {cfg.stages}")
     if not 1 <= cfg.generations <= 6:

@@ -18,7 +18,7 @@ from selfrep_cli.jobs.common import (
     console,
     from_config,
     progress_bar,
-    require_finite,
+    require_valid_numbers,
     run_metadata,
     start_run,
     write_json,
@@ -34,7 +34,7 @@ COMMAND = "train-vision"
 
 
 def parse(cfg: DictConfig) -> tuple[CameraSpec, VisionTraining]:
-    require_finite(cfg)
+    require_valid_numbers(cfg)
     camera = from_config(CameraSpec, cfg.camera)
     camera.validate()
     settings = from_config(VisionTraining, cfg.vision)
