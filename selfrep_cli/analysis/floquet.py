@@ -131,10 +131,17 @@ def cycle_stability(genome: Genome, seed_window: np.ndarray, steps: int = 3000) 
         return Stability("cycle", None, None, [complex(np.inf)], None)
     if report.period is None:  # settled: the fixed point it settled on
         return fixed_point_stability(genome, run[-taps:])
-    period = max(1, round(report.period))
-    start = run[-(period + taps) : -period]
-    closure = float(np.max(np.abs(run[-taps:] - start)))
     amplitude = max(report.amplitude_late)
+
+    def closure_at(p: int) -> float:
+        return float(np.max(np.abs(run[-taps:] - run[-(p + taps) : -p])))
+
+    # The trained wave's own period first (the mixture's is 240 steps, while its spectrum
+    # peaks at the fast part), then the dominant one.
+    candidates = list(dict.fromkeys([round(genome.period_ticks()), max(1, round(report.period))]))
+    period = min(candidates, key=closure_at)
+    start = run[-(period + taps) : -period]
+    closure = closure_at(period)
     jacobian = return_map_jacobian(step_map(genome), _state(start), period)
     before = run[-(period + taps) - 1 : -period - 1]
     after = run[-(period + taps) + 1 : -period + 1]
