@@ -9,9 +9,9 @@
   sense, discounted by how far the centre of mass moved, c (m): α·θ / (1 + β·c) (§5.3: "a
   sharp turn, the centre of mass nearly fixed"; with β = 20, 5 cm of travel halves it).
 - `turn`: the same as a difference, α·θ − β·c. Measured (README): from the trained turn
-  genome, 7.8° and 0.21 m of travel, evolution under `turn` learns to stand still (1.8°,
-  2 mm): any β that makes travel matter makes not moving the easiest gain. Under `spin`
-  standing still scores 0, below the start, so it keeps turning (20°, 3 mm).
+  genome, 8° and 0.21 m of travel, evolution under `turn` all but stops walking (10°,
+  5 mm): any β that makes travel matter makes not moving the easiest gain. Under `spin`
+  standing still scores 0, below the start, so it keeps turning (26° and 298° on two seeds).
 
 `auto` picks `signed` or `spin` from the behaviour. Every fitness is in the units of its
 formula (m² or rad), larger is better.
