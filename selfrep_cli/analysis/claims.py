@@ -103,6 +103,25 @@ def _share_claim(table: str, column: str, what: str, **where: object):
     return judge
 
 
+def _held_wave(signal: str):
+    """Share of train-cpg runs that hold the trained wave, with the Floquet verdicts of
+    their attractors beside it (why a wave holds or not)."""
+    share = _share_claim(
+        "train_cpg", "holds_the_trained_wave", "hold the trained wave", signal=signal
+    )
+
+    def judge(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+        j = share(tables)
+        rows = _rows(tables, "train_cpg", signal=signal)
+        if j is None or rows is None or "floquet_verdict" not in rows:
+            return j
+        counts = rows["floquet_verdict"].value_counts()
+        floquet = ", ".join(f"{n} {v}" for v, n in counts.items())
+        return Judgement(f"{j.ours}; Floquet: {floquet}", j.verdict, j.reason, j.runs, j.values)
+
+    return judge
+
+
 def _mse_falls(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     rows = _rows(tables, "train_cpg")
     if rows is None or "mse_reduction" not in rows:
@@ -316,18 +335,14 @@ CLAIMS: list[Claim] = [
         "§5.2, fig. 5.2",
         "closed loop, the FTDNN reproduces the travelling CPG wave",
         "by eye",
-        _share_claim(
-            "train_cpg", "holds_the_trained_wave", "hold the trained wave", signal="travelling"
-        ),
+        _held_wave("travelling"),
     ),
     Claim(
         "wave_mixture",
         "§5.2, fig. 5.2",
         "… and the eq. 5.1 mixture",
         "by eye",
-        _share_claim(
-            "train_cpg", "holds_the_trained_wave", "hold the trained wave", signal="mixture"
-        ),
+        _held_wave("mixture"),
     ),
     Claim(
         "mlp",
