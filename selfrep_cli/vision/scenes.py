@@ -47,12 +47,16 @@ class SceneMaker:
         min_distance: float = 0.3,
         max_distance: float = 1.5,
         module: ModuleGene | None = None,
+        bearing_share: float = 0.8,
     ) -> None:
         camera.validate()
         self.camera = camera
         self.rng = rng
         self.min_distance, self.max_distance = min_distance, max_distance
         self.module = module or ModuleGene()
+        # How far off the optical axis an object's centre may be, as a share of half the
+        # field of view (above 1, objects are partly out of the picture).
+        self.bearing_share = bearing_share
         self.world = World(PhysicsSettings(), FrictionModel())
         self.client = self.world.client
 
@@ -104,7 +108,8 @@ class SceneMaker:
             return Scene(label, rgb, np.zeros_like(seg, dtype=bool), None, None)
         half_fov = math.radians(cam.fov_deg) / 2 * cam.width / max(cam.width, cam.height)
         distance = float(rng.uniform(self.min_distance, self.max_distance))
-        bearing = float(rng.uniform(-0.8, 0.8) * half_fov)
+        share = self.bearing_share
+        bearing = float(rng.uniform(-share, share) * half_fov)
         body = self._object(
             label,
             distance * math.cos(bearing),

@@ -31,8 +31,12 @@ class VisionTraining:
     scenes_per_class: int = 400
     held_out: float = 0.3
     ridge: float = 1e-3
-    min_distance: float = 0.3
-    max_distance: float = 1.5
+    # As near and as far as an organism sees a spare module, and partly out of the picture
+    # at the edges: trained on 0.3–1.5 m and centred views only, the eye agreed with what
+    # was in view on 78 % of a replication's snapshots; on these, 88 % (README).
+    min_distance: float = 0.2
+    max_distance: float = 3.0
+    bearing_share: float = 1.1
 
     def validate(self, camera: CameraSpec) -> None:
         if self.threshold not in THRESHOLDS:
@@ -45,6 +49,8 @@ class VisionTraining:
             raise UserError(f"vision.held_out must be in [0.05, 0.9], got {self.held_out}")
         if not 0 < self.min_distance < self.max_distance <= camera.far:
             raise UserError("vision distances must satisfy 0 < min_distance < max_distance ≤ far")
+        if not 0 < self.bearing_share <= 1.5:
+            raise UserError(f"vision.bearing_share must be in (0, 1.5], got {self.bearing_share}")
         if self.ridge <= 0:
             raise UserError(f"vision.ridge must be positive, got {self.ridge}")
 
@@ -125,7 +131,9 @@ def train_vision(
     labels = [c for c in CLASSES for _ in range(settings.scenes_per_class)]
     order = rng.permutation(len(labels))
     seen: list[Seen] = []
-    maker = SceneMaker(camera, rng, settings.min_distance, settings.max_distance, module)
+    maker = SceneMaker(
+        camera, rng, settings.min_distance, settings.max_distance, module, settings.bearing_share
+    )
     try:
         for i in order:
             seen.append(see(maker.scene(labels[i]), camera, settings.threshold))
