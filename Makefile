@@ -56,7 +56,7 @@ reproduce-figures: setup
 	$(SELFREP) train-vision -m experiment=fig3_4_vision $(PARALLEL) --out $(REPRO)/runs/vision
 	$(SELFREP) evolve -m experiment=evolution --out $(REPRO)/runs/evolve
 	$(SELFREP) replicate -m experiment=replication --out $(REPRO)/runs/replicate
-	$(SELFREP) replicate --stages 4 --generations 2 --out $(REPRO)/runs/replicate-generations
+	$(SELFREP) replicate -m experiment=replication generations=2 --out $(REPRO)/runs/replicate-generations
 	$(SELFREP) replicate --stages 4 brain.growth=retrain --out $(REPRO)/runs/replicate-retrain
 	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO)
 	@echo "reproduction report: $(REPRO)/REPRODUCTION.md"

@@ -32,7 +32,7 @@ def manoeuvre_log(run: Path, behaviour: str, dx: float, turn_deg: float, seed: i
     run.mkdir(parents=True)
     meta = {
         "run": {"command": "manoeuvre", "seed": str(seed)},
-        "config": {"yaml": MANOEUVRE_CONFIG.format(behaviour=behaviour)},
+        "config": {"yaml": MANOEUVRE_CONFIG.format(behaviour=behaviour) + f"seed: {seed}\n"},
     }
     with RunLog(run / "log.mcap", meta) as log:
         log.json_channel("/organism/pose", ORGANISM_POSE)
@@ -47,7 +47,10 @@ def train_cpg_log(run: Path, holds: bool) -> Path:
     run.mkdir(parents=True)
     meta = {
         "run": {"command": "train-cpg", "seed": "0"},
-        "config": {"yaml": "signal: {name: travelling, servos: 2, servo_limit: 0.5}"},
+        "config": {
+            "yaml": "signal: {name: travelling, servos: 2, servo_limit: 0.5}\n"
+            f"train: {{seed: {int(holds)}}}"
+        },
     }
     t = np.arange(24 * 60)
     wave = 0.4 * np.stack([np.sin(2 * np.pi * t / 24), np.sin(2 * np.pi * (t - 6) / 24)], 1)
@@ -91,6 +94,15 @@ def test_metres_and_degrees_are_recomputed_from_the_pose_channel(selfrep, tmp_pa
     assert rows.loc["anticlockwise", "turn_per_100_iterations_deg"] == pytest.approx(22.8, abs=0.3)
     assert (tmp_path / "report" / "REPRODUCTION.md").is_file()
     assert (tmp_path / "report" / "figures" / "fig5_4_manoeuvres.png").is_file()
+
+
+def test_the_same_experiment_twice_counts_once(selfrep, tmp_path):
+    one = manoeuvre_log(tmp_path / "a", "forward", dx=0.1, turn_deg=0.0)
+    again = manoeuvre_log(tmp_path / "b", "forward", dx=0.1, turn_deg=0.0)
+    other = manoeuvre_log(tmp_path / "c", "forward", dx=0.1, turn_deg=0.0, seed=1)
+    code, err, summary = evaluate(selfrep, tmp_path / "r", one, again, other)
+    assert code == 0, err
+    assert summary["tables"]["manoeuvre"] == 2
 
 
 def test_verdicts_follow_the_numbers(selfrep, tmp_path):

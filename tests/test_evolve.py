@@ -16,6 +16,7 @@ import pytest
 
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.brain import load_genome
+from selfrep_cli.errors import RunFailed
 from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.record import read_messages, topic_counts
 
@@ -295,7 +296,7 @@ def test_a_worker_error_or_death_fails_the_evaluation_never_hangs(task):
         time.sleep(0.5)
         for pid in list(pool.pool._processes):
             os.kill(pid, signal.SIGKILL)
-        with pytest.raises(RuntimeError, match="worker process died"):
+        with pytest.raises(RunFailed, match="worker process died"):
             pool.evaluate([x])
         del futures
     finally:

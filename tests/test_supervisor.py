@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.body.kinematics import long_axis
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
-from selfrep_cli.world.supervisor import _axis, dock_at_head, module_states, split
+from selfrep_cli.world.supervisor import dock_at_head, module_states, split
 
 
 def moving_body(world: World, modules: int):
@@ -68,8 +69,8 @@ def test_fission_gives_two_bodies_in_the_parents_poses():
         # Its head looks the other way: away from its sibling.
         head_f, head_r = (module_states(b)[0] for b in (front, rear))
         apart = np.subtract(head_f.position, head_r.position)
-        assert _axis(head_f.orientation) @ apart > 0.4  # the front head looks forward
-        assert _axis(head_r.orientation) @ apart < -0.4  # the rear head looks back
+        assert long_axis(head_f.orientation) @ apart > 0.4  # the front head looks forward
+        assert long_axis(head_r.orientation) @ apart < -0.4  # the rear head looks back
 
 
 def test_rebuilt_bodies_keep_the_servo_limits_and_motors():

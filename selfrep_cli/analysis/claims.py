@@ -156,23 +156,35 @@ def _lrn_settles(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     )
 
 
+TRAINED_4 = {"modules": 4, "friction": "lateral", "given_genome": False, "feedback": "commanded"}
+
+
 def _mirror_manoeuvres(tables: dict[str, pd.DataFrame]) -> Judgement | None:
-    back = _rows(tables, "manoeuvre", behaviour="backward", modules=4)
-    cw = _rows(tables, "manoeuvre", behaviour="clockwise", modules=4)
-    acw = _rows(tables, "manoeuvre", behaviour="anticlockwise", modules=4)
-    if back is None or cw is None or acw is None:
+    """Opposite senses, each at least half its mirror's size (the turns with the head joint
+    bent, the one that steers)."""
+    back = _rows(tables, "manoeuvre", behaviour="backward", **TRAINED_4)
+    fwd = _rows(tables, "manoeuvre", behaviour="forward", **TRAINED_4)
+    cw = _rows(tables, "manoeuvre", behaviour="clockwise", pulse_servo=3, **TRAINED_4)
+    acw = _rows(tables, "manoeuvre", behaviour="anticlockwise", pulse_servo=3, **TRAINED_4)
+    if back is None or fwd is None or cw is None or acw is None:
         return None
     b = float(back["progress_per_100_iterations_m"].median())
+    f = float(fwd["progress_per_100_iterations_m"].median())
     c = float(cw["turn_per_100_iterations_deg"].median())
     a = float(acw["turn_per_100_iterations_deg"].median())
-    ok = b < 0 and c < 0 < a
-    runs = sorted(set(back["run"]) | set(cw["run"]) | set(acw["run"]))
+    opposite = b < 0 < f and c < 0 < a
+    sizes = [abs(b) / f if f else 0.0, min(abs(c), a) / max(abs(c), a) if a else 0.0]
+    ok = opposite and min(sizes) >= 0.5
+    runs = sorted(set(back["run"]) | set(fwd["run"]) | set(cw["run"]) | set(acw["run"]))
     return Judgement(
-        f"backward {b:+.3f} m, clockwise {c:+.1f}°, anticlockwise {a:+.1f}° per 100 iterations",
+        f"forward {f:+.3f} m against backward {b:+.3f} m; anticlockwise {a:+.1f}° against "
+        f"clockwise {c:+.1f}° per 100 iterations",
         REPRODUCED if ok else NOT,
-        "each goes the opposite way to its mirror" if ok else "a manoeuvre goes the wrong way",
+        "each goes the opposite way to its mirror, at least half as far"
+        if ok
+        else "a manoeuvre goes the wrong way, or much less far than its mirror",
         runs,
-        [b, c, a],
+        [f, b, a, c],
     )
 
 

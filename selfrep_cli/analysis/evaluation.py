@@ -36,8 +36,21 @@ def _seed(log: LogContents) -> int | None:
     return int(seed) if seed not in (None, "") else None
 
 
+def config_digest(log: LogContents) -> str:
+    """What the run was asked to do: two runs with one digest are the same experiment (a
+    sweep's default point often reappears in another sweep) and count once."""
+    import hashlib
+
+    return hashlib.sha256(log.metadata.get("config", {}).get("yaml", "").encode()).hexdigest()[:16]
+
+
 def _base(log: LogContents, run_dir: Path) -> Row:
-    return {"run": str(run_dir), "seed": _seed(log), "complete_log": log.complete}
+    return {
+        "run": str(run_dir),
+        "seed": _seed(log),
+        "complete_log": log.complete,
+        "config": config_digest(log),
+    }
 
 
 def train_cpg_rows(log: LogContents, run_dir: Path) -> list[Row]:

@@ -28,7 +28,7 @@ CLOSURE_TOLERANCE = 0.1
 
 @dataclass(frozen=True)
 class Stability:
-    kind: str  # "cycle", "no closed cycle" or "fixed point"
+    kind: str  # "cycle", "no closed cycle", "fixed point" or "diverged"
     period_steps: int | None
     closure_error: float | None  # how far the state is from itself after one period (rad)
     multipliers: list[complex]  # largest modulus first
@@ -44,8 +44,8 @@ class Stability:
     @property
     def verdict(self) -> str:
         """attracting when every multiplier but the phase one is inside the unit circle."""
-        if self.kind == "no closed cycle":
-            return "no closed cycle"
+        if self.kind in ("no closed cycle", "diverged"):
+            return self.kind
         other = self.largest_other
         if other is None or other < 1 - 1e-6:
             return "attracting"
@@ -128,7 +128,7 @@ def cycle_stability(genome: Genome, seed_window: np.ndarray, steps: int = 3000) 
     run = free_run(genome.numpy_brain(), seed_window, steps)
     report = measure_oscillation(run[steps // 2 :], servo_limit=genome.servo_limit)
     if report.verdict == "diverged":
-        return Stability("cycle", None, None, [complex(np.inf)], None)
+        return Stability("diverged", None, None, [], None)
     if report.period is None:  # settled: the fixed point it settled on
         return fixed_point_stability(genome, run[-taps:])
     amplitude = max(report.amplitude_late)
@@ -136,10 +136,11 @@ def cycle_stability(genome: Genome, seed_window: np.ndarray, steps: int = 3000) 
     def closure_at(p: int) -> float:
         return float(np.max(np.abs(run[-taps:] - run[-(p + taps) : -p])))
 
-    # The trained wave's own period first (the mixture's is 240 steps, while its spectrum
-    # peaks at the fast part), then the dominant one.
-    candidates = list(dict.fromkeys([round(genome.period_ticks()), max(1, round(report.period))]))
-    period = min(candidates, key=closure_at)
+    # The dominant period, and the trained wave's own (the mixture's is 240 steps while its
+    # spectrum peaks at the fast part): the shortest that closes, else the closest.
+    candidates = sorted({round(genome.period_ticks()), max(1, round(report.period))})
+    closing = [p for p in candidates if closure_at(p) <= CLOSURE_TOLERANCE * amplitude + 1e-9]
+    period = closing[0] if closing else min(candidates, key=closure_at)
     start = run[-(period + taps) : -period]
     closure = closure_at(period)
     jacobian = return_map_jacobian(step_map(genome), _state(start), period)

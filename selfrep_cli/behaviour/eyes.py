@@ -45,7 +45,7 @@ class Sighting:
 class Eye(Protocol):
     sensing: str
 
-    def look(self, world: World, body: BuiltBody) -> Sighting: ...
+    def look(self, world: World, body: BuiltBody, who: str) -> Sighting: ...
 
 
 def _truth(factory: Factory, eye: tuple[float, float, float], yaw: float, fov: float):
@@ -69,24 +69,24 @@ class CameraEye:
     sensing: str = "camera"
     # The obstacle cue's two small cameras, or None for no cue.
     rig: StereoRig | None = None
-    _previous: dict[int, tuple[np.ndarray, ...]] = field(default_factory=dict)
+    _previous: dict[str, tuple[np.ndarray, ...]] = field(default_factory=dict)
 
-    def _avoid(self, world: World, body: BuiltBody, eye, yaw: float) -> int:
+    def _avoid(self, world: World, who: str, eye, yaw: float) -> int:
         """Turn away from the side whose camera sees more flow since the last snapshot."""
         if self.rig is None:
             return 0
         frames = self.rig.frames(world.client, eye[0], eye[1], yaw)
-        previous = self._previous.get(body.body_id)
-        self._previous[body.body_id] = frames
+        previous = self._previous.get(who)
+        self._previous[who] = frames
         if previous is None:
             return 0
         left, right = (flow_magnitude(p, c) for p, c in zip(previous, frames, strict=True))
         return avoidance_turn(left, right, margin=0.3)
 
-    def look(self, world: World, body: BuiltBody) -> Sighting:
+    def look(self, world: World, body: BuiltBody, who: str) -> Sighting:
         camera: CameraSpec = self.detector.camera
         eye, yaw = head_pose(body)
-        avoid = self._avoid(world, body, eye, yaw)
+        avoid = self._avoid(world, who, eye, yaw)
         rgb, seg = render(world.client, camera, eye, yaw)
         d = self.detector.detect(rgb)
         ids = {s.body_id for s in self.factory.presented.values()}
@@ -113,7 +113,7 @@ class OracleEye:
     near_m: float = 0.3
     sensing: str = "oracle"
 
-    def look(self, world: World, body: BuiltBody) -> Sighting:
+    def look(self, world: World, body: BuiltBody, who: str) -> Sighting:
         eye, yaw = head_pose(body)
         truth = _truth(self.factory, eye, yaw, math.radians(self.fov_deg))
         seen = truth is not None and truth[1] <= self.range_m

@@ -56,6 +56,12 @@ class ManoeuvrePlan:
     thesis_order: str  # the order as the thesis writes it (1 = tail-end servo)
 
 
+def mirror_lag_periods(servos: int, lag_periods: float | None = None) -> float:
+    """The dispatch lag between consecutive servos (in wave periods): `lag_periods` if
+    given, else 1/max(N, 3), which makes forward and backward exact mirror images."""
+    return 1.0 / max(servos, 3) if lag_periods is None else lag_periods
+
+
 def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 3) -> ManoeuvrePlan:
     """The dispatch order (thesis numbering, 1 = tail-end servo) of a behaviour.
 

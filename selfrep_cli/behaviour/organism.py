@@ -21,11 +21,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from selfrep_cli.behaviour.controller import CpgController, DispatchPlan
-from selfrep_cli.behaviour.manoeuvres import manoeuvre_plan
+from selfrep_cli.behaviour.manoeuvres import manoeuvre_plan, mirror_lag_periods
 from selfrep_cli.body import BuiltBody
-from selfrep_cli.brain import Brain
-
-MANOEUVRES = ("forward", "backward", "anticlockwise", "clockwise", "hold")
+from selfrep_cli.brain import Brain, GenomeLibrary
 
 
 def dispatch_for(manoeuvre: str, servos: int, lag_periods: float, period_ticks: float):
@@ -43,11 +41,14 @@ def _smoothstep(u: float) -> float:
 @dataclass
 class Organism:
     """`brains` maps "forward", "anticlockwise", "clockwise" to the brain for the current
-    body (backward runs the forward brain with the backward dispatch)."""
+    body (backward runs the forward brain with the backward dispatch), built from the
+    organism's own `library`."""
 
     name: str
     body: BuiltBody
     brains: dict[str, Brain]
+    # Its genome: the networks its brains are built from (copied to each half at fission).
+    library: GenomeLibrary | None = None
     generation: int = 1
     tick_steps: int = 24
     lag_periods: float | None = None
@@ -72,7 +73,7 @@ class Organism:
         return self.body.module_count
 
     def _lag(self) -> float:
-        return 1.0 / max(self.servos, 3) if self.lag_periods is None else self.lag_periods
+        return mirror_lag_periods(self.servos, self.lag_periods)
 
     def run(self, manoeuvre: str, now: int) -> None:
         """Start a manoeuvre at world step `now` (a no-op if it is the one running)."""

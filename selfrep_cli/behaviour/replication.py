@@ -23,6 +23,7 @@ reached. Nothing here touches files: events, samples and snapshots go to callbac
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -33,7 +34,6 @@ import numpy as np
 from selfrep_cli.behaviour.eyes import Eye, Sighting
 from selfrep_cli.behaviour.organism import Organism
 from selfrep_cli.body.kinematics import body_heading_in_head_frame
-from selfrep_cli.brain import GenomeLibrary
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory
 from selfrep_cli.world.supervisor import dock_at_head, split
@@ -88,17 +88,17 @@ class Population:
         world: World,
         factory: Factory,
         eye: Eye,
-        library: GenomeLibrary,
         settings: ReplicationSettings,
         tick_steps: int,
         on_event: Callable[[Event], None],
         on_snapshot: Callable[[Organism, Sighting], None] | None = None,
     ) -> None:
-        self.world, self.factory, self.eye, self.library = world, factory, eye, library
+        self.world, self.factory, self.eye = world, factory, eye
         self.settings = settings
         self.tick_steps = tick_steps
         self.on_event, self.on_snapshot = on_event, on_snapshot
         self.organisms: list[Organism] = []
+        self.everyone: dict[str, Organism] = {}  # every organism that lived, by name
         self.minds: dict[str, Mind] = {}
         self.finished: list[dict[str, Any]] = []  # every completed stage, all organisms
         self.failure: str | None = None
@@ -130,6 +130,7 @@ class Population:
     def add(self, organism: Organism, state: str = "scan", generation: int = 1) -> None:
         organism.generation = generation
         self.organisms.append(organism)
+        self.everyone[organism.name] = organism
         self.minds[organism.name] = Mind(
             state=state,
             stage=organism.modules - 2,
@@ -179,7 +180,7 @@ class Population:
 
     def _look(self, organism: Organism, mind: Mind) -> None:
         s = self.settings
-        sighting = self.eye.look(self.world, organism.body)
+        sighting = self.eye.look(self.world, organism.body, organism.name)
         mind.counters["snapshots"] += 1
         mind.counters["seen"] += sighting.seen
         if self.on_snapshot is not None:
@@ -296,7 +297,7 @@ class Population:
         self.event(organism, "touched", spare=spare.name)
         self.factory.take(spare)
         body = dock_at_head(self.world, organism.body, self.factory.module)
-        brains = self.library.brains(body.genotype.servo_count)
+        brains = organism.library.brains(body.genotype.servo_count)
         organism.regrow(
             body,
             brains,
@@ -311,7 +312,7 @@ class Population:
             "docked",
             spare=spare.name,
             modules=body.module_count,
-            com=[float(head[0]), float(head[1])],
+            head_xy=[float(head[0]), float(head[1])],
         )
         self.event(organism, "grown", modules=body.module_count, servos=organism.servos)
         self._finish_stage(organism, mind, "dock")
@@ -343,11 +344,12 @@ class Population:
 
         halves = ((front_body, front), (rear_body, rear))
         for k, (body, keep) in enumerate(halves, start=1):
-            # A copy of the parent: the same brains' recipe (library), its gait carried on.
+            # A copy of the parent: its genome copied, its gait carried on.
             child = Organism(
                 f"{parent.name}.{k}",
                 parent.body,
                 parent.brains,
+                library=copy.deepcopy(parent.library),
                 tick_steps=parent.tick_steps,
                 lag_periods=parent.lag_periods,
                 blend_steps=parent.blend_steps,
@@ -357,7 +359,7 @@ class Population:
             )
             child.regrow(
                 body,
-                self.library.brains(body.genotype.servo_count),
+                child.library.brains(body.genotype.servo_count),
                 self.now,
                 targets_map=keep,
                 history_map=keep,

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 from selfrep_cli.behaviour.controller import CpgController, DispatchPlan
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
@@ -122,18 +121,3 @@ def rollout(
         period_ticks * spec.tick_s,
     )
     return Rollout(trace, metrics, period_ticks, lag_ticks)
-
-
-def describe(spec: RolloutSpec) -> dict[str, Any]:
-    """The rollout's settings as a summary reports them."""
-    return {
-        "modules": len(spec.genotype.modules),
-        "behaviour": spec.plan.behaviour,
-        "iterations": spec.iterations,
-        "iteration_s": spec.tick_s,
-        "friction_model": spec.friction.model,
-        "feedback": spec.feedback,
-        "order_head_first_indices": list(spec.plan.order),
-        "thesis_order": spec.plan.thesis_order,
-        "lag_periods": spec.lag_periods,
-    }

@@ -11,7 +11,15 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
+
 from selfrep_cli.body.genotype import BodyGenotype
+
+
+def long_axis(orientation: Sequence[float]) -> np.ndarray:
+    """A module's long axis (its local x) in the world, from its xyzw orientation."""
+    x, y, z, w = orientation
+    return np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
 
 
 def body_heading_in_head_frame(genotype: BodyGenotype, angles: Sequence[float]) -> float:

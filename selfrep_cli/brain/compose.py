@@ -21,11 +21,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from selfrep_cli.brain.genome import Genome, genome_from_dict
+from selfrep_cli.brain.genome import Genome
 from selfrep_cli.errors import UserError
-
-FORMAT = "selfrep-composed-brain"
-VERSION = 1
 
 
 class Brain(Protocol):
@@ -102,34 +99,8 @@ class ComposedBrain:
     def period_ticks(self) -> float:
         return self.parts[0].genome.period_ticks()
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "format": FORMAT,
-            "version": VERSION,
-            "behaviour": self.behaviour,
-            "eq_4_2": {
-                "alpha_2_servo": sum(p.genome.topology.servos == 2 for p in self.parts),
-                "beta_3_servo": sum(p.genome.topology.servos == 3 for p in self.parts),
-            },
-            "parts": [
-                {"name": p.name, "first_servo": p.first, "genome": p.genome.to_dict()}
-                for p in self.parts
-            ],
-        }
-
-
-def composed_from_dict(doc: dict[str, Any]) -> ComposedBrain:
-    if doc.get("format") != FORMAT or doc.get("version") != VERSION:
-        raise ValueError(f"not a {FORMAT} version {VERSION} document")
-    parts = tuple(
-        Part(str(p["name"]), genome_from_dict(p["genome"]), int(p["first_servo"]))
-        for p in doc["parts"]
-    )
-    return ComposedBrain(str(doc["behaviour"]), parts)
-
 
 GROWTH = ("compose", "retrain")
-TURNS = ("anticlockwise", "clockwise")
 
 
 @dataclass(frozen=True)

@@ -203,7 +203,7 @@ def manoeuvre(
 
 
 GenerationsOption = typer.Option(
-    None, "--generations", help="CMA-ES generations (default 30; sets evolve.generations)."
+    None, "--generations", help="CMA-ES generations (default 60; sets evolve.generations)."
 )
 ResumeOption = typer.Option(
     None,

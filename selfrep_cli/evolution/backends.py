@@ -30,7 +30,7 @@ import numpy as np
 
 from selfrep_cli.behaviour import RolloutSpec, rollout
 from selfrep_cli.brain import Genome
-from selfrep_cli.errors import UserError
+from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.world import World
 
@@ -128,9 +128,9 @@ class LocalPoolEvaluator:
         try:
             return list(self.pool.map(_evaluate_in_worker, candidates))
         except BrokenProcessPool:
-            raise RuntimeError(
+            raise RunFailed(
                 "an evaluation worker process died (killed, or out of memory); the run "
-                "stops here and its last checkpoint is kept"
+                "stopped here and its last checkpoint is kept (--resume continues it)"
             ) from None
 
     def close(self) -> None:

@@ -36,7 +36,12 @@ def discard_unstarted_run(run_dir: Path) -> None:
     Called when a job refuses its config before doing any work, so a rejected command
     leaves no empty run behind; a directory holding anything else is left alone.
     """
-    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= {".hydra"}:
+    if not run_dir.is_dir():
+        return
+    figures = run_dir / "figures"
+    if figures.is_dir() and not any(figures.iterdir()):
+        figures.rmdir()
+    if {p.name for p in run_dir.iterdir()} <= {".hydra"}:
         shutil.rmtree(run_dir)
 
 

@@ -27,7 +27,7 @@ from selfrep_cli.analysis.figures import (
     plot_report_networks,
 )
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import console, start_run, write_json
+from selfrep_cli.jobs.common import console, discard_unstarted_run, start_run, write_json
 from selfrep_cli.record import read_log
 
 COMMAND = "evaluate"
@@ -95,7 +95,11 @@ def read_runs(logs: list[Path]) -> tuple[dict[str, pd.DataFrame], list[str], lis
             warnings.append(f"{path}: {contents.problem}; evaluated from what it holds")
         for table, extract in EXTRACTORS[command].items():
             rows.setdefault(table, []).extend(extract(contents, path.parent))
-    return {name: pd.DataFrame(r) for name, r in rows.items() if r}, skipped, warnings
+    tables = {name: pd.DataFrame(r) for name, r in rows.items() if r}
+    for name, table in tables.items():
+        if "config" in table:  # the same experiment run twice counts once
+            tables[name] = table.drop_duplicates("config").reset_index(drop=True)
+    return tables, skipped, warnings
 
 
 def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> None:
@@ -179,6 +183,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     for message in warnings:
         console.print(f"[yellow]warning[/yellow]: {message}")
     if not tables:
+        discard_unstarted_run(out)
         raise UserError("none of the runs could be evaluated: " + "; ".join(skipped or ["no rows"]))
     (out / "tables").mkdir(exist_ok=True)
     for name, table in tables.items():

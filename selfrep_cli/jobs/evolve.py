@@ -152,13 +152,18 @@ def _generation_record(
     generation: int, evaluations: list, best_so_far: float, sigma: float, seconds: float
 ) -> dict[str, Any]:
     fitnesses = np.array([e.fitness for e in evaluations])
-    champion = evaluations[int(np.nanargmax(fitnesses))]
+    finite = np.isfinite(fitnesses)
+    champion = evaluations[int(np.argmax(np.where(finite, fitnesses, -np.inf)))]
+    scored = fitnesses[finite]  # a failed rollout (NaN) counts in no statistic
+    best, mean, std, worst = (
+        (scored.max(), scored.mean(), scored.std(), scored.min()) if scored.size else (np.nan,) * 4
+    )
     return {
         "generation": generation,
-        "best": float(np.nanmax(fitnesses)),
-        "mean": float(np.nanmean(fitnesses)),
-        "std": float(np.nanstd(fitnesses)),
-        "worst": float(np.nanmin(fitnesses)),
+        "best": float(best),
+        "mean": float(mean),
+        "std": float(std),
+        "worst": float(worst),
         "best_so_far": best_so_far,
         "sigma": sigma,
         "evaluations": len(evaluations),
@@ -180,7 +185,7 @@ def evolve(parts: EvolveParts, state: EvolutionState, run_dir: Path, log: RunLog
         save_checkpoint(state, run_dir)
 
     try:
-        if not math.isfinite(state.start_evaluation.fitness):
+        if state.evaluations == 0:  # the starting genome, scored once
             [first] = evaluator.evaluate([state.start_evaluation.weights])
             state.start_evaluation = Best(
                 state.start.flat_weights(), first.fitness, first.metrics, 0
@@ -198,7 +203,7 @@ def evolve(parts: EvolveParts, state: EvolutionState, run_dir: Path, log: RunLog
                 state.strategy.tell(candidates, [e.fitness for e in evaluations])
                 state.evaluations += len(evaluations)
                 for x, e in zip(candidates, evaluations, strict=True):
-                    if math.isfinite(e.fitness) and e.fitness > state.best.fitness:
+                    if math.isfinite(e.fitness) and not e.fitness <= state.best.fitness:
                         state.best = Best(x, e.fitness, e.metrics, state.generation)
                 record = _generation_record(
                     state.generation,
@@ -265,11 +270,12 @@ def _goal(parts: EvolveParts, start: dict[str, float], best: dict[str, float]) -
     """The issue's goal for the behaviour, judged on the replayed rollouts."""
     if parts.fitness.kind in ("turn", "spin"):
         turn = parts.fitness.direction * best["heading_change_per_100_iterations_deg"]
+        travel = best["displacement_per_100_iterations_m"]
         return {
-            "goal": "≥ 90° per 100 iterations with the centre of mass moving < 5 cm",
+            "goal": "≥ 90° per 100 iterations with the centre of mass moving < 5 cm in them",
             "turn_per_100_iterations_deg": turn,
-            "centre_of_mass_travel_m": best["displacement_m"],
-            "met": bool(turn >= 90 and best["displacement_m"] < 0.05),
+            "centre_of_mass_travel_per_100_iterations_m": travel,
+            "met": bool(turn >= 90 and travel < 0.05),
         }
     d = parts.fitness.direction
     ratio = (

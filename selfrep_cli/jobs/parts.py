@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.behaviour import RolloutSpec, check_genome_fits, manoeuvre_plan
+from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
 from selfrep_cli.errors import UserError
@@ -124,7 +125,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
         raise UserError(f"controller.tick must be at least one physics step ({w.dt:.4g} s)")
     if c.feedback not in ("commanded", "measured"):
         raise UserError(f"controller.feedback must be commanded or measured, got {c.feedback!r}")
-    lag_periods = 1.0 / max(servos, 3) if c.lag_periods is None else c.lag_periods
+    lag_periods = mirror_lag_periods(servos, c.lag_periods)
     if not 0 <= lag_periods <= 1:
         raise UserError(f"controller.lag_periods must be in [0, 1], got {lag_periods}")
     if not MIN_RECORD_HZ <= cfg.record.rate_hz <= 1.0 / w.dt:
@@ -141,7 +142,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
         raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
         raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
-    _refuse_what_the_behaviour_sets(cfg.signal)
+    refuse_what_the_behaviour_sets(cfg.signal)
     spec = RolloutSpec(
         genotype,
         physics,
@@ -178,7 +179,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
     return RolloutParts(spec, cfg.seed, None, parse_recipe(trained), cfg.genome_attempts)
 
 
-def _refuse_what_the_behaviour_sets(signal: DictConfig) -> None:
+def refuse_what_the_behaviour_sets(signal: DictConfig) -> None:
     """The behaviour decides the training wave's servos, pulse and (zero) lag; a value set
     for them under `signal.` would be overwritten without a word, so it is refused."""
     defaults = SignalConfig()

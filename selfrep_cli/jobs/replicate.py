@@ -32,6 +32,7 @@ from selfrep_cli.analysis.figures import (
 from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
 from selfrep_cli.behaviour.eyes import CameraEye, OracleEye, Sighting
 from selfrep_cli.behaviour.loop import heading_of
+from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.behaviour.organism import Organism
 from selfrep_cli.behaviour.replication import Population, ReplicationSettings
 from selfrep_cli.body import BodyGenotype, ModuleGene
@@ -48,7 +49,12 @@ from selfrep_cli.jobs.common import (
     start_run,
     write_json,
 )
-from selfrep_cli.jobs.parts import chain_genotype, parse_recipe, parse_world
+from selfrep_cli.jobs.parts import (
+    chain_genotype,
+    parse_recipe,
+    parse_world,
+    refuse_what_the_behaviour_sets,
+)
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.organism import module_shapes
@@ -60,6 +66,7 @@ from selfrep_cli.record.schemas import (
     STAGE_ROLLOUT,
     VISION_SNAPSHOT,
 )
+from selfrep_cli.signals import fundamental_period, wave_from_dict
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
 from selfrep_cli.vision.features import FEATURE_NAMES
@@ -154,7 +161,21 @@ def _load_given(directory: str, names: list[str], delays: int) -> dict[str, Geno
             )
         if genome.topology.delays != delays:
             raise UserError(f"genome {path} has {genome.topology.delays} delays, not {delays}")
+        wave = wave_from_dict(genome.signal)
+        if wave.lag != 0:
+            raise UserError(
+                f"genome {path} was trained with lag {wave.lag:g}; sub-networks are trained in "
+                f"phase (the dispatch makes the travelling wave)"
+            )
+        if name.startswith("forward") and wave.pulse_servos:
+            raise UserError(f"genome {path} holds a pulse: {name} must be a walking network")
         given[name] = genome
+    periods = {n: g.period_ticks() for n, g in given.items()}
+    if len(set(periods.values())) > 1:
+        raise UserError(
+            f"--genomes {root}: the networks' waves have different periods {periods}; a "
+            f"composed brain needs one"
+        )
     if not given:
         raise UserError(f"--genomes {root} holds none of {', '.join(f'{n}.json' for n in names)}")
     return given
@@ -189,6 +210,7 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         )
     if not 1 <= cfg.genome_attempts <= 50:
         raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    refuse_what_the_behaviour_sets(cfg.signal)
     start = chain_genotype(cfg, START_MODULES)
     physics, friction = parse_world(cfg)
     tick_steps = round(cfg.controller.tick / physics.dt)
@@ -223,11 +245,26 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         raise UserError("the factory has no stock: give factory.dispensers with stock ≥ 1")
     if not 0 < cfg.factory.touch_tolerance <= 0.05:
         raise UserError("factory.touch_tolerance must be in (0, 0.05] m")
+    if cfg.factory.clearance < 0:
+        raise UserError(f"factory.clearance must be ≥ 0 m, got {cfg.factory.clearance}")
+    if not 0 < settings.split_tolerance <= 0.5:
+        raise UserError(
+            f"replication.split_tolerance must be in (0, 0.5] rad, got {settings.split_tolerance}"
+        )
+    if not settings.steer_deg > 0 or settings.lost_looks < 1 or settings.blend_s < 0:
+        raise UserError("replication.steer_deg must be positive, lost_looks ≥ 1 and blend_s ≥ 0")
     names = _subnet_names(cfg.brain.growth, cfg.stages)
     if cfg.brain.growth == "retrain":  # the summary compares it with composition
         names += _subnet_names("compose", cfg.stages)
     given = _load_given(cfg.genomes, names, cfg.brain.delays) if cfg.genomes else {}
     recipes = {name: _recipe(cfg, name) for name in sorted(set(names)) if name not in given}
+    periods = {fundamental_period(r.wave) for r in recipes.values()}
+    periods |= {g.period_ticks() for g in given.values()}
+    if len(periods) > 1:
+        raise UserError(
+            f"the given genomes' wave period is not the one the missing sub-networks would be "
+            f"trained on (signal.period): {sorted(periods)}; a composed brain needs one"
+        )
     classifier = None
     if cfg.classifier is not None:
         if cfg.sensing != "camera":
@@ -371,7 +408,7 @@ def _train_networks(parts: ReplicateParts, advance) -> tuple[dict[str, Genome], 
 
 
 def _lag(parts: ReplicateParts, servos: int) -> float:
-    return 1.0 / max(servos, 3) if parts.lag_periods is None else parts.lag_periods
+    return mirror_lag_periods(servos, parts.lag_periods)
 
 
 def _stage_rollouts(parts: ReplicateParts, libraries: dict[str, GenomeLibrary]) -> list[dict]:
@@ -428,7 +465,6 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
             world,
             factory,
             eye,
-            library,
             parts.settings,
             parts.tick_steps,
             recorder.on_event,
@@ -441,6 +477,7 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
                 "o1",
                 body,
                 library.brains(body.genotype.servo_count),
+                library=library,
                 tick_steps=parts.tick_steps,
                 lag_periods=parts.lag_periods,
                 blend_steps=blend,
@@ -495,12 +532,14 @@ def _file_digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _write_organisms(run_dir: Path, names: list[str], library: GenomeLibrary) -> dict[str, str]:
-    """Per organism: its genome (the library of networks it builds its brains from) and the
-    sub-networks, as files; returns each genome file's SHA-256."""
-    text = json.dumps(library.to_dict(), indent=1) + "\n"
+def _write_organisms(run_dir: Path, organisms: dict[str, Organism]) -> dict[str, str]:
+    """Per organism: the genome it carries (the library of networks it builds its brains
+    from) and those sub-networks, as files; returns each genome file's SHA-256, so that the
+    copies fission made can be compared byte for byte."""
     digests = {}
-    for name in names:
+    for name, organism in organisms.items():
+        library = organism.library
+        text = json.dumps(library.to_dict(), indent=1) + "\n"
         folder = run_dir / "organisms" / name
         (folder / "subnets").mkdir(parents=True, exist_ok=True)
         (folder / "genome.json").write_text(text)
@@ -568,8 +607,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
                 log.log("/replicate/stage_rollout", row, simulated_s)
             timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
-    names = [e["organism"] for e in recorder.events if e["event"] == "born"]
-    digests = _write_organisms(run_dir, names, library)
+    digests = _write_organisms(run_dir, population.everyone)
     alive = [o.name for o in population.organisms]
     stages = pd.DataFrame(population.finished)
     stages.to_csv(run_dir / "stages.csv", index=False)
@@ -634,7 +672,7 @@ def _figures(run_dir: Path, parts, recorder: RunRecorder, population, rollouts, 
         f"replication, {parts.stages} stages: states per organism",
         figures / "timeline.png",
     )
-    docks = [tuple(e["com"]) for e in recorder.events if e["event"] == "docked" and "com" in e]
+    docks = [tuple(e["head_xy"]) for e in recorder.events if e["event"] == "docked"]
     plot_replication_paths(
         {n: np.array(p) for n, p in recorder.paths.items()},
         recorder.colours,

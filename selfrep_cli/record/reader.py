@@ -101,13 +101,6 @@ class LogContents:
     def topic(self, name: str) -> list[Any]:
         return [m.data for m in self.messages if m.topic == name]
 
-    def topics_starting(self, prefix: str) -> dict[str, list[Any]]:
-        out: dict[str, list[Any]] = {}
-        for m in self.messages:
-            if m.topic.startswith(prefix):
-                out.setdefault(m.topic, []).append(m.data)
-        return out
-
 
 def _stream(path: Path) -> LogContents:
     """Read record by record, as MCAP's recover tool does: a log cut off by a crash (no

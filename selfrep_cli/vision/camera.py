@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from selfrep_cli.body.kinematics import long_axis
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
 
@@ -75,8 +76,7 @@ def head_pose(body) -> tuple[tuple[float, float, float], float]:
     points the way the head points.
     """
     positions, orientations = body.module_poses()
-    x, y, z, w = orientations[0]
-    ax, ay = 1 - 2 * (y * y + z * z), 2 * (x * y + w * z)
+    ax, ay, _ = long_axis(orientations[0])
     yaw = math.atan2(ay, ax)
     head = body.genotype.modules[0]
     front = positions[0][:2] + (head.length / 2 + 0.005) * np.array([math.cos(yaw), math.sin(yaw)])

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from selfrep_cli.body import BuiltBody, ModuleGene
+from selfrep_cli.body.kinematics import long_axis
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
 from selfrep_cli.world.world import World
@@ -140,8 +141,7 @@ class Factory:
         """The presented module the body's head touches on its front half, if any."""
         c = self.world.client
         head_pos, head_orn = pb.getBasePositionAndOrientation(body.body_id, physicsClientId=c)
-        x, y, z, w = head_orn
-        axis = np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
+        axis = long_axis(head_orn)
         for spare in self.presented.values():
             points = pb.getClosestPoints(
                 body.body_id, spare.body_id, self.tolerance, -1, -1, physicsClientId=c

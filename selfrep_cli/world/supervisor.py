@@ -27,6 +27,7 @@ import numpy as np
 
 from selfrep_cli.body import BodyGenotype, BuiltBody, ModuleGene
 from selfrep_cli.body.genotype import Edge
+from selfrep_cli.body.kinematics import long_axis
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.world.world import World
 
@@ -71,8 +72,8 @@ def _place(
     joints: list[tuple[float, float]],
 ) -> BuiltBody:
     """A new body whose base and joints are in exactly the given states."""
-    x, y, z, w = base.orientation
-    yaw = math.atan2(2 * (x * y + w * z), 1 - 2 * (y * y + z * z))
+    axis = long_axis(base.orientation)
+    yaw = math.atan2(axis[1], axis[0])
     body = world.add_body(genotype, (base.position[0], base.position[1]), yaw)
     c = body.client
     pb.resetBasePositionAndOrientation(
@@ -84,21 +85,15 @@ def _place(
     return body
 
 
-def _axis(orientation: tuple[float, float, float, float]) -> np.ndarray:
-    """The module's long axis (its local x) in the world."""
-    x, y, z, w = orientation
-    return np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
-
-
 def dock_at_head(world: World, body: BuiltBody, spare: ModuleGene) -> BuiltBody:
     """Rebuild `body` with `spare` as its new head; returns the new body (the old one is
     removed from the world). The new servo is a copy of the old head servo."""
     old = body.genotype
     states = module_states(body)
     head = states[0]
-    axis = _axis(head.orientation)
-    # The old head's link frame sits on its front end; the new head's centre is half a
-    # length and the gap further on, along the same axis (the new joint at 0 rad).
+    axis = long_axis(head.orientation)
+    # The new head lies in line in front of the old one (the new joint at 0 rad): centre to
+    # centre, half of each length and the gap between them.
     offset = (old.modules[0].length / 2 + old.gap + spare.length / 2) * axis
     centre = np.asarray(head.position) + offset
     linear = np.asarray(head.linear) + np.cross(np.asarray(head.angular), offset)

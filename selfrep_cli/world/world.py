@@ -110,14 +110,6 @@ class World:
         pb.stepSimulation(physicsClientId=self.client)
         self.steps += 1
 
-    def touching(self, body: BuiltBody) -> list[bool]:
-        """Touch sensor per module: in contact with anything but the ground and itself."""
-        touched = [False] * body.module_count
-        for c in pb.getContactPoints(bodyA=body.body_id, physicsClientId=self.client):
-            if c[2] not in (self.ground, body.body_id) and c[8] <= 0:
-                touched[body.links.index(c[3])] = True
-        return touched
-
     def close(self) -> None:
         if self.client >= 0 and pb.isConnected(self.client):
             pb.disconnect(self.client)
