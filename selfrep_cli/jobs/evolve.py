@@ -17,7 +17,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
@@ -39,6 +38,7 @@ from selfrep_cli.evolution.checkpoint import (
     save_checkpoint,
 )
 from selfrep_cli.evolution.fitness import Fitness
+from selfrep_cli.evolution.loop import run_generations
 from selfrep_cli.evolution.strategy import CmaStrategy, StrategySettings
 from selfrep_cli.jobs.common import (
     console,
@@ -148,74 +148,23 @@ def _keep_interrupted_log(run_dir: Path) -> str | None:
     return kept.name
 
 
-def _generation_record(
-    generation: int, evaluations: list, best_so_far: float, sigma: float, seconds: float
-) -> dict[str, Any]:
-    fitnesses = np.array([e.fitness for e in evaluations])
-    finite = np.isfinite(fitnesses)
-    champion = evaluations[int(np.argmax(np.where(finite, fitnesses, -np.inf)))]
-    scored = fitnesses[finite]  # a failed rollout (NaN) counts in no statistic
-    best, mean, std, worst = (
-        (scored.max(), scored.mean(), scored.std(), scored.min()) if scored.size else (np.nan,) * 4
-    )
-    return {
-        "generation": generation,
-        "best": float(best),
-        "mean": float(mean),
-        "std": float(std),
-        "worst": float(worst),
-        "best_so_far": best_so_far,
-        "sigma": sigma,
-        "evaluations": len(evaluations),
-        "evaluations_per_s": len(evaluations) / seconds if seconds > 0 else None,
-        "best_progress_m": champion.metrics["progress_along_heading_m"],
-        "best_heading_change_deg": champion.metrics["heading_change_deg"],
-        "best_displacement_m": champion.metrics["displacement_m"],
-    }
-
-
 def evolve(parts: EvolveParts, state: EvolutionState, run_dir: Path, log: RunLog) -> None:
-    """Evaluate the start (once), then run generations to the end, checkpointing each."""
+    """The evolution on the chosen back-end, each generation logged and checkpointed."""
     task = EvaluationTask(parts.rollout.spec, state.start, parts.fitness)
     evaluator = make_evaluator(parts.backend, task, parts.workers, parts.ray_address)
     clock, spent = time.perf_counter(), state.wall_s.get("evolution_s", 0.0)
-
-    def checkpoint() -> None:
-        state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
-        save_checkpoint(state, run_dir)
-
     try:
-        if state.evaluations == 0:  # the starting genome, scored once
-            [first] = evaluator.evaluate([state.start_evaluation.weights])
-            state.start_evaluation = Best(
-                state.start.flat_weights(), first.fitness, first.metrics, 0
-            )
-            state.best = state.start_evaluation
-            state.evaluations += 1
-            checkpoint()
-        total = parts.strategy.generations
-        with progress_bar("evolve (generations)", total) as advance:
+        with progress_bar("evolve (generations)", parts.strategy.generations) as advance:
             advance(state.generation)
-            while state.generation < total:
-                began = time.perf_counter()
-                candidates = state.strategy.ask()
-                evaluations = evaluator.evaluate(candidates)
-                state.strategy.tell(candidates, [e.fitness for e in evaluations])
-                state.evaluations += len(evaluations)
-                for x, e in zip(candidates, evaluations, strict=True):
-                    if math.isfinite(e.fitness) and not e.fitness <= state.best.fitness:
-                        state.best = Best(x, e.fitness, e.metrics, state.generation)
-                record = _generation_record(
-                    state.generation,
-                    evaluations,
-                    state.best.fitness,
-                    state.strategy.sigma,
-                    time.perf_counter() - began,
-                )
-                state.history.append(record)
-                log.log("/evolve/generation", record, 0.0)
-                checkpoint()
-                advance(1)
+
+            def after_each(record: dict[str, Any] | None) -> None:
+                if record is not None:
+                    log.log("/evolve/generation", record, 0.0)
+                    advance(1)
+                state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
+                save_checkpoint(state, run_dir)
+
+            run_generations(state, evaluator, parts.strategy.generations, after_each)
     finally:
         evaluator.close()
         state.wall_s["evolution_s"] = spent + time.perf_counter() - clock

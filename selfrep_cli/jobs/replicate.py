@@ -29,6 +29,7 @@ from selfrep_cli.analysis.figures import (
     plot_stage_distance,
     plot_timeline,
 )
+from selfrep_cli.analysis.replication import snapshot_agreement, state_intervals
 from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
 from selfrep_cli.behaviour.eyes import CameraEye, OracleEye, Sighting
 from selfrep_cli.behaviour.loop import heading_of
@@ -499,35 +500,6 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
         world.close()
 
 
-def _intervals(events: list[dict], end: float) -> tuple[dict, list]:
-    """States over time per organism, from the events; and the docks and splits."""
-    starts = {
-        "born": None,
-        "scan started": "scan",
-        "homing": "home",
-        "waiting to split": "split",
-        "rests": "done",
-        "split": "done",
-    }
-    current: dict[str, tuple[float, str]] = {}
-    intervals: dict[str, list[tuple[float, float, str]]] = {}
-    marks = []
-    for e in events:
-        name, kind, t = e["organism"], e["event"], e["time_s"]
-        if kind in ("docked", "split"):
-            marks.append((name, t, kind))
-        if kind not in starts:
-            continue
-        state = starts[kind] or ("depart" if "." in (name or "") else "scan")
-        if name in current:
-            t0, s0 = current[name]
-            intervals.setdefault(name, []).append((t0, t, s0))
-        current[name] = (t, state)
-    for name, (t0, s0) in current.items():
-        intervals.setdefault(name, []).append((t0, end, s0))
-    return intervals, marks
-
-
 def _file_digest(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
@@ -547,22 +519,6 @@ def _write_organisms(run_dir: Path, organisms: dict[str, Organism]) -> dict[str,
             genome.save(folder / "subnets" / f"{subnet}.json")
         digests[name] = _file_digest(folder / "genome.json")
     return digests
-
-
-def _snapshot_report(snapshots: list[dict]) -> dict[str, Any]:
-    if not snapshots:
-        return {"count": 0}
-    seen = np.array([s["seen"] for s in snapshots])
-    truth = np.array([s["truth_in_view"] for s in snapshots])
-    return {
-        "count": len(snapshots),
-        "accuracy": float(np.mean(seen == truth)),
-        "module_in_view": int(truth.sum()),
-        "detected_when_in_view": float(seen[truth].mean()) if truth.any() else None,
-        "false_detections_when_none_in_view": float(seen[~truth].mean())
-        if (~truth).any()
-        else None,
-    }
 
 
 def main(cfg: DictConfig) -> dict[str, Any]:
@@ -640,7 +596,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             "by": parts.sensing,
             "count": sum(e["event"] == "detected" for e in recorder.events),
         },
-        "snapshots": _snapshot_report(recorder.snapshots),
+        "snapshots": snapshot_agreement(recorder.snapshots),
         "vision_training": vision_metrics,
         "stages_table": population.finished,
         "stage_rollouts": stage_rows,
@@ -665,7 +621,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
 
 def _figures(run_dir: Path, parts, recorder: RunRecorder, population, rollouts, end: float) -> None:
     figures = run_dir / "figures"
-    intervals, marks = _intervals(recorder.events, end)
+    intervals, marks = state_intervals(recorder.events, end)
     plot_timeline(
         intervals,
         marks,

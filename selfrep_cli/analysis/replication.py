@@ -1,0 +1,54 @@
+"""What a replication's events and snapshots say: each organism's states over time, and how
+often its eye was right."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+
+def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
+    """States over time per organism, from the events; and the docks and splits."""
+    starts = {
+        "born": None,
+        "scan started": "scan",
+        "homing": "home",
+        "waiting to split": "split",
+        "rests": "done",
+        "split": "done",
+    }
+    current: dict[str, tuple[float, str]] = {}
+    intervals: dict[str, list[tuple[float, float, str]]] = {}
+    marks = []
+    for e in events:
+        name, kind, t = e["organism"], e["event"], e["time_s"]
+        if kind in ("docked", "split"):
+            marks.append((name, t, kind))
+        if kind not in starts:
+            continue
+        state = starts[kind] or ("depart" if "." in (name or "") else "scan")
+        if name in current:
+            t0, s0 = current[name]
+            intervals.setdefault(name, []).append((t0, t, s0))
+        current[name] = (t, state)
+    for name, (t0, s0) in current.items():
+        intervals.setdefault(name, []).append((t0, end, s0))
+    return intervals, marks
+
+
+def snapshot_agreement(snapshots: list[dict]) -> dict[str, Any]:
+    """How often the eye's verdict agreed with what the renderer says was in view."""
+    if not snapshots:
+        return {"count": 0}
+    seen = np.array([s["seen"] for s in snapshots])
+    truth = np.array([s["truth_in_view"] for s in snapshots])
+    return {
+        "count": len(snapshots),
+        "accuracy": float(np.mean(seen == truth)),
+        "module_in_view": int(truth.sum()),
+        "detected_when_in_view": float(seen[truth].mean()) if truth.any() else None,
+        "false_detections_when_none_in_view": float(seen[~truth].mean())
+        if (~truth).any()
+        else None,
+    }

@@ -1,0 +1,78 @@
+"""The evolution itself: score the start once, then generation after generation ask the
+strategy for candidates, score them on the evaluator, tell the strategy, keep the best,
+and hand each generation's record to the caller (which logs it and checkpoints)."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from selfrep_cli.evolution.backends import Evaluation, Evaluator
+from selfrep_cli.evolution.checkpoint import Best, EvolutionState
+
+
+def generation_record(
+    generation: int, evaluations: list[Evaluation], best_so_far: float, sigma: float, seconds: float
+) -> dict[str, Any]:
+    """Best, mean, spread and speed of one generation (a failed rollout, NaN, counts in no
+    statistic)."""
+    fitnesses = np.array([e.fitness for e in evaluations])
+    finite = np.isfinite(fitnesses)
+    champion = evaluations[int(np.argmax(np.where(finite, fitnesses, -np.inf)))]
+    scored = fitnesses[finite]
+    best, mean, std, worst = (
+        (scored.max(), scored.mean(), scored.std(), scored.min()) if scored.size else (np.nan,) * 4
+    )
+    return {
+        "generation": generation,
+        "best": float(best),
+        "mean": float(mean),
+        "std": float(std),
+        "worst": float(worst),
+        "best_so_far": best_so_far,
+        "sigma": sigma,
+        "evaluations": len(evaluations),
+        "evaluations_per_s": len(evaluations) / seconds if seconds > 0 else None,
+        "best_progress_m": champion.metrics["progress_along_heading_m"],
+        "best_heading_change_deg": champion.metrics["heading_change_deg"],
+        "best_displacement_m": champion.metrics["displacement_m"],
+    }
+
+
+def run_generations(
+    state: EvolutionState,
+    evaluator: Evaluator,
+    generations: int,
+    after_each: Callable[[dict[str, Any] | None], None],
+) -> None:
+    """Evolve `state` up to `generations`; `after_each(record)` runs after the start is
+    scored (record None) and after every generation, once `state` holds it (the moment to
+    checkpoint). Resumes where `state` stands."""
+    if state.evaluations == 0:  # the starting genome, scored once
+        [first] = evaluator.evaluate([state.start_evaluation.weights])
+        state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
+        state.best = state.start_evaluation
+        state.evaluations += 1
+        after_each(None)
+    while state.generation < generations:
+        began = time.perf_counter()
+        candidates = state.strategy.ask()
+        evaluations = evaluator.evaluate(candidates)
+        state.strategy.tell(candidates, [e.fitness for e in evaluations])
+        state.evaluations += len(evaluations)
+        for x, e in zip(candidates, evaluations, strict=True):
+            if math.isfinite(e.fitness) and not e.fitness <= state.best.fitness:
+                state.best = Best(x, e.fitness, e.metrics, state.generation)
+        record = generation_record(
+            state.generation,
+            evaluations,
+            state.best.fitness,
+            state.strategy.sigma,
+            time.perf_counter() - began,
+        )
+        state.history.append(record)
+        after_each(record)
