@@ -106,6 +106,21 @@ def _seed_override(seed: int | None, key: str, overrides: list[str]) -> list[str
     return [f"{key}={seed}"]
 
 
+def _option_overrides(values: dict[str, object]) -> list[str]:
+    """Overrides for the options that were given: paths resolved and quoted, a flag as
+    `true`, anything else as it came."""
+    out = []
+    for key, value in values.items():
+        if value is None or value is False:
+            continue
+        if isinstance(value, Path):
+            value = quote_value(str(value.resolve()))
+        elif value is True:
+            value = "true"
+        out.append(f"{key}={value}")
+    return out
+
+
 def _version(value: bool) -> None:
     if value:
         typer.echo(f"selfrep {__version__}")
@@ -191,13 +206,15 @@ def manoeuvre(
     from selfrep_cli.jobs import manoeuvre as job
 
     overrides = list(ctx.args) + _out_override(out, multirun)
-    for key, value in (("behaviour", behaviour), ("modules", modules), ("iterations", iterations)):
-        if value is not None:
-            overrides.append(f"{key}={value}")
-    if genome is not None:
-        overrides.append(f"genome={quote_value(str(genome.resolve()))}")
-    if live:
-        overrides.append("live=true")
+    overrides += _option_overrides(
+        {
+            "behaviour": behaviour,
+            "modules": modules,
+            "iterations": iterations,
+            "genome": genome,
+            "live": live,
+        }
+    )
     overrides += _seed_override(seed, "seed", overrides)
     _launch("manoeuvre", "manoeuvre", job.main, overrides, multirun, cfg, job.parse_manoeuvre)
 
@@ -295,16 +312,15 @@ def evolve(
         overrides = _resume_overrides(resume, list(ctx.args))
     else:
         overrides = list(ctx.args) + _out_override(out, multirun)
-        for key, value in (
-            ("behaviour", behaviour),
-            ("modules", modules),
-            ("iterations", iterations),
-            ("evolve.generations", generations),
-        ):
-            if value is not None:
-                overrides.append(f"{key}={value}")
-        if genome is not None:
-            overrides.append(f"genome={quote_value(str(genome.resolve()))}")
+        overrides += _option_overrides(
+            {
+                "behaviour": behaviour,
+                "modules": modules,
+                "iterations": iterations,
+                "evolve.generations": generations,
+                "genome": genome,
+            }
+        )
         overrides += _seed_override(seed, "seed", overrides)
     _launch("evolve", "evolve", job.main, overrides, multirun, cfg, job.parse_evolve)
 
@@ -364,14 +380,15 @@ def replicate(
     from selfrep_cli.jobs import replicate as job
 
     overrides = list(ctx.args) + _out_override(out, multirun)
-    for key, value in (("stages", stages), ("generations", generations)):
-        if value is not None:
-            overrides.append(f"{key}={value}")
-    for key, path in (("classifier", classifier), ("genomes", genomes)):
-        if path is not None:
-            overrides.append(f"{key}={quote_value(str(path.resolve()))}")
-    if live:
-        overrides.append("live=true")
+    overrides += _option_overrides(
+        {
+            "stages": stages,
+            "generations": generations,
+            "classifier": classifier,
+            "genomes": genomes,
+            "live": live,
+        }
+    )
     overrides += _seed_override(seed, "seed", overrides)
     _launch("replicate", "replicate", job.main, overrides, multirun, cfg, job.parse_replicate)
 

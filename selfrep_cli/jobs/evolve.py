@@ -121,8 +121,8 @@ def _fresh_state(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionS
     start, attempts = _start_genome(parts, log)
     x0 = start.flat_weights()
     strategy = CmaStrategy(x0, parts.strategy, parts.rollout.seed)
-    placeholder = Best(x0, math.nan, {}, 0)
-    return EvolutionState(_config_yaml(cfg), start, attempts, placeholder, strategy, placeholder)
+    unscored = Best(x0, math.nan, {}, 0)  # scored first thing in evolve()
+    return EvolutionState(_config_yaml(cfg), start, attempts, unscored, strategy, unscored)
 
 
 def _resumed_state(run_dir: Path, cfg: DictConfig) -> EvolutionState:
