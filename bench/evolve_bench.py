@@ -16,6 +16,7 @@ import numpy as np
 
 from bench.loop_bench import _genome
 from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan
+from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.evolution.backends import EvaluationTask, LocalPoolEvaluator, SerialEvaluator
 from selfrep_cli.evolution.fitness import Fitness
@@ -35,7 +36,7 @@ def _task(modules: int) -> EvaluationTask:
         PhysicsSettings(),
         FrictionModel(),
         manoeuvre_plan("forward", modules - 1),
-        lag_periods=1 / max(modules - 1, 3),
+        lag_periods=mirror_lag_periods(modules - 1),
         tick_steps=24,
         iterations=100,
     )

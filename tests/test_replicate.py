@@ -219,7 +219,7 @@ def test_ctrl_c_leaves_a_readable_log(genomes, tmp_path):
         "--genomes",
         str(genomes),
         "replication.stage_budget_s=1000",
-        "factory.dispensers=[{x:3,y:3,yaw:0,stock:1}]",
+        "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
     time.sleep(8)
     proc.send_signal(signal.SIGINT)
@@ -247,7 +247,7 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
         "sensing=oracle",
         "--genomes",
         str(genomes),
-        "factory.dispensers=[{x:3,y:3,yaw:0,stock:1}]",
+        "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
 
     async def first_scene() -> bytes:
@@ -286,6 +286,7 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
 
 
 def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
+    """The default world and eye at seed 0 (seed 1 too, README; other seeds may not)."""
     code, _, err, out = run(
         selfrep,
         tmp_path,
@@ -294,7 +295,6 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
         "4",
         "--generations",
         "2",
-        "sensing=oracle",
         "--genomes",
         str(genomes),
     )
@@ -305,3 +305,54 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
     assert s["organisms"]["identical_genomes"]
     assert s["factory"]["modules_taken"] == 9
     assert (out / "figures" / "population.png").is_file()
+
+
+@pytest.mark.parametrize(
+    "obstacle, allowed",
+    [((0.6, 0.25), {-1}), ((0.6, -0.25), {1}), ((2.2, 0.8), set()), (None, set())],
+    ids=["near-left", "near-right", "far-left", "nothing"],
+)
+def test_the_flow_cue_of_a_walking_head_turns_away_from_a_near_organism_only(
+    genomes, obstacle, allowed
+):
+    """A 4-module organism walks; another organism stands near on one side, far, or not at
+    all. A look a second, frames a control tick apart, the head's swing (up to 3° in that
+    tick) taken out: the cue turns away from the near one on most looks and never towards
+    it, and says nothing of the far one or of nothing."""
+    from selfrep_cli.behaviour.organism import Organism
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.brain import GenomeLibrary, load_genome
+    from selfrep_cli.vision.camera import CameraSpec, head_pose
+    from selfrep_cli.vision.flow import StereoRig
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+
+    library = GenomeLibrary(
+        "compose", {p.stem: load_genome(p) for p in Path(genomes).glob("*.json")}
+    )
+    world = World(PhysicsSettings(), FrictionModel())
+    try:
+        genotype = BodyGenotype.chain(4, ModuleGene(), ServoGene())
+        body = world.add_body(genotype)
+        if obstacle is not None:
+            world.add_body(BodyGenotype.chain(3, ModuleGene(), ServoGene()), obstacle)
+        walker = Organism("o", body, library.brains(3), library=library)
+        walker.run("forward", 0)
+        rig = StereoRig(CameraSpec(width=64, height=64))
+        look, lead = round(1.0 / world.physics.dt), round(rig.pair_s / world.physics.dt)
+        verdicts, before = [], None
+        for step in range(1, 20 * look + 1):
+            walker.drive(world.steps)
+            world.step()
+            eye, yaw = head_pose(body)
+            if step % look == look - lead:
+                before = (yaw, rig.frames(world.client, eye[0], eye[1], yaw))
+            elif step % look == 0 and before is not None:
+                turned = yaw - before[0]
+                now = rig.frames(world.client, eye[0], eye[1], yaw)
+                verdicts.append(rig.turn(*rig.parallaxes(before[1], now, turned)))
+    finally:
+        world.close()
+    fired = [v for v in verdicts if v]
+    assert set(fired) <= allowed
+    if allowed:
+        assert len(fired) >= len(verdicts) // 2, verdicts

@@ -100,34 +100,6 @@ def test_an_unreadable_classifier_file_is_a_user_error(tmp_path):
         load_classifier(tmp_path / "none.json")
 
 
-@pytest.mark.parametrize("obstacle_side, expected", [(1, -1), (-1, 1)])
-def test_the_flow_cue_turns_away_from_a_single_obstacle(obstacle_side, expected):
-    from selfrep_cli.body.pybullet_quiet import pb
-    from selfrep_cli.vision.flow import StereoRig, avoidance_turn, flow_magnitude
-
-    maker = SceneMaker(CameraSpec(width=64, height=64), np.random.default_rng(0))
-    try:
-        box = pb.createVisualShape(
-            pb.GEOM_BOX,
-            halfExtents=[0.05, 0.05, 0.08],
-            rgbaColor=[0.2, 0.2, 0.25, 1],
-            physicsClientId=maker.client,
-        )
-        pb.createMultiBody(
-            0, -1, box, [0.7, obstacle_side * 0.25, 0.08], physicsClientId=maker.client
-        )
-        rig = StereoRig(CameraSpec(width=64, height=64))
-        flows = np.zeros(2)
-        previous = rig.frames(maker.client, 0.0, 0.0, 0.0)
-        for step in range(1, 6):  # the head moves straight ahead, 3 cm a frame
-            current = rig.frames(maker.client, 0.03 * step, 0.0, 0.0)
-            flows += [flow_magnitude(p, c) for p, c in zip(previous, current, strict=True)]
-            previous = current
-        assert avoidance_turn(*flows) == expected
-    finally:
-        maker.close()
-
-
 def test_the_head_camera_of_a_built_body_sees_a_module_ahead():
     from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
     from selfrep_cli.body.pybullet_quiet import pb

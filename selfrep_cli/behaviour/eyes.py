@@ -1,11 +1,12 @@
 """What an organism's eye reports: is a spare module in view, where, and how near.
 
 `CameraEye` (the default) renders the head camera and runs the classifier of train-vision
-on the image, and (with its stereo rig) the optical-flow obstacle cue between this snapshot
-and the last: that is all the organism knows. The renderer's segmentation mask says what
-was really in view; it is kept beside the verdict for the run's accuracy report and never
-reaches a decision. `OracleEye` reads the spare modules' true positions (`sensing=oracle`,
-for tests and debugging only).
+on the image, and (with its stereo rig) the optical-flow obstacle cue between a glance a
+control tick before the snapshot and the snapshot itself, less the head's turn in between
+as a gyro on the head reads it: that is all the organism knows. The renderer's
+segmentation mask says what was really in view; it is kept beside the verdict for the
+run's accuracy report and never reaches a decision. `OracleEye` reads the spare modules'
+true positions (`sensing=oracle`, for tests and debugging only).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import numpy as np
 
 from selfrep_cli.body import BuiltBody
 from selfrep_cli.vision.camera import CameraSpec, head_pose, render
-from selfrep_cli.vision.flow import StereoRig, avoidance_turn, flow_magnitude
+from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory
@@ -37,13 +38,24 @@ class Sighting:
     truth_in_view: bool  # a spare module was in the field of view (bookkeeping only)
     truth_bearing: float | None
     image: np.ndarray | None = None
-    # The stereo optical-flow cue (vision/flow.py) between this snapshot and the last:
+    # The stereo optical-flow cue (vision/flow.py) between the glance and this snapshot:
     # +1 turn left, −1 turn right (something near on the other side), 0 nothing to avoid.
     avoid: int = 0
+    parallax: tuple[float, float] | None = None  # left, right (px); None: no cue
+    # Bookkeeping only (the population fills it in): how far the nearest other organism's
+    # nearest module was from this head, for the report on the obstacle cue.
+    truth_other_m: float | None = None
 
 
 class Eye(Protocol):
     sensing: str
+
+    @property
+    def lead_s(self) -> float:
+        """How long before each look the eye wants a `glance` (0: it needs none)."""
+        ...
+
+    def glance(self, world: World, body: BuiltBody, who: str) -> None: ...
 
     def look(self, world: World, body: BuiltBody, who: str) -> Sighting: ...
 
@@ -69,24 +81,34 @@ class CameraEye:
     sensing: str = "camera"
     # The obstacle cue's two small cameras, or None for no cue.
     rig: StereoRig | None = None
-    _previous: dict[str, tuple[np.ndarray, ...]] = field(default_factory=dict)
+    _glances: dict[str, tuple[float, float, tuple[np.ndarray, ...]]] = field(default_factory=dict)
 
-    def _avoid(self, world: World, who: str, eye, yaw: float) -> int:
-        """Turn away from the side whose camera sees more flow since the last snapshot."""
+    @property
+    def lead_s(self) -> float:
+        return self.rig.pair_s if self.rig is not None else 0.0
+
+    def glance(self, world: World, body: BuiltBody, who: str) -> None:
+        """The stereo frames a control tick before a look, and the head's yaw then."""
         if self.rig is None:
-            return 0
+            return
+        eye, yaw = head_pose(body)
+        self._glances[who] = (world.time, yaw, self.rig.frames(world.client, eye[0], eye[1], yaw))
+
+    def _avoid(self, world: World, who: str, eye, yaw: float):
+        """Turn away from the side whose camera sees more parallax since the glance."""
+        glance = self._glances.pop(who, None)
+        if self.rig is None or glance is None or world.time - glance[0] > 2 * self.rig.pair_s:
+            return 0, None
+        _, yaw_then, previous = glance
+        turned = math.atan2(math.sin(yaw - yaw_then), math.cos(yaw - yaw_then))
         frames = self.rig.frames(world.client, eye[0], eye[1], yaw)
-        previous = self._previous.get(who)
-        self._previous[who] = frames
-        if previous is None:
-            return 0
-        left, right = (flow_magnitude(p, c) for p, c in zip(previous, frames, strict=True))
-        return avoidance_turn(left, right, margin=0.3)
+        left, right = self.rig.parallaxes(previous, frames, turned)
+        return self.rig.turn(left, right), (left, right)
 
     def look(self, world: World, body: BuiltBody, who: str) -> Sighting:
         camera: CameraSpec = self.detector.camera
         eye, yaw = head_pose(body)
-        avoid = self._avoid(world, who, eye, yaw)
+        avoid, parallaxes = self._avoid(world, who, eye, yaw)
         rgb, seg = render(world.client, camera, eye, yaw)
         d = self.detector.detect(rgb)
         ids = {s.body_id for s in self.factory.presented.values()}
@@ -102,6 +124,7 @@ class CameraEye:
             truth[0] if truth else None,
             rgb,
             avoid,
+            parallaxes,
         )
 
 
@@ -112,6 +135,10 @@ class OracleEye:
     range_m: float = 1.5
     near_m: float = 0.3
     sensing: str = "oracle"
+    lead_s: float = 0.0  # no obstacle cue
+
+    def glance(self, world: World, body: BuiltBody, who: str) -> None:
+        return None
 
     def look(self, world: World, body: BuiltBody, who: str) -> Sighting:
         eye, yaw = head_pose(body)

@@ -11,8 +11,11 @@ Reading of the thesis used here (§4.2: the robot server's 0.1 s command latency
 takes care of" the travelling wave): the brain is trained on in-phase CPG waves and the
 travelling wave comes from the dispatch alone, each servo in the order one lag after the
 one before. With a
-lag of 1/max(N, 3) period, forward and backward are exact mirror images: phase steps of
-equal size and opposite sign along the body (for three servos, ∓120°).
+lag of 1/N period (N ≥ 3 servos), forward and backward are exact mirror images: phase
+steps of equal size and opposite sign along the body (for three servos, ∓120°). Two servos
+are mirror images at any lag; they take the thesis's own travelling-wave lag, a quarter
+period (its signal: lag 6 of period 24), which walks a 3-module chain twice as far as a
+third of a period (0.241 against 0.127 m per 100 iterations, ideal CPG, docs/physics.md).
 
 Which end is servo 1? A chain driven by lateral undulation moves against its travelling
 wave, in any friction model that moves it at all. The thesis's forward order sends the wave
@@ -45,6 +48,7 @@ from selfrep_cli.errors import UserError
 from selfrep_cli.signals import wave_from_dict
 
 BEHAVIOURS = ("forward", "backward", "clockwise", "anticlockwise")
+QUARTER_PERIOD = 0.25  # the thesis's travelling wave: lag 6 of period 24
 
 
 @dataclass(frozen=True)
@@ -58,8 +62,11 @@ class ManoeuvrePlan:
 
 def mirror_lag_periods(servos: int, lag_periods: float | None = None) -> float:
     """The dispatch lag between consecutive servos (in wave periods): `lag_periods` if
-    given, else 1/max(N, 3), which makes forward and backward exact mirror images."""
-    return 1.0 / max(servos, 3) if lag_periods is None else lag_periods
+    given, else 1/N for N ≥ 3 servos, which makes forward and backward exact mirror
+    images, and the thesis's quarter period for two (mirror images at any lag)."""
+    if lag_periods is not None:
+        return lag_periods
+    return 1.0 / servos if servos >= 3 else QUARTER_PERIOD
 
 
 def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 3) -> ManoeuvrePlan:

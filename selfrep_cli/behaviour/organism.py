@@ -2,10 +2,11 @@
 
 An organism drives its servos every physics step from a `CpgController` running the
 composed brain of its current manoeuvre (forward, backward, anticlockwise, clockwise),
-dispatched as `manoeuvre` dispatches: a travelling wave from the dispatch order, each servo
-a lag of 1/max(N, 3) period after the one before. Turns at any length use the forward
-order (for 3 servos the thesis's turn order 2 → 1 → 3 gives the unpulsed servos the same
-phases as forward's 1 → 3 → 2); their brain's head sub-network holds the bend.
+dispatched as `manoeuvre` dispatches: a travelling wave from the dispatch order, each
+servo a lag of 1/N period (a quarter for two servos) after the one before. Turns at any
+length use the forward order (for 3 servos the thesis's turn order 2 → 1 → 3 gives the
+unpulsed servos the same phases as forward's 1 → 3 → 2); their brain's head sub-network
+holds the bend.
 
 When the gait changes (a new manoeuvre, or a new brain after a dock or a split) the
 targets blend from the last ones commanded to the new controller's over `blend_s`

@@ -6,9 +6,10 @@ Each organism runs a small explicit state machine, chosen from what its own eye 
            where a module was last seen (anticlockwise at first); a module seen → home
     home   forward, a snapshot every `look_s`; steer towards the module when its bearing is
            off by more than `steer_deg` (a turn until the next snapshot); with no module in
-           view and other organisms about, turn away from the side the optical-flow cue
-           says is near; lost for `lost_looks` snapshots → scan (unless it was near: then
-           it is right ahead and homing goes on blind for `blind_s`)
+           view: if one was near a moment ago it is right ahead, too close to see whole,
+           and homing goes on blind for `blind_s`; else, with other organisms about,
+           turn away from the side the optical-flow cue says is near; lost for
+           `lost_looks` snapshots → scan
     dock   the supervisor: the head touches a presented spare → the body grows by one
            module at the head and the brain is recomposed for one more servo
     split  at 6 modules: walk on until the middle servo is near 0 rad, then binary fission
@@ -26,7 +27,7 @@ from __future__ import annotations
 import copy
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -46,7 +47,9 @@ SPLIT_SERVO = 2  # the middle servo of five: two 3-module halves
 class ReplicationSettings:
     stages: int = 4
     generations: int = 1
-    stage_budget_s: float = 400.0
+    # A full scan of the slowest-turning body (4 modules: 67° per 120 s, so 360° in about
+    # 640 s) and a walk home across the camera's range; 400 s failed generation 2.
+    stage_budget_s: float = 900.0
     look_s: float = 1.0
     scan_turn_s: float = 2.0
     steer_deg: float = 8.0
@@ -97,6 +100,7 @@ class Population:
         self.settings = settings
         self.tick_steps = tick_steps
         self.on_event, self.on_snapshot = on_event, on_snapshot
+        self.lead_steps = round(eye.lead_s / world.physics.dt) if eye.lead_s > 0 else 0
         self.organisms: list[Organism] = []
         self.everyone: dict[str, Organism] = {}  # every organism that lived, by name
         self.minds: dict[str, Mind] = {}
@@ -154,8 +158,11 @@ class Population:
                 self._supervise(organism)
         for organism in list(self.organisms):
             mind = self.minds[organism.name]
-            if now >= mind.next_look and mind.state in ("scan", "home"):
-                self._look(organism, mind)
+            if mind.state in ("scan", "home"):
+                if self.lead_steps and now == mind.next_look - self.lead_steps:
+                    self.eye.glance(self.world, organism.body, organism.name)
+                if now >= mind.next_look:
+                    self._look(organism, mind)
             self._timers(organism, mind)
         for organism in self.organisms:
             organism.drive(now)
@@ -181,6 +188,8 @@ class Population:
     def _look(self, organism: Organism, mind: Mind) -> None:
         s = self.settings
         sighting = self.eye.look(self.world, organism.body, organism.name)
+        if len(self.organisms) > 1:
+            sighting = replace(sighting, truth_other_m=self._nearest_other(organism))
         mind.counters["snapshots"] += 1
         mind.counters["seen"] += sighting.seen
         if self.on_snapshot is not None:
@@ -213,17 +222,29 @@ class Population:
             return
         mind.misses += 1
         mind.next_look = now + self._steps(s.look_s)
-        if sighting.avoid and len(self.organisms) > 1:
-            # No module in view and something near on one side (another organism):
-            # turn away from it until the next snapshot.
-            side = "anticlockwise" if sighting.avoid > 0 else "clockwise"
-            self.event(organism, "avoiding", turn=side)
-            organism.run(side, now)
-        elif t - mind.last_near_s <= s.blind_s:
+        if t - mind.last_near_s <= s.blind_s:
             organism.run("forward", now)  # right ahead, too close to see whole: go on
+        elif sighting.avoid and len(self.organisms) > 1:
+            # No module in view and something near on one side: turn away from it until
+            # the next snapshot. Only with others about: the cue sees nearness, not what is
+            # near, and a lone organism's near things are spare modules, the very thing it
+            # homes on (alone, the cue fired on 90 to 124 of 290 snapshots, all modules).
+            side = "anticlockwise" if sighting.avoid > 0 else "clockwise"
+            self.event(organism, "avoiding", turn=side, parallax=sighting.parallax)
+            organism.run(side, now)
         elif mind.misses >= s.lost_looks:
             self.event(organism, "lost", after_looks=mind.misses)
             self._scan(organism, mind)
+
+    def _nearest_other(self, organism: Organism) -> float:
+        """Distance (m) from this head to the nearest module of another organism: the
+        truth beside the obstacle cue's verdict, never used to decide."""
+        head = organism.body.module_poses()[0][0, :2]
+        return min(
+            float(np.min(np.linalg.norm(o.body.module_poses()[0][:, :2] - head, axis=1)))
+            for o in self.organisms
+            if o is not organism
+        )
 
     def _home(self, organism: Organism, mind: Mind, sighting: Sighting) -> None:
         s, now = self.settings, self.now

@@ -351,6 +351,8 @@ class RunRecorder:
             else float(np.degrees(s.truth_bearing)),
             "correct": s.seen == s.truth_in_view,
             "avoid": s.avoid,
+            "parallax": None if s.parallax is None else list(s.parallax),
+            "truth_other_m": s.truth_other_m,
         }
         self.snapshots.append(record)
         self.log.log("/vision/snapshot", record, t)
@@ -461,7 +463,8 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
             )
             eye = CameraEye(Detector(classifier, parts.camera), factory, rig=rig)
         else:
-            eye = OracleEye(factory, parts.camera.fov_deg)
+            # As far as the camera's classifier was trained to see (vision.max_distance).
+            eye = OracleEye(factory, parts.camera.fov_deg, range_m=parts.vision.max_distance)
         population = Population(
             world,
             factory,

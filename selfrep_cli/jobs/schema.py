@@ -137,7 +137,8 @@ class ControllerConfig:
     tick: float = 0.1
     feedback: str = "commanded"
     # Dispatch lag between consecutive servos, as a fraction of the wave's period;
-    # null = 1 / max(servos, 3), the lag that makes forward and backward mirror images.
+    # null = 1 / servos, the lag that makes forward and backward mirror images (for two
+    # servos, which are mirror images at any lag, the thesis's quarter period).
     lag_periods: float | None = None
 
 
@@ -263,11 +264,14 @@ ReplicationConfig = schema_of(
 class TurnConfig:
     """How the turning sub-networks are trained: the 3-servo turn holds its head servo at
     a pulse (as manoeuvre's); the 2-servo turn bends both waves by an offset, because a
-    3-module chain with a held joint does not move (README, replicate)."""
+    3-module chain with a held joint does not move (README, replicate). The 2-servo
+    default is forward's wave bent as far as the servo range allows with the training
+    noise unclipped (0.4 + 0.08 + 0.02 = 0.5 rad): 11.7° per 100 iterations with an ideal
+    CPG, against 9.7° for 0.32 + 0.16 (docs/physics.md)."""
 
     pulse_level: float = 0.3
-    steer_amplitude: float = 0.32
-    steer_offset: float = 0.16
+    steer_amplitude: float = 0.4
+    steer_offset: float = 0.08
 
 
 @dataclass
@@ -299,11 +303,9 @@ class ReplicateConfig(TrainCpgConfig):
     vision: VisionSettings = field(default_factory=VisionSettings)
     factory: FactoryConfig = field(default_factory=FactoryConfig)
     replication: ReplicationConfig = field(default_factory=ReplicationConfig)
-    # The stereo optical-flow obstacle cue (two 64 px cameras on the head), used while homing
-    # with no module in view and other organisms about. Off: between snapshots a second
-    # apart the head's own turning dominates the flow, and the cue saw obstacles that were
-    # not there (README, replicate).
-    obstacle_cue: bool = False
+    # The stereo optical-flow obstacle cue (two 64 px cameras on the head, frames a control
+    # tick apart, the head's turn taken out), used while homing with no module in view.
+    obstacle_cue: bool = True
     # Stream the log's channels to Foxglove over WebSocket while the run goes on.
     live: bool = False
     live_host: str = "127.0.0.1"

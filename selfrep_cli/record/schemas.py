@@ -159,6 +159,8 @@ VISION_SNAPSHOT: JsonSchema = {
         "truth_bearing_deg": {"type": ["number", "null"]},
         "correct": {"type": "boolean"},
         "avoid": {"type": "integer"},
+        "parallax": {"type": ["array", "null"], "items": {"type": "number"}},
+        "truth_other_m": {"type": ["number", "null"]},
     },
     "required": ["organism", "seen", "truth_in_view"],
 }
