@@ -37,12 +37,9 @@ def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
     return intervals, marks
 
 
-def snapshot_agreement(snapshots: list[dict]) -> dict[str, Any]:
-    """How often the eye's verdict agreed with what the renderer says was in view."""
-    if not snapshots:
-        return {"count": 0}
-    seen = np.array([s["seen"] for s in snapshots])
-    truth = np.array([s["truth_in_view"] for s in snapshots])
+def _agreement(snapshots: list[dict]) -> dict[str, Any]:
+    seen = np.array([s["seen"] for s in snapshots], dtype=bool)
+    truth = np.array([s["truth_in_view"] for s in snapshots], dtype=bool)
     return {
         "count": len(snapshots),
         "accuracy": float(np.mean(seen == truth)),
@@ -52,3 +49,25 @@ def snapshot_agreement(snapshots: list[dict]) -> dict[str, Any]:
         if (~truth).any()
         else None,
     }
+
+
+def snapshot_agreement(snapshots: list[dict], trained_from_m: float | None = None) -> dict:
+    """How often the eye's verdict agreed with what the renderer says was in view; with
+    `trained_from_m` (the classifier's nearest training distance) also apart for the views
+    taken with a spare module nearer than that (the last moments before a dock) and the
+    rest."""
+    if not snapshots:
+        return {"count": 0}
+    report = _agreement(snapshots)
+    if trained_from_m is not None:
+        near = [
+            s
+            for s in snapshots
+            if s.get("truth_distance_m") is not None and s["truth_distance_m"] < trained_from_m
+        ]
+        rest = [s for s in snapshots if s not in near]
+        report["nearer_than_trained"] = (
+            {"from_m": trained_from_m, **_agreement(near)} if near else {"count": 0}
+        )
+        report["in_trained_range"] = _agreement(rest) if rest else {"count": 0}
+    return report

@@ -45,6 +45,9 @@ class Sighting:
     # Bookkeeping only (the population fills it in): how far the nearest other organism's
     # nearest module was from this head, for the report on the obstacle cue.
     truth_other_m: float | None = None
+    truth_pixels: int = 0  # of presented modules in the image (the renderer's mask)
+    # From the lens to the nearest presented module, in any direction.
+    truth_distance_m: float | None = None
 
 
 class Eye(Protocol):
@@ -71,6 +74,15 @@ def _truth(factory: Factory, eye: tuple[float, float, float], yaw: float, fov: f
         if abs(bearing) <= fov / 2 and (best is None or distance < best[1]):
             best = (bearing, distance)
     return best
+
+
+def _nearest(factory: Factory, eye: tuple[float, float, float]) -> float | None:
+    """Distance from the lens to the nearest presented spare module, if any."""
+    distances = [
+        math.hypot(spare.position[0] - eye[0], spare.position[1] - eye[1])
+        for spare in factory.presented.values()
+    ]
+    return min(distances) if distances else None
 
 
 @dataclass
@@ -125,6 +137,8 @@ class CameraEye:
             rgb,
             avoid,
             parallaxes,
+            truth_pixels=int(counts),
+            truth_distance_m=_nearest(self.factory, eye),
         )
 
 

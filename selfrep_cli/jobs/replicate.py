@@ -353,6 +353,8 @@ class RunRecorder:
             "avoid": s.avoid,
             "parallax": None if s.parallax is None else list(s.parallax),
             "truth_other_m": s.truth_other_m,
+            "truth_pixels": s.truth_pixels,
+            "truth_distance_m": s.truth_distance_m,
         }
         self.snapshots.append(record)
         self.log.log("/vision/snapshot", record, t)
@@ -599,7 +601,10 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             "by": parts.sensing,
             "count": sum(e["event"] == "detected" for e in recorder.events),
         },
-        "snapshots": snapshot_agreement(recorder.snapshots),
+        "snapshots": snapshot_agreement(
+            recorder.snapshots,
+            parts.vision.min_distance if parts.sensing == "camera" else None,
+        ),
         "vision_training": vision_metrics,
         "stages_table": population.finished,
         "stage_rollouts": stage_rows,
@@ -692,6 +697,13 @@ def print_report(summary: dict[str, Any]) -> None:
             f"{s['accuracy']:.0%} ({summary['detections']['count']} detections by "
             f"{summary['detections']['by']})"
         )
+        near, rest = s.get("nearer_than_trained", {}), s.get("in_trained_range", {})
+        if near.get("count") and rest.get("count"):
+            console.print(
+                f"  {rest['accuracy']:.0%} of {rest['count']} with no module nearer than "
+                f"{near['from_m']:g} m (the classifier's nearest training view), "
+                f"{near['accuracy']:.0%} of the {near['count']} just before a dock"
+            )
     for growth in dict.fromkeys(r["growth"] for r in summary["stage_rollouts"]):
         rows = [r for r in summary["stage_rollouts"] if r["growth"] == growth]
         console.print(

@@ -161,6 +161,8 @@ VISION_SNAPSHOT: JsonSchema = {
         "avoid": {"type": "integer"},
         "parallax": {"type": ["array", "null"], "items": {"type": "number"}},
         "truth_other_m": {"type": ["number", "null"]},
+        "truth_pixels": {"type": "integer"},
+        "truth_distance_m": {"type": ["number", "null"]},
     },
     "required": ["organism", "seen", "truth_in_view"],
 }
