@@ -361,7 +361,9 @@ def replicate(
     A 3-module organism finds spare modules that a factory presents, with its head camera
     and the Gaussian classifier of train-vision (trained first, in this world, unless
     --classifier is given); it scans in discrete turns, homes forward, and docks when its
-    head touches one. Its brain grows by eq. 4.2 from 2- and 3-servo sub-networks. At six
+    head touches one; with other organisms about it turns away from what its stereo
+    optical-flow cue says is near (obstacle_cue=false: off). Its brain grows by eq. 4.2
+    from 2- and 3-servo sub-networks. At six
     modules it splits at the middle servo; with --generations 2 both copies replicate
     again. Writes log.mcap (every organism in 3D, events, camera frames), figures/
     (timeline, paths, distance per stage), stages.csv, organisms/<name>/genome.json and
