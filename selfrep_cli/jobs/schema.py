@@ -232,17 +232,20 @@ def _default_dispensers() -> list[Any]:
     must scan (thesis §4.2), and far enough for the wide arcs in which our chains turn.
     Generation 2 (`--generations 2`): the same pattern again from where each copy stands
     after fission (the second dispenser presents a second module once the first organism
-    has left it), placed out of the first organism's sight. Nine modules in all."""
+    has left it), placed out of the first organism's sight. Every dispenser holds two and
+    presents the second once the first has been taken and its spot is clear: with one each
+    (nine in all) generation 2 reached four organisms at 2 of seeds 0–3, with two each at
+    3 of 4, since a path that misses one spot can find another (README, replicate)."""
     d = DispenserConfig
     return [
-        d(x=0.45, y=0.0, yaw=1.5708, stock=1),
+        d(x=0.45, y=0.0, yaw=1.5708, stock=2),
         d(x=1.5, y=0.75, yaw=0.3, stock=2),
-        d(x=1.9, y=2.0, yaw=1.0, stock=1),
-        d(x=2.02, y=2.52, yaw=2.95, stock=1),
-        d(x=1.48, y=3.69, yaw=1.68, stock=1),
-        d(x=0.33, y=4.32, yaw=2.38, stock=1),
-        d(x=1.4, y=-0.9, yaw=0.0, stock=1),
-        d(x=2.09, y=-2.0, yaw=0.5, stock=1),
+        d(x=1.9, y=2.0, yaw=1.0, stock=2),
+        d(x=2.02, y=2.52, yaw=2.95, stock=2),
+        d(x=1.48, y=3.69, yaw=1.68, stock=2),
+        d(x=0.33, y=4.32, yaw=2.38, stock=2),
+        d(x=1.4, y=-0.9, yaw=0.0, stock=2),
+        d(x=2.09, y=-2.0, yaw=0.5, stock=2),
     ]
 
 

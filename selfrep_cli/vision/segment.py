@@ -3,8 +3,8 @@
 The default threshold rule follows the measured note (docs/physics.md): from a camera 5 cm
 above the floor the two big histogram modes are sky and floor, so a valley or Otsu
 threshold splits sky from floor. Objects are darker than both, so the threshold sits just
-below the darkest large mode of the smoothed histogram. Otsu and adaptive thresholding are
-there to show the difference.
+below the darker of the sky's and the floor's modes (found from the top and bottom rows).
+Otsu and adaptive thresholding are there to show the difference.
 """
 
 from __future__ import annotations
@@ -25,12 +25,24 @@ def smoothed_histogram(grey: np.ndarray, sigma: float = 3.0) -> np.ndarray:
 
 
 def below_background_threshold(grey: np.ndarray, sigma: float = 3.0, share: float = 0.1) -> int:
-    """Just below the darkest mode holding at least `share` of the pixels."""
+    """Just below the darker of the two background modes, sky and floor.
+
+    The background modes are the big modes (at least `share` of the pixels) nearest the
+    median grey of the top row (sky) and of the bottom row (floor). Taking the darkest big
+    mode instead (the earlier rule) fails when a module is near: it fills a tenth of the
+    view or more, is the darkest big mode itself, and the threshold went below it; in
+    replication runs nearly every view of a module under 0.2 m was missed that way
+    (docs/physics.md).
+    """
     hist = smoothed_histogram(grey, sigma)
     total = hist.sum()
     peaks = [i for i in range(1, 255) if hist[i] >= hist[i - 1] and hist[i] >= hist[i + 1]]
     big = [p for p in peaks if hist[max(0, p - 8) : p + 9].sum() >= share * total]
-    mode = min(big) if big else int(np.argmax(hist))
+    if big:
+        rows = (float(np.median(grey[0])), float(np.median(grey[-1])))
+        mode = min(min(big, key=lambda p, r=r: abs(p - r)) for r in rows)
+    else:
+        mode = int(np.argmax(hist))
     # Walk down the mode's dark flank to where it falls below 5 % of its height.
     level = mode
     while level > 0 and hist[level] > 0.05 * hist[mode]:

@@ -33,8 +33,9 @@ class VisionTraining:
     ridge: float = 1e-3
     # As near and as far as an organism sees a spare module, and partly out of the picture
     # at the edges: trained on 0.3–1.5 m and centred views only, the eye agreed with what
-    # was in view on 78 % of a replication's snapshots; on these, 88 % (README).
-    min_distance: float = 0.2
+    # was in view on 78 % of a replication's snapshots; from 0.2 m, 84–89 %; from 0.1 m
+    # (the last moments before a dock) with the sky/floor threshold, 94–97 % (README).
+    min_distance: float = 0.1
     max_distance: float = 3.0
     bearing_share: float = 1.1
 
