@@ -60,12 +60,10 @@ def snapshot_agreement(snapshots: list[dict], trained_from_m: float | None = Non
         return {"count": 0}
     report = _agreement(snapshots)
     if trained_from_m is not None:
-        near = [
-            s
-            for s in snapshots
-            if s.get("truth_distance_m") is not None and s["truth_distance_m"] < trained_from_m
-        ]
-        rest = [s for s in snapshots if s not in near]
+        near, rest = [], []
+        for s in snapshots:
+            d = s.get("truth_distance_m")
+            (near if d is not None and d < trained_from_m else rest).append(s)
         report["nearer_than_trained"] = (
             {"from_m": trained_from_m, **_agreement(near)} if near else {"count": 0}
         )

@@ -106,7 +106,9 @@ class CameraEye:
         eye, yaw = head_pose(body)
         self._glances[who] = (world.time, yaw, self.rig.frames(world.client, eye[0], eye[1], yaw))
 
-    def _avoid(self, world: World, who: str, eye, yaw: float):
+    def _avoid(
+        self, world: World, who: str, eye: tuple[float, float, float], yaw: float
+    ) -> tuple[int, tuple[float, float] | None]:
         """Turn away from the side whose camera sees more parallax since the glance."""
         glance = self._glances.pop(who, None)
         if self.rig is None or glance is None or world.time - glance[0] > 2 * self.rig.pair_s:

@@ -100,7 +100,7 @@ class Population:
         self.settings = settings
         self.tick_steps = tick_steps
         self.on_event, self.on_snapshot = on_event, on_snapshot
-        self.lead_steps = round(eye.lead_s / world.physics.dt) if eye.lead_s > 0 else 0
+        self.lead_steps = round(eye.lead_s / world.physics.dt)  # 0: the eye needs no glance
         self.organisms: list[Organism] = []
         self.everyone: dict[str, Organism] = {}  # every organism that lived, by name
         self.minds: dict[str, Mind] = {}
