@@ -269,8 +269,8 @@ class TurnConfig:
     a pulse (as manoeuvre's); the 2-servo turn bends both waves by an offset, because a
     3-module chain with a held joint does not move (README, replicate). The 2-servo
     default is forward's wave bent as far as the servo range allows with the training
-    noise unclipped (0.4 + 0.08 + 0.02 = 0.5 rad): 11.7° per 100 iterations with an ideal
-    CPG, against 9.7° for 0.32 + 0.16 (docs/physics.md)."""
+    noise unclipped (0.4 + 0.08 + 0.02 = 0.5 rad): 12.5° per 100 iterations with an ideal
+    CPG, against 9.5° for 0.32 + 0.16 (`python -m bench.gaits`)."""
 
     pulse_level: float = 0.3
     steer_amplitude: float = 0.4
