@@ -110,6 +110,9 @@ def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     snaps = [m.data for m in read_messages(out / "log.mcap", ["/vision/snapshot"])]
     assert snaps and all(m["sensing"] == "camera" for m in snaps)
     assert any(m["seen"] and m["truth_in_view"] for m in snaps)
+    # A "seen" is right only when the region the classifier judged lies on a spare.
+    assert any(m["seen"] and m["region_on_module"] for m in snaps)
+    assert all(m["correct"] == bool(m["region_on_module"]) for m in snaps if m["seen"])
     assert {m["avoid"] for m in snaps} <= {-1, 0, 1}  # the flow cue, computed per snapshot
     assert topic_counts(out / "log.mcap")["/camera/o1/image"] == len(snaps)
     assert (out / "classifier.json").is_file()
@@ -356,3 +359,87 @@ def test_the_flow_cue_of_a_walking_head_turns_away_from_a_near_organism_only(
     assert set(fired) <= allowed
     if allowed:
         assert len(fired) >= len(verdicts) // 2, verdicts
+
+
+def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> list[dict]:
+    """A 5-module organism homes (true positions) on spares placed at (distance m, bearing
+    deg) from its lens; 60 s of stage budget. Returns the events."""
+    import math
+
+    from selfrep_cli.behaviour.eyes import OracleEye
+    from selfrep_cli.behaviour.organism import Organism
+    from selfrep_cli.behaviour.replication import Population, ReplicationSettings
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.brain import GenomeLibrary, load_genome
+    from selfrep_cli.vision.camera import head_pose
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+    from selfrep_cli.world.factory import DispenserSpec, Factory
+
+    library = GenomeLibrary(
+        "compose", {p.stem: load_genome(p) for p in Path(genomes).glob("*.json")}
+    )
+    world = World(PhysicsSettings(), FrictionModel())
+    try:
+        body = world.add_body(BodyGenotype.chain(5, ModuleGene(), ServoGene()))
+        (x, y, _), yaw = head_pose(body)
+        specs = [
+            DispenserSpec(
+                x + d * math.cos(yaw + math.radians(deg)),
+                y + d * math.sin(yaw + math.radians(deg)),
+                yaw=yaw + math.radians(deg) + math.pi / 2,
+            )
+            for d, deg in spares
+        ]
+        factory = Factory(world, specs, ModuleGene())
+        events: list[dict] = []
+        population = Population(
+            world,
+            factory,
+            OracleEye(factory, range_m=3.0),
+            ReplicationSettings(stages=3, stage_budget_s=60.0, **settings),
+            24,
+            events.append,
+        )
+        population.add(Organism("o", body, library.brains(4), library=library))
+        while not population.done():
+            population.step()
+    finally:
+        world.close()
+    return events
+
+
+def _docked(events: list[dict]) -> list[str]:
+    return [e["spare"] for e in events if e["event"] == "docked"]
+
+
+def test_homing_keeps_to_the_near_module_when_a_far_one_shows_between_looks(genomes):
+    """The head swings with the gait: a module 0.4 m away and 25° to the left drops out
+    of view at every other look, and a far one 20° to the right shows instead. Steering
+    to whichever is in view left a 5-module organism turning on the spot (seed 2 of two
+    generations, 700 s); keeping to the nearer docks it."""
+    spares = [(0.4, 25.0), (2.0, -20.0)]
+    assert _docked(_home_in(genomes, spares)) == ["spare-0-1"]
+    assert _docked(_home_in(genomes, spares, farther_share=0.0)) == []
+
+
+def test_a_module_near_and_to_the_side_is_reached_by_backing_off(genomes):
+    """0.5 m away and 28° off, inside the arc a 5-module body turns on: it backs off until
+    the module is ahead, then docks; without backing off it walks past and is lost."""
+    spares = [(0.5, 28.0)]
+    assert _docked(_home_in(genomes, spares)) == ["spare-0-1"]
+    assert _docked(_home_in(genomes, spares, back_off=False)) == []
+
+
+def test_a_sibling_taken_for_a_module_is_not_agreement_though_a_module_is_in_view():
+    from selfrep_cli.analysis.replication import snapshot_agreement
+
+    snaps = [
+        {"seen": True, "truth_in_view": True, "region_on_module": True},
+        {"seen": True, "truth_in_view": True, "region_on_module": False},  # the sibling
+        {"seen": False, "truth_in_view": False, "region_on_module": None},
+        {"seen": True, "truth_in_view": False, "region_on_module": False},
+    ]
+    report = snapshot_agreement(snaps)
+    assert report["accuracy"] == 0.5
+    assert report["detected_when_in_view"] == 0.5
+    assert report["other_thing_taken_for_module"] == 2

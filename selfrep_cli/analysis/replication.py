@@ -38,13 +38,21 @@ def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
 
 
 def _agreement(snapshots: list[dict]) -> dict[str, Any]:
+    """A "seen" agrees when the region judged lay on a spare module; a "not seen" when no
+    spare was in view. (Logs from before `region_on_module` was recorded count a "seen"
+    right whenever a spare was anywhere in view.)"""
     seen = np.array([s["seen"] for s in snapshots], dtype=bool)
     truth = np.array([s["truth_in_view"] for s in snapshots], dtype=bool)
+    on_module = np.array(
+        [s.get("region_on_module", s["truth_in_view"]) or False for s in snapshots], dtype=bool
+    )
+    right = np.where(seen, on_module, ~truth)
     return {
         "count": len(snapshots),
-        "accuracy": float(np.mean(seen == truth)),
+        "accuracy": float(np.mean(right)),
         "module_in_view": int(truth.sum()),
-        "detected_when_in_view": float(seen[truth].mean()) if truth.any() else None,
+        "detected_when_in_view": float((seen & on_module)[truth].mean()) if truth.any() else None,
+        "other_thing_taken_for_module": int((seen & ~on_module).sum()),
         "false_detections_when_none_in_view": float(seen[~truth].mean())
         if (~truth).any()
         else None,

@@ -48,6 +48,10 @@ class Sighting:
     truth_pixels: int = 0  # of presented modules in the image (the renderer's mask)
     # From the lens to the nearest presented module, in any direction.
     truth_distance_m: float | None = None
+    # The region the eye judged lies mostly on a presented module (the renderer's mask);
+    # None when no region was judged. A "seen" is right only when this holds: a spare in
+    # view somewhere else does not make a sibling taken for one right.
+    truth_region_on_module: bool | None = None
 
 
 class Eye(Protocol):
@@ -128,6 +132,10 @@ class CameraEye:
         ids = {s.body_id for s in self.factory.presented.values()}
         counts = np.isin(seg, list(ids)).sum() if ids else 0
         truth = _truth(self.factory, eye, yaw, math.radians(camera.fov_deg))
+        on_module = None
+        if d.region is not None:
+            inside = seg[d.region.astype(bool)]
+            on_module = bool(ids) and float(np.isin(inside, list(ids)).mean()) >= 0.5
         return Sighting(
             d.seen,
             d.bearing if d.seen else None,
@@ -141,6 +149,7 @@ class CameraEye:
             parallaxes,
             truth_pixels=int(counts),
             truth_distance_m=_nearest(self.factory, eye),
+            truth_region_on_module=on_module,
         )
 
 
@@ -168,4 +177,5 @@ class OracleEye:
             1.0 / truth[1] if seen else 0.0,
             truth is not None,
             truth[0] if truth else None,
+            truth_region_on_module=seen if seen else None,
         )

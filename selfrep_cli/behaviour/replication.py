@@ -5,11 +5,15 @@ Each organism runs a small explicit state machine, chosen from what its own eye 
     scan   turn in discrete turns (`scan_turn_s`), a snapshot after each, towards the side
            where a module was last seen (anticlockwise at first); a module seen → home
     home   forward, a snapshot every `look_s`; steer towards the module when its bearing is
-           off by more than `steer_deg` (a turn until the next snapshot); with no module in
-           view: if one was near a moment ago it is right ahead, too close to see whole,
-           and homing goes on blind for `blind_s`; else, with other organisms about,
-           turn away from the side the optical-flow cue says is near; lost for
-           `lost_looks` snapshots → scan
+           off by more than `steer_deg` (a turn until the next snapshot); a module seen
+           less than `farther_share` the size of the one homed on a moment ago (within
+           `blind_s`) is another, farther one, and homing keeps to the nearer; near and
+           more than 3 × `steer_deg` to the side (inside the arc the body turns on), it
+           backs off with the backward gait until the module is within `steer_deg`; with
+           no module in view: backing off, it goes on; if one was near a moment ago it is
+           right ahead, too close to see whole, and homing goes on blind for `blind_s`;
+           else, with other organisms about, turn away from the side the optical-flow cue
+           says is near; lost for `lost_looks` snapshots → scan
     dock   the supervisor: the head touches a presented spare → the body grows by one
            module at the head and the brain is recomposed for one more servo
     split  at 6 modules: walk on until the middle servo is near 0 rad, then binary fission
@@ -55,6 +59,13 @@ class ReplicationSettings:
     steer_deg: float = 8.0
     lost_looks: int = 4
     blind_s: float = 3.0
+    # The head swings with the gait, so a module near and to one side drops out of view
+    # at every other look; the far module then in view is not the target (steering to it
+    # and back left a 5-module organism turning on the spot for 700 s, seed 2).
+    farther_share: float = 0.5
+    # 4- and 5-module chains turn on arcs of metres: a module near and well to one side
+    # is inside the arc, and only backing off brings it ahead (tests/test_replicate.py).
+    back_off: bool = True
     depart_s: float = 4.0
     split_tolerance: float = 0.03
     blend_s: float = 0.5
@@ -70,6 +81,10 @@ class Mind:
     next_look: int = 0
     misses: int = 0
     last_near_s: float = -1e9
+    target_size: float = 0.0  # apparent size of the module homed on when last seen
+    target_seen_s: float = -1e9
+    target_off_deg: float = 0.0  # its bearing from the body's heading then
+    target_near: bool = False
     last_side: str = "anticlockwise"  # where the module was last seen: scan that way
     depart_until_s: float = 0.0
     stage_log: list[dict[str, Any]] = field(default_factory=list)
@@ -216,13 +231,20 @@ class Population:
                 mind.next_look = now + self._steps(s.scan_turn_s)
             return
         # home
+        if sighting.seen and self._another_farther(mind, sighting, t):
+            # Steer by where the target was a moment ago (the body turns a few degrees a
+            # second at most).
+            self._steer(organism, mind, mind.target_off_deg, mind.target_near)
+            return
         if sighting.seen:
             mind.misses = 0
             self._home(organism, mind, sighting)
             return
         mind.misses += 1
         mind.next_look = now + self._steps(s.look_s)
-        if t - mind.last_near_s <= s.blind_s:
+        if organism.manoeuvre == "backward" and mind.misses < s.lost_looks:
+            pass  # backing off from a target to the side: it comes back into view
+        elif t - mind.last_near_s <= s.blind_s:
             organism.run("forward", now)  # right ahead, too close to see whole: go on
         elif sighting.avoid and len(self.organisms) > 1:
             # No module in view and something near on one side: turn away from it until
@@ -246,8 +268,14 @@ class Population:
             if o is not organism
         )
 
+    def _another_farther(self, mind: Mind, sighting: Sighting, t: float) -> bool:
+        """A module much smaller than the target a moment ago: another, farther away."""
+        return (
+            t - mind.target_seen_s <= self.settings.blind_s
+            and sighting.size < self.settings.farther_share * mind.target_size
+        )
+
     def _home(self, organism: Organism, mind: Mind, sighting: Sighting) -> None:
-        s, now = self.settings, self.now
         if mind.state != "home":
             mind.state = "home"
             mind.misses = 0
@@ -256,15 +284,27 @@ class Population:
         # which the organism knows from its own joint angles.
         heading = body_heading_in_head_frame(organism.body.genotype, organism.body.joint_angles())
         off = math.degrees((sighting.bearing or 0.0) - heading)
+        mind.target_size, mind.target_seen_s = sighting.size, self.time_s
+        mind.target_off_deg, mind.target_near = off, sighting.near
         mind.last_side = "anticlockwise" if off >= 0 else "clockwise"
-        # Near, a small sideways offset reads as a large bearing: go straight in unless it
-        # is well off to the side. A turn
-        # goes on until the bearing is within half the tolerance (hysteresis: every
-        # switch restarts a gait, and switching at every look would leave no gait at all).
-        band = (
-            s.steer_deg / 2 if organism.manoeuvre in ("anticlockwise", "clockwise") else s.steer_deg
-        )
-        if abs(off) <= band or (sighting.near and abs(off) <= 3 * s.steer_deg):
+        self._steer(organism, mind, off, sighting.near)
+
+    def _steer(self, organism: Organism, mind: Mind, off: float, near: bool) -> None:
+        """Forward, or a turn until the next look, for a target `off` degrees from the
+        body's heading. Near, a small sideways offset reads as a large bearing: go
+        straight in unless it is well off to the side; well off to the side and near, it
+        is inside the arc the body can turn on (4 and 5 modules turn on arcs of metres),
+        so back off until it is ahead. A turn goes on until the bearing is within half
+        the tolerance (hysteresis: every switch restarts a gait, and switching at every
+        look would leave no gait at all); backing off, until it is within the tolerance."""
+        s, now = self.settings, self.now
+        turning = organism.manoeuvre in ("anticlockwise", "clockwise")
+        band = s.steer_deg / 2 if turning else s.steer_deg
+        if organism.manoeuvre == "backward" and abs(off) > s.steer_deg:
+            pass  # keep backing off
+        elif near and abs(off) > 3 * s.steer_deg and s.back_off:
+            organism.run("backward", now)
+        elif abs(off) <= band or (near and abs(off) <= 3 * s.steer_deg):
             organism.run("forward", now)
         else:
             organism.run("anticlockwise" if off > 0 else "clockwise", now)
@@ -273,6 +313,7 @@ class Population:
     def _scan(self, organism: Organism, mind: Mind) -> None:
         mind.state = "scan"
         mind.misses = 0
+        mind.target_seen_s = -1e9  # a new search: whatever it sees first is the target
         self.event(organism, "scan started")
         organism.run(mind.last_side, self.now)
         mind.counters["scan_turns"] += 1

@@ -254,6 +254,10 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         )
     if not settings.steer_deg > 0 or settings.lost_looks < 1 or settings.blend_s < 0:
         raise UserError("replication.steer_deg must be positive, lost_looks ≥ 1 and blend_s ≥ 0")
+    if not 0 <= settings.farther_share <= 1:
+        raise UserError(
+            f"replication.farther_share must be in [0, 1], got {settings.farther_share}"
+        )
     names = _subnet_names(cfg.brain.growth, cfg.stages)
     if cfg.brain.growth == "retrain":  # the summary compares it with composition
         names += _subnet_names("compose", cfg.stages)
@@ -349,7 +353,8 @@ class RunRecorder:
             "truth_bearing_deg": None
             if s.truth_bearing is None
             else float(np.degrees(s.truth_bearing)),
-            "correct": s.seen == s.truth_in_view,
+            "region_on_module": s.truth_region_on_module,
+            "correct": bool(s.truth_region_on_module) if s.seen else not s.truth_in_view,
             "avoid": s.avoid,
             "parallax": None if s.parallax is None else list(s.parallax),
             "truth_other_m": s.truth_other_m,
@@ -695,7 +700,8 @@ def print_report(summary: dict[str, Any]) -> None:
         console.print(
             f"snapshots: {s['count']}, classifier agrees with what was in view in "
             f"{s['accuracy']:.0%} ({summary['detections']['count']} detections by "
-            f"{summary['detections']['by']})"
+            f"{summary['detections']['by']}); something else taken for a module in "
+            f"{s['other_thing_taken_for_module']}"
         )
         near, rest = s.get("nearer_than_trained", {}), s.get("in_trained_range", {})
         if near.get("count") and rest.get("count"):

@@ -157,6 +157,7 @@ VISION_SNAPSHOT: JsonSchema = {
         "size": {"type": "number"},
         "truth_in_view": {"type": "boolean"},
         "truth_bearing_deg": {"type": ["number", "null"]},
+        "region_on_module": {"type": ["boolean", "null"]},
         "correct": {"type": "boolean"},
         "avoid": {"type": "integer"},
         "parallax": {"type": ["array", "null"], "items": {"type": "number"}},

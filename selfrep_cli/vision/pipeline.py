@@ -45,6 +45,7 @@ class Detection:
     predicted: str
     bearing: float | None
     area_share: float
+    region: np.ndarray | None = None  # the region judged (uint8 0/1 mask), if any
 
 
 @dataclass(frozen=True)
@@ -62,4 +63,4 @@ class Detector:
         by_class = dict(zip(self.classifier.classes, posterior.tolist(), strict=True))
         predicted = self.classifier.classes[int(np.argmax(posterior))]
         seen = view.region is not None and by_class.get("module", 0.0) >= self.confidence
-        return Detection(seen, by_class, predicted, view.bearing, view.area_share)
+        return Detection(seen, by_class, predicted, view.bearing, view.area_share, view.region)
