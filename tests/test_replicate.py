@@ -289,7 +289,7 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
 
 
 def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
-    """The default world and eye at seed 0 (seed 1 too, README; other seeds may not)."""
+    """The default world and eye at seed 0 (seeds 0–9 all do, README)."""
     code, _, err, out = run(
         selfrep,
         tmp_path,

@@ -235,7 +235,8 @@ def _default_dispensers() -> list[Any]:
     has left it), placed out of the first organism's sight. Every dispenser holds two and
     presents the second once the first has been taken and its spot is clear: with one each
     (nine in all) generation 2 reached four organisms at 2 of seeds 0–3, with two each at
-    3 of 4, since a path that misses one spot can find another (README, replicate)."""
+    3 of 4, since a path that misses one spot can find another; with the homing rules of
+    docs/physics.md, at 10 of seeds 0–9 (README, replicate)."""
     d = DispenserConfig
     return [
         d(x=0.45, y=0.0, yaw=1.5708, stock=2),
