@@ -118,3 +118,50 @@ def test_the_head_camera_of_a_built_body_sees_a_module_ahead():
         _, seg = render(world.client, CameraSpec(), eye, yaw)
         assert (seg == spare.body_id).sum() > 20
         assert pb.isConnected(world.client)
+
+
+@pytest.mark.parametrize(
+    "modules, heading, wider",
+    [(1, math.pi / 2, False), (1, 1.0, False), (3, math.pi / 2, True), (3, 1.0, True)],
+    ids=["module-side-on", "module-oblique", "chain-side-on", "chain-oblique"],
+)
+def test_the_floor_width_tells_a_chain_from_one_module(modules, heading, wider):
+    """Rendered 0.6 m ahead of a level camera on a head's top: one lying module is never
+    wider where it meets the floor than 1.4 × its side's diagonal (the replicate default),
+    a 3-module chain side on or oblique always is."""
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.vision.camera import render
+    from selfrep_cli.vision.pipeline import floor_width, look
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+    from selfrep_cli.world.factory import DispenserSpec, Factory
+
+    module = ModuleGene()
+    camera = CameraSpec()
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        if modules == 1:
+            Factory(world, [DispenserSpec(0.6, 0.0, yaw=heading)], module).restock([])
+        else:
+            world.add_body(
+                BodyGenotype.chain(modules, module, ServoGene()), (0.7, 0.0), heading=heading
+            )
+        rgb, _ = render(world.client, camera, (0.0, 0.0, 2 * module.radius), 0.0)
+    view = look(rgb, camera, "below-background")
+    width = floor_width(view.region, camera, lens_height=2 * module.radius)
+    widest = 1.4 * math.hypot(module.length, 2 * module.radius)
+    assert width is not None
+    assert (width > widest) == wider, width
+
+
+def test_the_floor_width_declines_a_region_cut_by_the_image_or_at_the_horizon():
+    from selfrep_cli.vision.pipeline import floor_width
+
+    camera = CameraSpec()
+    region = np.zeros((128, 128), np.uint8)
+    region[60:74, 40:60] = 1  # meets the floor 9.5 rows below the horizon
+    assert floor_width(region, camera, 0.06) == pytest.approx(20 * 0.06 / 9.5)
+    cut = region.copy()
+    cut[60:128, 40:60] = 1
+    assert floor_width(cut, camera, 0.06) is None
+    far = np.zeros_like(region)
+    far[62:66, 40:60] = 1  # 2.5 rows below the horizon: too far to tell
+    assert floor_width(far, camera, 0.06) is None

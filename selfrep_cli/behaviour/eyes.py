@@ -52,6 +52,8 @@ class Sighting:
     # None when no region was judged. A "seen" is right only when this holds: a spare in
     # view somewhere else does not make a sibling taken for one right.
     truth_region_on_module: bool | None = None
+    # The classifier said module, but the region was wider on the floor than one can be.
+    too_wide: bool = False
 
 
 class Eye(Protocol):
@@ -150,6 +152,7 @@ class CameraEye:
             truth_pixels=int(counts),
             truth_distance_m=_nearest(self.factory, eye),
             truth_region_on_module=on_module,
+            too_wide=d.too_wide,
         )
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import colorsys
 import hashlib
 import json
+import math
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -113,6 +114,7 @@ class ReplicateParts:
     settings: ReplicationSettings
     live: tuple[str, int] | None
     obstacle_cue: bool
+    width_margin: float | None
 
 
 def _subnet_names(growth: str, stages: int) -> list[str]:
@@ -254,6 +256,8 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         )
     if not settings.steer_deg > 0 or settings.lost_looks < 1 or settings.blend_s < 0:
         raise UserError("replication.steer_deg must be positive, lost_looks ≥ 1 and blend_s ≥ 0")
+    if cfg.width_margin is not None and not cfg.width_margin >= 1:
+        raise UserError(f"width_margin must be ≥ 1 or null, got {cfg.width_margin}")
     if not 0 <= settings.farther_share <= 1:
         raise UserError(
             f"replication.farther_share must be in [0, 1], got {settings.farther_share}"
@@ -300,6 +304,7 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         settings,
         (cfg.live_host, cfg.live_port) if cfg.live else None,
         cfg.obstacle_cue,
+        cfg.width_margin,
     )
 
 
@@ -354,6 +359,7 @@ class RunRecorder:
             if s.truth_bearing is None
             else float(np.degrees(s.truth_bearing)),
             "region_on_module": s.truth_region_on_module,
+            "too_wide": s.too_wide,
             "correct": bool(s.truth_region_on_module) if s.seen else not s.truth_in_view,
             "avoid": s.avoid,
             "parallax": None if s.parallax is None else list(s.parallax),
@@ -456,6 +462,19 @@ def _stage_rollouts(parts: ReplicateParts, libraries: dict[str, GenomeLibrary]) 
     return rows
 
 
+def _detector(parts: ReplicateParts, classifier: GaussianBayes) -> Detector:
+    """The eye's classifier, with the width test sized to the organism's own module: the
+    widest a lying module can look is its side's diagonal; the lens sits on the head's top."""
+    m = parts.module
+    widest = math.hypot(m.length, 2 * m.radius)
+    return Detector(
+        classifier,
+        parts.camera,
+        max_width=None if parts.width_margin is None else parts.width_margin * widest,
+        lens_height=2 * m.radius,
+    )
+
+
 def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: RunLog):
     """The world, the factory, the first organism, and the population stepped to its end."""
     recorder = RunRecorder(log, parts)
@@ -468,7 +487,7 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
                 if parts.obstacle_cue
                 else None
             )
-            eye = CameraEye(Detector(classifier, parts.camera), factory, rig=rig)
+            eye = CameraEye(_detector(parts, classifier), factory, rig=rig)
         else:
             # As far as the camera's classifier was trained to see (vision.max_distance).
             eye = OracleEye(factory, parts.camera.fov_deg, range_m=parts.vision.max_distance)

@@ -310,6 +310,9 @@ class ReplicateConfig(TrainCpgConfig):
     # The stereo optical-flow obstacle cue (two 64 px cameras on the head, frames a control
     # tick apart, the head's turn taken out), used while homing with no module in view.
     obstacle_cue: bool = True
+    # The eye calls no region a module that is wider, where it meets the floor, than this
+    # many times the widest a lying module looks (its side's diagonal); null: shape alone.
+    width_margin: float | None = 1.4
     # Stream the log's channels to Foxglove over WebSocket while the run goes on.
     live: bool = False
     live_host: str = "127.0.0.1"

@@ -158,6 +158,7 @@ VISION_SNAPSHOT: JsonSchema = {
         "truth_in_view": {"type": "boolean"},
         "truth_bearing_deg": {"type": ["number", "null"]},
         "region_on_module": {"type": ["boolean", "null"]},
+        "too_wide": {"type": "boolean"},
         "correct": {"type": "boolean"},
         "avoid": {"type": "integer"},
         "parallax": {"type": ["array", "null"], "items": {"type": "number"}},

@@ -38,6 +38,24 @@ def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
     )
 
 
+def floor_width(
+    region: np.ndarray, camera: CameraSpec, lens_height: float, min_rows: float = 4.0
+) -> float | None:
+    """How wide (m) a region is at the distance where it meets the floor, for a camera
+    looking level from `lens_height`: a row `k` pixels below the horizon sees the floor at
+    depth f·h/k, where a pixel spans h/k metres (f cancels). None when the region is cut by
+    the image's bottom or sides, or meets the floor under `min_rows` below the horizon,
+    where one pixel's error is a quarter of the estimate or more."""
+    rows = np.flatnonzero(region.any(axis=1))
+    cols = np.flatnonzero(region.any(axis=0))
+    if rows[-1] >= camera.height - 1 or cols[0] == 0 or cols[-1] >= camera.width - 1:
+        return None
+    below = rows[-1] + 0.5 - camera.height / 2
+    if below < min_rows:
+        return None
+    return float((cols[-1] - cols[0] + 1) * lens_height / below)
+
+
 @dataclass(frozen=True)
 class Detection:
     seen: bool  # the classifier says "module" with at least the detector's confidence
@@ -46,6 +64,7 @@ class Detection:
     bearing: float | None
     area_share: float
     region: np.ndarray | None = None  # the region judged (uint8 0/1 mask), if any
+    too_wide: bool = False  # a module by its shape, but wider on the floor than one can be
 
 
 @dataclass(frozen=True)
@@ -56,6 +75,12 @@ class Detector:
     camera: CameraSpec
     threshold: str = "below-background"
     confidence: float = 0.8  # posterior of "module" needed to call it seen
+    # The region's shape moments are scale-invariant, so a chain of modules seen obliquely
+    # can pass for one; its width where it meets the floor cannot. A region wider than
+    # `max_width` (m) there is not called a module; None: shape alone. `lens_height` (m)
+    # is the camera's height above the floor.
+    max_width: float | None = None
+    lens_height: float = 0.06
 
     def detect(self, rgb: np.ndarray) -> Detection:
         view = look(rgb, self.camera, self.threshold)
@@ -63,4 +88,16 @@ class Detector:
         by_class = dict(zip(self.classifier.classes, posterior.tolist(), strict=True))
         predicted = self.classifier.classes[int(np.argmax(posterior))]
         seen = view.region is not None and by_class.get("module", 0.0) >= self.confidence
-        return Detection(seen, by_class, predicted, view.bearing, view.area_share, view.region)
+        too_wide = False
+        if seen and self.max_width is not None:
+            width = floor_width(view.region, self.camera, self.lens_height)
+            too_wide = width is not None and width > self.max_width
+        return Detection(
+            seen and not too_wide,
+            by_class,
+            predicted,
+            view.bearing,
+            view.area_share,
+            view.region,
+            too_wide,
+        )
