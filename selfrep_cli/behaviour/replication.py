@@ -10,10 +10,11 @@ Each organism runs a small explicit state machine, chosen from what its own eye 
            `blind_s`) is another, farther one, and homing keeps to the nearer; near and
            more than 3 × `steer_deg` to the side (inside the arc the body turns on), it
            backs off with the backward gait until the module is within `steer_deg`; with
-           no module in view: backing off, it goes on; if one was near a moment ago it is
-           right ahead, too close to see whole, and homing goes on blind for `blind_s`;
-           else, with other organisms about, turn away from the side the optical-flow cue
-           says is near; lost for `lost_looks` snapshots → scan
+           no module in view: backing off, it goes on (for up to `lost_looks` looks); if
+           one was near a moment ago it is right ahead, too close to see whole, and
+           homing goes on blind for `blind_s`; else, with other organisms about, turn
+           away from the side the optical-flow cue says is near; lost for `lost_looks`
+           snapshots → scan
     dock   the supervisor: the head touches a presented spare → the body grows by one
            module at the head and the brain is recomposed for one more servo
     split  at 6 modules: walk on until the middle servo is near 0 rad, then binary fission
@@ -61,10 +62,14 @@ class ReplicationSettings:
     blind_s: float = 3.0
     # The head swings with the gait, so a module near and to one side drops out of view
     # at every other look; the far module then in view is not the target (steering to it
-    # and back left a 5-module organism turning on the spot for 700 s, seed 2).
+    # and back left a 5-module organism turning on the spot for 700 s, seed 2). Sizes are
+    # the eye's: area share for the camera (0.5: about 1.4 times as far), 1 / distance for
+    # the oracle (0.5: twice as far). 0: off.
     farther_share: float = 0.5
     # 4- and 5-module chains turn on arcs of metres: a module near and well to one side
     # is inside the arc, and only backing off brings it ahead (tests/test_replicate.py).
+    # It ends when the module is ahead or lost, with no time limit: capped at 15 s, four
+    # of seeds 0–9 of two generations ran differently and seed 7 failed (docs/physics.md).
     back_off: bool = True
     depart_s: float = 4.0
     split_tolerance: float = 0.03

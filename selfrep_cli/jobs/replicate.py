@@ -256,6 +256,8 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         )
     if not settings.steer_deg > 0 or settings.lost_looks < 1 or settings.blend_s < 0:
         raise UserError("replication.steer_deg must be positive, lost_looks ≥ 1 and blend_s ≥ 0")
+    if settings.blind_s < 0:
+        raise UserError(f"replication.blind_s must be ≥ 0, got {settings.blind_s}")
     if cfg.width_margin is not None and not cfg.width_margin >= 1:
         raise UserError(f"width_margin must be ≥ 1 or null, got {cfg.width_margin}")
     if not 0 <= settings.farther_share <= 1:

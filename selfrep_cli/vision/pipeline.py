@@ -41,11 +41,13 @@ def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
 def floor_width(
     region: np.ndarray, camera: CameraSpec, lens_height: float, min_rows: float = 4.0
 ) -> float | None:
-    """How wide (m) a region is at the distance where it meets the floor, for a camera
-    looking level from `lens_height`: a row `k` pixels below the horizon sees the floor at
-    depth f·h/k, where a pixel spans h/k metres (f cancels). None when the region is cut by
-    the image's bottom or sides, or meets the floor under `min_rows` below the horizon,
-    where one pixel's error is a quarter of the estimate or more."""
+    """How wide (m) a region is, its column span scaled at the depth of its lowest row
+    (where it meets the floor), for a camera looking level from `lens_height`: a row `k`
+    pixels below the horizon sees the floor at depth f·h/k, where a pixel spans h/k metres
+    (f cancels); an oblique object's far end is wider than that, so this errs high. None
+    when the region is cut by the image's bottom or sides, or meets the floor under
+    `min_rows` below the horizon, where one pixel's error is a quarter of the estimate or
+    more."""
     rows = np.flatnonzero(region.any(axis=1))
     cols = np.flatnonzero(region.any(axis=0))
     if rows[-1] >= camera.height - 1 or cols[0] == 0 or cols[-1] >= camera.width - 1:
