@@ -131,13 +131,10 @@ class CameraEye:
         avoid, parallaxes = self._avoid(world, who, eye, yaw)
         rgb, seg = render(world.client, camera, eye, yaw)
         d = self.detector.detect(rgb)
-        ids = {s.body_id for s in self.factory.presented.values()}
-        counts = np.isin(seg, list(ids)).sum() if ids else 0
+        spares = np.isin(seg, [s.body_id for s in self.factory.presented.values()])
+        counts = int(spares.sum())
         truth = _truth(self.factory, eye, yaw, math.radians(camera.fov_deg))
-        on_module = None
-        if d.region is not None:
-            inside = seg[d.region.astype(bool)]
-            on_module = bool(ids) and float(np.isin(inside, list(ids)).mean()) >= 0.5
+        on_module = None if d.region is None else bool(spares[d.region.astype(bool)].mean() >= 0.5)
         return Sighting(
             d.seen,
             d.bearing if d.seen else None,
@@ -149,7 +146,7 @@ class CameraEye:
             rgb,
             avoid,
             parallaxes,
-            truth_pixels=int(counts),
+            truth_pixels=counts,
             truth_distance_m=_nearest(self.factory, eye),
             truth_region_on_module=on_module,
             too_wide=d.too_wide,
@@ -180,5 +177,5 @@ class OracleEye:
             1.0 / truth[1] if seen else 0.0,
             truth is not None,
             truth[0] if truth else None,
-            truth_region_on_module=seen if seen else None,
+            truth_region_on_module=seen or None,
         )

@@ -18,9 +18,9 @@ Two things would drown that out, and are taken away first:
   about zero there, which is not "it stood still". Only pixels on vertical edges count.
 
 Measured (4 modules walking, 64 px cameras, frames 0.1 s apart, one look a second, 30 s;
-docs/physics.md): another organism 0.6 m ahead and 0.25 m to one side gives 14 to 725
-on its side and 0 on the other on 15 of 18 looks; the same organism 2.2 m away at most
-8; nothing in view 0. Without the turn taken away, the far one gave 30 to 70.
+docs/physics.md): another organism 0.6 m ahead and 0.25 m to one side gives 8 to 73
+(left) and 14 to 103 (right) on its side and 0 on the other; the same organism 2.2 m away
+1 to 15; nothing in view 0. Without the turn taken away, the far one gave 30 to 70.
 """
 
 from __future__ import annotations
@@ -83,7 +83,8 @@ class StereoRig:
     # Seconds between the two frames of a flow measurement: one control tick.
     pair_s: float = 0.1
     # Parallax (px) on the nearer side that calls for a turn, and how many times the other
-    # side's it must be: between the far organism's 8 and the near one's 14 (module doc).
+    # side's it must be: above the far organism's 15, below most of the near one's looks
+    # (module doc).
     near_parallax: float = 20.0
     side_ratio: float = 2.0
 
