@@ -2,9 +2,10 @@
 the two-servo dispatch lag and the 2-servo turn's bend (docs/physics.md).
 
 Not part of `make bench` (it measures gaits, not speed): `.venv/bin/python -m bench.gaits`.
-Sine targets drive the servos directly (no network), in replicate's default world, for 100
-iterations (10 s) from rest; servo 0 is the head joint and each servo further back lags
-by the dispatch lag, as forward dispatches.
+An ideal CPG (no network: `selfrep_cli.brain.ideal`) drives the servos through the
+organisms' own controller, in replicate's default world, for 100 iterations (10 s) from
+rest; servo 0 is the head joint and each servo further back lags by the dispatch lag, as
+forward dispatches.
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ from pathlib import Path
 import numpy as np
 from hydra import compose, initialize_config_dir
 
+from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
+from selfrep_cli.brain.ideal import IdealCpg
 from selfrep_cli.jobs.parts import chain_genotype, parse_world
 from selfrep_cli.jobs.schema import register
 
@@ -23,39 +26,22 @@ PERIOD_TICKS = 24
 ITERATIONS = 100
 
 
-def _heading(body) -> float:
-    positions, _ = body.module_poses()
-    d = positions[0] - positions[-1]
-    return math.atan2(d[1], d[0])
-
-
 def walk(cfg, lag_periods: float, amplitude: float, offset: float) -> tuple[float, float]:
     """Heading change (°) and distance of the centre of mass (m) after 100 iterations."""
-    from selfrep_cli.world import World
-
     physics, friction = parse_world(cfg)
-    tick_steps = round(cfg.controller.tick / physics.dt)
-    world = World(physics, friction)
-    try:
-        body = world.add_body(chain_genotype(cfg, 3))
-        start, previous, turned = body.centre_of_mass()[:2].copy(), _heading(body), 0.0
-        for step in range(ITERATIONS * tick_steps):
-            phase = step / tick_steps / PERIOD_TICKS
-            body.drive(
-                [
-                    amplitude * math.sin(2 * math.pi * (phase - i * lag_periods)) - offset
-                    for i in range(2)
-                ]
-            )
-            world.step()
-            if step % tick_steps == 0:
-                now = _heading(body)
-                turned += math.atan2(math.sin(now - previous), math.cos(now - previous))
-                previous = now
-        moved = float(np.linalg.norm(body.centre_of_mass()[:2] - start))
-    finally:
-        world.close()
-    return math.degrees(turned), moved
+    spec = RolloutSpec(
+        chain_genotype(cfg, 3),
+        physics,
+        friction,
+        manoeuvre_plan("forward", 2),
+        lag_periods,
+        round(cfg.controller.tick / physics.dt),
+        ITERATIONS,
+        sample_every=round(cfg.controller.tick / physics.dt),
+    )
+    result = rollout(spec, IdealCpg(2, PERIOD_TICKS, amplitude, -offset))
+    turned = np.unwrap(result.trace.array("heading"))
+    return math.degrees(turned[-1] - turned[0]), result.metrics["displacement_m"]
 
 
 def main() -> None:

@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 import torch
 
-from selfrep_cli.behaviour import CpgController, DispatchPlan, manoeuvre_plan
-from selfrep_cli.behaviour.loop import run_controller
+from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
+from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.brain import (
@@ -102,20 +102,22 @@ class _StepTimer:
 
 
 def _loop(modules: int, friction: str, log_dir: Path) -> float:
-    genome, seed = _genome(modules - 1)
-    plan = manoeuvre_plan("forward", modules - 1)
-    controller = CpgController(
-        genome.numpy_brain(), seed, DispatchPlan(plan.order, 24 / max(modules - 1, 3)), TICK
-    )
+    genome, _ = _genome(modules - 1)
     genotype = BodyGenotype.chain(modules, ModuleGene(), ServoGene())
-    with (
-        RunLog(log_dir / f"loop{modules}-{time.monotonic_ns()}.mcap") as log,
-        World(PhysicsSettings(), FRICTION[friction]) as world,
-    ):
-        body = world.add_body(genotype)
+    spec = RolloutSpec(
+        genotype,
+        PhysicsSettings(),
+        FRICTION[friction],
+        manoeuvre_plan("forward", modules - 1),
+        mirror_lag_periods(modules - 1),
+        TICK,
+        STEPS // TICK,
+        sample_every=SAMPLE_EVERY,
+    )
+    with RunLog(log_dir / f"loop{modules}-{time.monotonic_ns()}.mcap") as log:
         on_sample = sample_logger(log, genotype)
         start = time.perf_counter()
-        run_controller(world, body, controller, STEPS, SAMPLE_EVERY, on_sample)
+        rollout(spec, genome, on_sample=on_sample)
         return STEPS / (time.perf_counter() - start)
 
 

@@ -322,7 +322,8 @@ def test_the_flow_cue_of_a_walking_head_turns_away_from_a_near_organism_only(
     all. A look a second, frames a control tick apart, the head's swing (up to 3° in that
     tick) taken out: the cue turns away from the near one on most looks and never towards
     it, and says nothing of the far one or of nothing."""
-    from selfrep_cli.behaviour.organism import Organism
+    from selfrep_cli.behaviour import Scene, Watcher
+    from selfrep_cli.behaviour.organism import Organism, repertoire
     from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
     from selfrep_cli.brain import GenomeLibrary, load_genome
     from selfrep_cli.vision.camera import CameraSpec, head_pose
@@ -338,21 +339,26 @@ def test_the_flow_cue_of_a_walking_head_turns_away_from_a_near_organism_only(
         body = world.add_body(genotype)
         if obstacle is not None:
             world.add_body(BodyGenotype.chain(3, ModuleGene(), ServoGene()), obstacle)
-        walker = Organism("o", body, library.brains(3), library=library)
+        scene = Scene(world, 24)
+        walker = scene.add(
+            Organism("o", body, repertoire(library, 3, None), blend_steps=120, library=library)
+        )
         walker.run("forward", 0)
         rig = StereoRig(CameraSpec(width=64, height=64))
         look, lead = round(1.0 / world.physics.dt), round(rig.pair_s / world.physics.dt)
-        verdicts, before = [], None
-        for step in range(1, 20 * look + 1):
-            walker.drive(world.steps)
-            world.step()
+        verdicts, before = [], [None]
+
+        def cue(s: Scene) -> None:
+            step = s.now
             eye, yaw = head_pose(body)
             if step % look == look - lead:
-                before = (yaw, rig.frames(world.client, eye[0], eye[1], yaw))
-            elif step % look == 0 and before is not None:
-                turned = yaw - before[0]
+                before[0] = (yaw, rig.frames(world.client, eye[0], eye[1], yaw))
+            elif step % look == 0 and step and before[0] is not None:
+                turned = yaw - before[0][0]
                 now = rig.frames(world.client, eye[0], eye[1], yaw)
-                verdicts.append(rig.turn(*rig.parallaxes(before[1], now, turned)))
+                verdicts.append(rig.turn(*rig.parallaxes(before[0][1], now, turned)))
+
+        scene.run(20 * look, [Watcher(1, cue, final=True)])
     finally:
         world.close()
     fired = [v for v in verdicts if v]
@@ -366,9 +372,11 @@ def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> li
     deg) from its lens; 60 s of stage budget. Returns the events."""
     import math
 
+    from selfrep_cli.behaviour import Scene
     from selfrep_cli.behaviour.eyes import OracleEye
-    from selfrep_cli.behaviour.organism import Organism
-    from selfrep_cli.behaviour.replication import Population, ReplicationSettings
+    from selfrep_cli.behaviour.organism import Organism, repertoire
+    from selfrep_cli.behaviour.policy import ReplicationSettings
+    from selfrep_cli.behaviour.replication import Replication
     from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
     from selfrep_cli.brain import GenomeLibrary, load_genome
     from selfrep_cli.vision.camera import head_pose
@@ -392,17 +400,13 @@ def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> li
         ]
         factory = Factory(world, specs, ModuleGene())
         events: list[dict] = []
-        population = Population(
-            world,
-            factory,
-            OracleEye(factory, range_m=3.0),
-            ReplicationSettings(stages=3, stage_budget_s=60.0, **settings),
-            24,
-            events.append,
+        rules = Replication(factory, ReplicationSettings(stages=3, stage_budget_s=60.0, **settings))
+        scene = Scene(world, 24, OracleEye(factory, range_m=3.0), rules, on_event=events.append)
+        organism = Organism(
+            "o", body, repertoire(library, 4, None), blend_steps=120, library=library
         )
-        population.add(Organism("o", body, library.brains(4), library=library))
-        while not population.done():
-            population.step()
+        rules.start(scene, organism)
+        scene.run(scene.done)
     finally:
         world.close()
     return events

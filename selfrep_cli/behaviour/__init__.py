@@ -1,24 +1,30 @@
-"""Controllers acting on a body through sensors and servo targets, the manoeuvres, and the
-rollout that every physics job shares."""
+"""Organisms acting on bodies through percepts and servo targets, the manoeuvres, the
+replication policy, and the Scene loop that every physics job steps."""
 
-from selfrep_cli.behaviour.controller import CpgController, DispatchPlan
+from selfrep_cli.behaviour.controller import CpgController, DispatchPlan, Feedback
 from selfrep_cli.behaviour.manoeuvres import (
     BEHAVIOURS,
+    Behaviour,
     ManoeuvrePlan,
     check_genome_fits,
     manoeuvre_plan,
 )
-from selfrep_cli.behaviour.rollout import Rollout, RolloutSpec, cpg_controller, rollout
+from selfrep_cli.behaviour.rollout import Rollout, RolloutSpec, Sample, rollout
+from selfrep_cli.behaviour.scene import Scene, Watcher
 
 __all__ = [
     "BEHAVIOURS",
+    "Behaviour",
     "CpgController",
     "DispatchPlan",
+    "Feedback",
     "ManoeuvrePlan",
     "Rollout",
     "RolloutSpec",
+    "Sample",
+    "Scene",
+    "Watcher",
     "check_genome_fits",
-    "cpg_controller",
     "manoeuvre_plan",
     "rollout",
 ]

@@ -16,12 +16,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 
+from selfrep_cli.brain import Brain
 from selfrep_cli.errors import UserError
 
-FEEDBACK = ("commanded", "measured")
+
+class Feedback(StrEnum):
+    """What the brain's delay line is fed: its own outputs, or the joint angles read."""
+
+    COMMANDED = "commanded"
+    MEASURED = "measured"
 
 
 @dataclass(frozen=True)
@@ -55,10 +62,8 @@ class CpgController:
         seed_window: np.ndarray,
         plan: DispatchPlan,
         tick_steps: int,
-        feedback: str = "commanded",
+        feedback: Feedback = Feedback.COMMANDED,
     ) -> None:
-        if feedback not in FEEDBACK:
-            raise UserError(f"controller.feedback must be one of {', '.join(FEEDBACK)}")
         if tick_steps < 1:
             raise UserError("a control tick must last at least one physics step")
         self.brain = brain
@@ -66,7 +71,7 @@ class CpgController:
         self.servos = seed_window.shape[1]
         self.delay_steps = plan.delays(self.servos) * tick_steps
         self.tick_steps = tick_steps
-        self.feedback = feedback
+        self.feedback = Feedback(feedback)
         # history[m] is the brain's output for tick m − (taps − 1); the seed fills ticks ≤ 0.
         self.history: list[list[float]] = [row.tolist() for row in seed_window]
         self.measured: list[list[float]] = [row.tolist() for row in seed_window]
@@ -75,7 +80,7 @@ class CpgController:
 
     def _tick(self, joint_angles: Sequence[float]) -> None:
         source = self.history
-        if self.feedback == "measured":
+        if self.feedback == Feedback.MEASURED:
             if self.ticks > 0:
                 self.measured.append(list(joint_angles))
             source = self.measured
@@ -109,5 +114,23 @@ class CpgController:
         tick, with measured feedback), so commanded feedback costs no sensor read.
         """
         if step % self.tick_steps == 0:
-            self._tick(sense() if self.feedback == "measured" else ())
+            self._tick(sense() if self.feedback == Feedback.MEASURED else ())
         return self.targets(step)
+
+
+def gait_controller(
+    brain: Brain,
+    order: tuple[int, ...],
+    lag_periods: float,
+    tick_steps: int,
+    feedback: Feedback = Feedback.COMMANDED,
+    seed: np.ndarray | None = None,
+) -> CpgController:
+    """The one way a brain becomes a running gait: dispatched in `order`, each servo
+    `lag_periods` of the brain's wave period after the one before, its delay line seeded
+    with `seed` (the first samples of its noise-free training wave if none fits)."""
+    dispatch = DispatchPlan(order, lag_periods * brain.period_ticks())
+    window = brain.seed_window()
+    if seed is not None and seed.shape == window.shape:
+        window = seed
+    return CpgController(brain.numpy_brain(), window, dispatch, tick_steps, feedback)

@@ -42,12 +42,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 from selfrep_cli.brain import Genome
 from selfrep_cli.errors import UserError
 from selfrep_cli.signals import wave_from_dict
 
-BEHAVIOURS = ("forward", "backward", "clockwise", "anticlockwise")
+
+class Behaviour(StrEnum):
+    FORWARD = "forward"
+    BACKWARD = "backward"
+    CLOCKWISE = "clockwise"
+    ANTICLOCKWISE = "anticlockwise"
+
+
+BEHAVIOURS = tuple(b.value for b in Behaviour)
 QUARTER_PERIOD = 0.25  # the thesis's travelling wave: lag 6 of period 24
 
 
@@ -87,7 +96,7 @@ def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 3) -> Manoeuv
             thesis = (1, *range(n, 1, -1))
         else:
             thesis = (n, *range(1, n))
-        return ManoeuvrePlan(behaviour, _internal(thesis, n), (), 1.0, _written(thesis))
+        return ManoeuvrePlan(str(behaviour), _internal(thesis, n), (), 1.0, _written(thesis))
     if n != 3:
         raise UserError(
             f"{behaviour} turns are defined for the 4-module (3-servo) body, got {n + 1} modules"
@@ -99,7 +108,7 @@ def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 3) -> Manoeuv
     # the front points clockwise: an anticlockwise turn holds a negative pulse.
     sign = -1.0 if behaviour == "anticlockwise" else 1.0
     return ManoeuvrePlan(
-        behaviour, _internal(thesis, n), _internal((pulse_servo,), n), sign, _written(thesis)
+        str(behaviour), _internal(thesis, n), _internal((pulse_servo,), n), sign, _written(thesis)
     )
 
 

@@ -1,20 +1,25 @@
 """The rollout: one genome drives one body through one behaviour for K iterations.
 
-`manoeuvre` is one rollout with logging, `evolve` thousands without, compare's physics
-check and `replicate`'s walks are rollouts too: one function, so that the genome a job
-scores is the genome another job replays, with the same numbers.
+A rollout is a Scene with one organism. `manoeuvre` is one rollout with logging, `evolve`
+thousands without, compare's physics check and `replicate`'s walks are rollouts too, and
+the Gymnasium env steps the same scene: one function, so that the genome a job scores is
+the genome another job replays, with the same numbers.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 
-from selfrep_cli.behaviour.controller import CpgController, DispatchPlan
+import numpy as np
+
+from selfrep_cli.behaviour.controller import Feedback
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
-from selfrep_cli.behaviour.loop import Sample, Trace, run_controller
 from selfrep_cli.behaviour.manoeuvres import ManoeuvrePlan
-from selfrep_cli.body import BodyGenotype, BuiltBody
+from selfrep_cli.behaviour.organism import Move, Organism
+from selfrep_cli.behaviour.scene import Scene, Watcher
+from selfrep_cli.body import BodyGenotype
+from selfrep_cli.body.kinematics import centre_of_mass, heading_of
 from selfrep_cli.brain import Brain
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
@@ -30,7 +35,7 @@ class RolloutSpec:
     lag_periods: float  # dispatch lag between consecutive servos, in wave periods
     tick_steps: int  # physics steps per iteration (one control tick)
     iterations: int
-    feedback: str = "commanded"
+    feedback: Feedback = Feedback.COMMANDED
     sample_every: int = 8  # physics steps between samples of the body (30 Hz at 1/240 s)
 
     @property
@@ -40,6 +45,40 @@ class RolloutSpec:
     @property
     def tick_s(self) -> float:
         return self.tick_steps * self.physics.dt
+
+
+@dataclass
+class Sample:
+    time: float
+    com: np.ndarray  # (3,)
+    heading: float
+    angles: np.ndarray
+    targets: np.ndarray
+    positions: np.ndarray  # (N, 3) module centres
+    orientations: np.ndarray  # (N, 4) xyzw
+
+
+def sample_of(organism: Organism, time: float) -> Sample:
+    """The state of an organism's body, as a rollout's trace and logs record it."""
+    body = organism.body
+    positions, orientations = body.module_poses()
+    return Sample(
+        time,
+        centre_of_mass(body.masses, positions),
+        heading_of(positions),
+        np.array(body.joint_angles()),
+        np.array(organism.last_targets),
+        positions,
+        orientations,
+    )
+
+
+@dataclass
+class Trace:
+    samples: list[Sample] = field(default_factory=list)
+
+    def array(self, name: str) -> np.ndarray:
+        return np.array([getattr(s, name) for s in self.samples])
 
 
 @dataclass
@@ -54,18 +93,26 @@ class Rollout:
         return self.metrics["seconds"]
 
 
-def cpg_controller(
-    genome: Brain, plan: ManoeuvrePlan, lag_periods: float, tick_steps: int, feedback: str
-) -> tuple[CpgController, float, float]:
-    """The controller of a genome under a behaviour's dispatch, seeded with the first
-    samples of its noise-free training wave; also its wave period and dispatch lag, in
-    ticks."""
-    period_ticks = genome.period_ticks()
-    dispatch = DispatchPlan(plan.order, lag_periods * period_ticks)
-    controller = CpgController(
-        genome.numpy_brain(), genome.seed_window(), dispatch, tick_steps, feedback
+def rollout_organism(spec: RolloutSpec, genome: Brain, world: World) -> Organism:
+    """A new body at the origin, heading +x, running the genome under the behaviour's
+    dispatch from its first step."""
+    body = world.add_body(spec.genotype)
+    move = Move(genome, spec.plan.order, spec.lag_periods)
+    behaviour = spec.plan.behaviour
+    organism = Organism(
+        "organism", body, {behaviour: move}, spec.tick_steps, feedback=spec.feedback
     )
-    return controller, period_ticks, dispatch.lag_ticks
+    organism.run(behaviour, world.steps)
+    return organism
+
+
+def rollout_scene(spec: RolloutSpec, genome: Brain, world: World) -> Scene:
+    """The scene of a rollout: one organism; `reset(seed)` puts it back at the start."""
+
+    def populate(scene: Scene, seed: int) -> None:
+        scene.add(rollout_organism(spec, genome, scene.world))
+
+    return Scene(world, spec.tick_steps, populate=populate)
 
 
 def rollout(
@@ -74,42 +121,34 @@ def rollout(
     world: World | None = None,
     on_sample: Callable[[Sample], None] | None = None,
     on_progress: Callable[[int], None] | None = None,
-    sensor_every: int = 0,
-    on_sensor: Callable[[World, BuiltBody, int], None] | None = None,
+    watchers: Sequence[Watcher] = (),
 ) -> Rollout:
     """Run `genome` on a new body at the origin, heading +x, and measure where it went.
 
     With `world` given (a long-lived client, as evolve's workers keep) the world is reset
     first, which gives the same numbers as a new one; otherwise a world is made and
-    closed. `on_sensor(world, body, step)` runs every `sensor_every` steps (the camera).
+    closed. `watchers` see the scene at their own rates (manoeuvre's camera log).
     """
-    controller, period_ticks, lag_ticks = cpg_controller(
-        genome, spec.plan, spec.lag_periods, spec.tick_steps, spec.feedback
-    )
     own = world is None
     if own:
         world = World(spec.physics, spec.friction)
-    else:
-        world.reset()
+    trace = Trace()
     try:
-        body = world.add_body(spec.genotype)
-        sensor = None
-        if on_sensor is not None and sensor_every:
+        scene = rollout_scene(spec, genome, world)
+        scene.reset()
+        organism = scene.organisms[0]
 
-            def sensor(step: int) -> None:
-                on_sensor(world, body, step)
+        def sample(s: Scene) -> None:
+            state = sample_of(organism, s.time_s)
+            trace.samples.append(state)
+            if on_sample is not None:
+                on_sample(state)
 
-        trace = run_controller(
-            world,
-            body,
-            controller,
-            spec.steps,
-            spec.sample_every,
-            on_sample,
-            on_progress,
-            sensor_every,
-            sensor,
-        )
+        every = [Watcher(spec.sample_every, sample, final=True), *watchers]
+        if on_progress is not None:
+            steps = spec.steps
+            every.append(Watcher(240, lambda s: on_progress(min(240, steps - s.now))))
+        scene.run(spec.steps, every)
     finally:
         if own:
             world.close()
@@ -118,6 +157,7 @@ def rollout(
         trace.array("com")[:, :2],
         trace.array("heading"),
         spec.iterations,
-        period_ticks * spec.tick_s,
+        genome.period_ticks() * spec.tick_s,
     )
-    return Rollout(trace, metrics, period_ticks, lag_ticks)
+    period_ticks = genome.period_ticks()
+    return Rollout(trace, metrics, period_ticks, spec.lag_periods * period_ticks)

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from selfrep_cli.body.genotype import BodyGenotype
+from selfrep_cli.body.kinematics import centre_of_mass
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.body.servo import ServoLaw
 
@@ -144,7 +145,7 @@ class BuiltBody:
 
     def centre_of_mass(self) -> np.ndarray:
         positions, _ = self.module_poses()
-        return (self.masses[:, None] * positions).sum(axis=0) / self.masses.sum()
+        return centre_of_mass(self.masses, positions)
 
 
 def build_body(

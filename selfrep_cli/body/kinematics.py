@@ -39,3 +39,14 @@ def body_heading_in_head_frame(genotype: BodyGenotype, angles: Sequence[float]) 
         x -= (mods[k].length + gap) * math.cos(yaw)
         y -= (mods[k].length + gap) * math.sin(yaw)
     return math.atan2(-tail[1], -tail[0])
+
+
+def heading_of(positions: np.ndarray) -> float:
+    """The body's heading (rad, anticlockwise from +x): from the tail module to the head."""
+    d = positions[0] - positions[-1]
+    return math.atan2(d[1], d[0])
+
+
+def centre_of_mass(masses: np.ndarray, positions: np.ndarray) -> np.ndarray:
+    """The mass-weighted mean of the module centres (N, 3)."""
+    return (masses[:, None] * positions).sum(axis=0) / masses.sum()

@@ -18,7 +18,7 @@ from omegaconf import DictConfig
 from rich.table import Table
 
 from selfrep_cli.analysis.figures import plot_path
-from selfrep_cli.behaviour import ManoeuvrePlan, Rollout, rollout
+from selfrep_cli.behaviour import ManoeuvrePlan, Rollout, Scene, Watcher, rollout
 from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.common import (
@@ -105,21 +105,22 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
     """One rollout, logged at the record rate, with the head camera at its own rate."""
     spec = parts.rollout.spec
 
-    def on_camera(world, body, step: int) -> None:
-        eye, yaw = head_pose(body)
-        rgb, _ = render(world.client, parts.camera, eye, yaw)
-        log.log("/camera/image", compressed_png(rgb), step * spec.physics.dt)
+    def on_camera(scene: Scene) -> None:
+        lens, yaw = head_pose(scene.organisms[0].body)
+        rgb, _ = render(scene.world.client, parts.camera, lens, yaw)
+        log.log("/camera/image", compressed_png(rgb), scene.time_s)
 
+    watchers = []
     if parts.camera_every:
         log.typed_channel("/camera/image", CompressedImageChannel)
+        watchers.append(Watcher(parts.camera_every, on_camera))
     started = time.perf_counter()
     result = rollout(
         spec,
         genome,
         on_sample=sample_logger(log, spec.genotype),
         on_progress=advance,
-        sensor_every=parts.camera_every,
-        on_sensor=on_camera,
+        watchers=watchers,
     )
     wall = time.perf_counter() - started
     alone = judge_free_run(genome, wave_from_dict(genome.signal), JUDGE_PERIODS)

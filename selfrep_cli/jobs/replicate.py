@@ -10,7 +10,6 @@ run for Foxglove, and measures each stage's forward gait with the rollout manoeu
 
 from __future__ import annotations
 
-import colorsys
 import hashlib
 import json
 import math
@@ -19,7 +18,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import foxglove.channels as fch
 import numpy as np
 import pandas as pd
 from omegaconf import DictConfig, OmegaConf
@@ -32,11 +30,12 @@ from selfrep_cli.analysis.figures import (
 )
 from selfrep_cli.analysis.replication import snapshot_agreement, state_intervals
 from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
-from selfrep_cli.behaviour.eyes import CameraEye, OracleEye, Sighting
-from selfrep_cli.behaviour.loop import heading_of
+from selfrep_cli.behaviour.eyes import CameraEye, OracleEye
 from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
-from selfrep_cli.behaviour.organism import Organism
-from selfrep_cli.behaviour.replication import Population, ReplicationSettings
+from selfrep_cli.behaviour.organism import Organism, repertoire
+from selfrep_cli.behaviour.policy import ReplicationSettings
+from selfrep_cli.behaviour.replication import Replication
+from selfrep_cli.behaviour.scene import Scene, Watcher
 from selfrep_cli.body import BodyGenotype, ModuleGene
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe, load_genome
 from selfrep_cli.brain.compose import GROWTH
@@ -58,16 +57,8 @@ from selfrep_cli.jobs.parts import (
     refuse_what_the_behaviour_sets,
 )
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.images import compressed_png
-from selfrep_cli.record.organism import module_shapes
-from selfrep_cli.record.scene import EntityPose, ModuleShape, PopulationScene
-from selfrep_cli.record.schemas import (
-    JOINTS,
-    ORGANISM_POSE,
-    REPLICATION_EVENT,
-    STAGE_ROLLOUT,
-    VISION_SNAPSHOT,
-)
+from selfrep_cli.record.replication import ReplicationRecorder
+from selfrep_cli.record.schemas import STAGE_ROLLOUT
 from selfrep_cli.signals import fundamental_period, wave_from_dict
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
@@ -310,109 +301,6 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
     )
 
 
-def _palette(k: int) -> tuple[float, float, float, float]:
-    r, g, b = colorsys.hsv_to_rgb((0.58 + 0.27 * k) % 1.0, 0.65, 0.85)
-    return (r, g, b, 1.0)
-
-
-class RunRecorder:
-    """Everything replicate logs: scene, poses, joints, events and snapshots."""
-
-    def __init__(self, log: RunLog, parts: ReplicateParts) -> None:
-        self.log = log
-        self.scene = PopulationScene(log)
-        self.colours: dict[str, tuple[float, float, float, float]] = {}
-        self.known: set[str] = set()
-        self.paths: dict[str, list[tuple[float, float]]] = {}
-        self.events: list[dict[str, Any]] = []
-        self.snapshots: list[dict[str, Any]] = []
-        self.camera_log = parts.sensing == "camera"
-        m = parts.module
-        self.spare_shape = [ModuleShape(m.radius, m.length, m.colour)]
-        log.json_channel("/events", REPLICATION_EVENT)
-        log.json_channel("/vision/snapshot", VISION_SNAPSHOT)
-
-    def colour(self, name: str) -> tuple[float, float, float, float]:
-        if name not in self.colours:
-            self.colours[name] = _palette(len(self.colours))
-            self.log.json_channel(f"/organism/{name}/pose", ORGANISM_POSE)
-            self.log.json_channel(f"/organism/{name}/joints", JOINTS)
-            if self.camera_log:
-                self.log.typed_channel(f"/camera/{name}/image", fch.CompressedImageChannel)
-        return self.colours[name]
-
-    def on_event(self, event: dict[str, Any]) -> None:
-        self.events.append(event)
-        self.log.log("/events", event, event["time_s"])
-        if event["event"] == "born":
-            self.colour(event["organism"])
-
-    def on_snapshot(self, t: float, organism: Organism, s: Sighting, sensing: str) -> None:
-        record = {
-            "time_s": t,
-            "organism": organism.name,
-            "sensing": sensing,
-            "seen": s.seen,
-            "posterior_module": s.posterior,
-            "bearing_deg": None if s.bearing is None else float(np.degrees(s.bearing)),
-            "size": s.size,
-            "truth_in_view": s.truth_in_view,
-            "truth_bearing_deg": None
-            if s.truth_bearing is None
-            else float(np.degrees(s.truth_bearing)),
-            "region_on_module": s.truth_region_on_module,
-            "too_wide": s.too_wide,
-            "correct": bool(s.truth_region_on_module) if s.seen else not s.truth_in_view,
-            "avoid": s.avoid,
-            "parallax": None if s.parallax is None else list(s.parallax),
-            "truth_other_m": s.truth_other_m,
-            "truth_pixels": s.truth_pixels,
-            "truth_distance_m": s.truth_distance_m,
-        }
-        self.snapshots.append(record)
-        self.log.log("/vision/snapshot", record, t)
-        if s.image is not None:
-            self.log.log(f"/camera/{organism.name}/image", compressed_png(s.image), t)
-
-    def sample(self, t: float, organisms: list[Organism], factory: Factory) -> None:
-        entities, alive = [], set()
-        for o in organisms:
-            positions, orientations = o.body.module_poses()
-            colour = self.colour(o.name)
-            entities.append(
-                EntityPose(
-                    o.name,
-                    module_shapes(o.body.genotype),
-                    positions.tolist(),
-                    orientations.tolist(),
-                    colour,
-                )
-            )
-            alive.add(o.name)
-            com = o.body.centre_of_mass()
-            heading = heading_of(positions)
-            self.paths.setdefault(o.name, []).append((float(com[0]), float(com[1])))
-            self.log.log(
-                f"/organism/{o.name}/pose", {"x": com[0], "y": com[1], "heading": heading}, t
-            )
-            self.log.log(
-                f"/organism/{o.name}/joints",
-                {"angle": o.body.joint_angles(), "target": list(o.last_targets)},
-                t,
-            )
-        for spare in factory.presented.values():
-            orn = _yaw_quaternion(spare.yaw)
-            entities.append(EntityPose(spare.name, self.spare_shape, [list(spare.position)], [orn]))
-            alive.add(spare.name)
-        gone = sorted(self.known - alive)
-        self.known = alive
-        self.scene.record(t, entities, gone)
-
-
-def _yaw_quaternion(yaw: float) -> list[float]:
-    return [0.0, 0.0, float(np.sin(yaw / 2)), float(np.cos(yaw / 2))]
-
-
 def _train_networks(parts: ReplicateParts, advance) -> tuple[dict[str, Genome], dict]:
     """The given networks, and the rest trained (each until it holds its wave closed
     loop, as manoeuvre's genomes are)."""
@@ -478,55 +366,54 @@ def _detector(parts: ReplicateParts, classifier: GaussianBayes) -> Detector:
 
 
 def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: RunLog):
-    """The world, the factory, the first organism, and the population stepped to its end."""
-    recorder = RunRecorder(log, parts)
+    """The world, the factory, the first organism, and the scene stepped to its end."""
     world = World(parts.physics, parts.friction)
     try:
         factory = Factory(world, parts.dispensers, parts.module, parts.clearance, parts.tolerance)
+        recorder = ReplicationRecorder(log, factory, parts.module, parts.sensing == "camera")
         if parts.sensing == "camera":
             rig = (
                 StereoRig(replace(parts.camera, width=64, height=64))
                 if parts.obstacle_cue
                 else None
             )
-            eye = CameraEye(_detector(parts, classifier), factory, rig=rig)
+            eye = CameraEye(_detector(parts, classifier), rig=rig)
         else:
             # As far as the camera's classifier was trained to see (vision.max_distance).
             eye = OracleEye(factory, parts.camera.fov_deg, range_m=parts.vision.max_distance)
-        population = Population(
-            world,
-            factory,
-            eye,
-            parts.settings,
-            parts.tick_steps,
-            recorder.on_event,
-            lambda o, s: recorder.on_snapshot(world.time, o, s, eye.sensing),
-        )
+        rules = Replication(factory, parts.settings, parts.lag_periods)
+        scene = Scene(world, parts.tick_steps, eye, rules, on_event=recorder.on_event)
+        scene.on_look = recorder.look_logger(scene)
         blend = max(1, round(parts.settings.blend_s / parts.physics.dt))
         body = world.add_body(parts.start)
-        population.add(
+        rules.start(
+            scene,
             Organism(
                 "o1",
                 body,
-                library.brains(body.genotype.servo_count),
-                library=library,
-                tick_steps=parts.tick_steps,
-                lag_periods=parts.lag_periods,
+                repertoire(library, body.genotype.servo_count, parts.lag_periods),
+                parts.tick_steps,
                 blend_steps=blend,
-            )
+                library=library,
+            ),
         )
         expected = parts.stages * (2**parts.generations - 1)
         with progress_bar(f"replicate ({parts.stages} stages)", expected) as advance:
-            done = 0
-            while not population.done():
-                if world.steps % parts.sample_every == 0:
-                    recorder.sample(world.time, population.organisms, factory)
-                population.step()
-                if len(population.finished) > done:
-                    advance(len(population.finished) - done)
-                    done = len(population.finished)
-            recorder.sample(world.time, population.organisms, factory)
-        return population, recorder, factory, world.time
+            shown = [0]
+
+            def progress(s: Scene) -> None:
+                if len(rules.finished) > shown[0]:
+                    advance(len(rules.finished) - shown[0])
+                    shown[0] = len(rules.finished)
+
+            scene.run(
+                scene.done,
+                [
+                    Watcher(parts.sample_every, recorder.sample, final=True),
+                    Watcher(parts.tick_steps, progress),
+                ],
+            )
+        return scene, rules, recorder, factory, world.time
     finally:
         world.close()
 
@@ -585,7 +472,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             }
             library = libraries[parts.growth]
             clock = time.perf_counter()
-            population, recorder, factory, simulated_s = _simulate(parts, library, classifier, log)
+            scene, population, recorder, factory, simulated_s = _simulate(
+                parts, library, classifier, log
+            )
             timing["simulation_s"] = time.perf_counter() - clock
             clock = time.perf_counter()
             stage_rows = _stage_rollouts(parts, libraries)
@@ -594,15 +483,15 @@ def main(cfg: DictConfig) -> dict[str, Any]:
                 log.log("/replicate/stage_rollout", row, simulated_s)
             timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
-    digests = _write_organisms(run_dir, population.everyone)
-    alive = [o.name for o in population.organisms]
+    digests = _write_organisms(run_dir, scene.everyone)
+    alive = [o.name for o in scene.organisms]
     stages = pd.DataFrame(population.finished)
     stages.to_csv(run_dir / "stages.csv", index=False)
     rollouts = pd.DataFrame(stage_rows)
     rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
     _figures(run_dir, parts, recorder, population, rollouts, simulated_s)
     timing["writing_s"] = time.perf_counter() - clock
-    final = {o.name: o.modules for o in population.organisms}
+    final = {o.name: o.modules for o in scene.organisms}
     summary = {
         "command": COMMAND,
         "stages": parts.stages,
@@ -653,7 +542,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     return summary
 
 
-def _figures(run_dir: Path, parts, recorder: RunRecorder, population, rollouts, end: float) -> None:
+def _figures(
+    run_dir: Path, parts, recorder: ReplicationRecorder, population, rollouts, end: float
+) -> None:
     figures = run_dir / "figures"
     intervals, marks = state_intervals(recorder.events, end)
     plot_timeline(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from selfrep_cli.behaviour.loop import Sample
+from selfrep_cli.behaviour.rollout import Sample
 from selfrep_cli.body import BodyGenotype
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder
 from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE
@@ -22,7 +22,7 @@ def sample_logger(
     joints_topic: str = "/joints",
     entity: str = "organism",
 ) -> Callable[[Sample], None]:
-    """A per-sample callback for `run_controller`: the 3D scene, the pose, the joints."""
+    """A per-sample callback for `rollout`: the 3D scene, the pose, the joints."""
     log.json_channel(pose_topic, ORGANISM_POSE)
     log.json_channel(joints_topic, JOINTS)
     scene = SceneRecorder(log, entity, module_shapes(genotype))

@@ -1,0 +1,304 @@
+"""Replication's decisions as a pure policy: `decide(memory, percept, t)` → a `Decision`.
+
+Thesis §4.2, stages 1–4. The policy sees only a `Percept` (camera verdict and bearing,
+joint angles, the flow cue, the factory's beacon) and its own `Memory`; it imports no
+physics and changes nothing outside the decision it returns, so every rule is tested on
+hand-made percepts (tests/test_policy.py). The states:
+
+    scan   turn in discrete turns (`scan_turn_s`), a snapshot after each, towards the side
+           where a module was last seen (anticlockwise at first); a module seen → home
+    home   forward, a snapshot every `look_s`; steer towards the module when its bearing is
+           off by more than `steer_deg` (a turn until the next snapshot); a module seen
+           less than `farther_share` the size of the one homed on a moment ago (within
+           `blind_s`) is another, farther one, and homing keeps to the nearer; near and
+           more than 3 × `steer_deg` to the side (inside the arc the body turns on), it
+           backs off with the backward gait until the module is within `steer_deg`; with
+           no module in view: backing off, it goes on (for up to `lost_looks` looks); if
+           one was near a moment ago it is right ahead, too close to see whole, and
+           homing goes on blind for `blind_s`; else, with other organisms about, turn
+           away from the side the optical-flow cue says is near; lost for `lost_looks`
+           snapshots → scan
+    split  at 6 modules the world lets go at the middle servo (behaviour/replication.py)
+    depart the two halves walk apart, head first, for `depart_s`, then replicate again if
+           generations and stock remain, else rest
+    done   resting
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from enum import StrEnum
+from typing import Any
+
+from selfrep_cli.behaviour.percept import Percept
+from selfrep_cli.errors import UserError
+
+FINAL_MODULES = 6  # stage 4: binary fission
+SPLIT_SERVO = 2  # the middle servo of five: two 3-module halves
+
+
+class State(StrEnum):
+    SCAN = "scan"
+    HOME = "home"
+    SPLIT = "split"
+    DEPART = "depart"
+    DONE = "done"
+
+
+@dataclass(frozen=True)
+class ReplicationSettings:
+    """The stage machine's knobs (`replication.*`); `stages` and `generations` come from
+    the command's options."""
+
+    stages: int = 4
+    generations: int = 1
+    # A full scan of the slowest-turning body (4 modules: 67° per 120 s, so 360° in about
+    # 640 s) and a walk home across the camera's range; 400 s failed generation 2.
+    stage_budget_s: float = 900.0
+    look_s: float = 1.0
+    scan_turn_s: float = 2.0
+    steer_deg: float = 8.0
+    lost_looks: int = 4
+    blind_s: float = 3.0
+    # The head swings with the gait, so a module near and to one side drops out of view
+    # at every other look; the far module then in view is not the target. Sizes are the
+    # eye's: area share for the camera (0.5: about 1.4 times as far), 1 / distance for the
+    # oracle (0.5: twice as far). 0: off (docs/physics.md, "Homing").
+    farther_share: float = 0.5
+    # 4- and 5-module chains turn on arcs of metres: a module near and well to one side
+    # is inside the arc, and only backing off brings it ahead. It ends when the module is
+    # ahead or lost, with no time limit (docs/physics.md, "Homing").
+    back_off: bool = True
+    depart_s: float = 4.0
+    split_tolerance: float = 0.03
+    blend_s: float = 0.5
+
+    def validate(self) -> None:
+        if not 1 <= self.stages <= 4:
+            raise UserError(
+                f"--stages must be 1 to 4 (stage 4 ends with fission), got {self.stages}"
+            )
+        if not 1 <= self.generations <= 6:
+            raise UserError(f"--generations must be 1 to 6, got {self.generations}")
+        if self.generations > 1 and self.stages < 4:
+            raise UserError(
+                "--generations > 1 needs --stages 4: only fission makes a new generation"
+            )
+        for key in ("stage_budget_s", "look_s", "scan_turn_s", "depart_s"):
+            if not getattr(self, key) > 0:
+                raise UserError(f"replication.{key} must be positive seconds")
+        if not 0 < self.split_tolerance <= 0.5:
+            raise UserError(
+                f"replication.split_tolerance must be in (0, 0.5] rad, got {self.split_tolerance}"
+            )
+        if not self.steer_deg > 0 or self.lost_looks < 1 or self.blend_s < 0:
+            raise UserError(
+                "replication.steer_deg must be positive, lost_looks ≥ 1 and blend_s ≥ 0"
+            )
+        if self.blind_s < 0:
+            raise UserError(f"replication.blind_s must be ≥ 0, got {self.blind_s}")
+        if not 0 <= self.farther_share <= 1:
+            raise UserError(
+                f"replication.farther_share must be in [0, 1], got {self.farther_share}"
+            )
+
+
+@dataclass
+class Memory:
+    """What an organism remembers between decisions."""
+
+    state: State = State.SCAN
+    generation: int = 1
+    # Born of fission, it knows a sibling is about: the flow cue then means "organism",
+    # while alone its near things are the spare modules it homes on.
+    others_about: bool = False
+    manoeuvre: str = "hold"  # the gait it is running
+    misses: int = 0
+    last_near_s: float = -1e9
+    target_size: float = 0.0  # apparent size of the module homed on when last seen
+    target_seen_s: float = -1e9
+    target_off_deg: float = 0.0  # its bearing from the body's heading then
+    target_near: bool = False
+    last_side: str = "anticlockwise"  # where the module was last seen: scan that way
+    depart_until_s: float = 0.0
+
+
+Event = tuple[str, dict[str, Any]]
+
+
+@dataclass
+class Decision:
+    """The new memory (its `manoeuvre` is the gait to run) and what else was decided."""
+
+    memory: Memory
+    look_in_s: float | None = None  # when to take the next snapshot; None: as planned
+    events: list[Event] = field(default_factory=list)
+    looked: bool = False  # a snapshot was judged (the stage's counters)
+    seen: bool = False
+    scan_turns: int = 0
+    began_stage: bool = False  # replicating again after departing
+
+    def event(self, kind: str, **details: Any) -> None:
+        self.events.append((kind, details))
+
+    def run(self, manoeuvre: str) -> None:
+        self.memory.manoeuvre = manoeuvre
+
+
+@dataclass(frozen=True)
+class ReplicationPolicy:
+    settings: ReplicationSettings
+
+    def decide(self, memory: Memory, percept: Percept, t: float) -> Decision:
+        """The decision at time `t` (s). Nothing is due without a snapshot, except the end
+        of a departure; then the same memory comes back."""
+        if memory.state == State.DEPART:
+            if t < memory.depart_until_s:
+                return Decision(memory)
+            d = Decision(replace(memory))
+            self._after_depart(d, percept)
+            return d
+        view = percept.view
+        if view is None or memory.state not in (State.SCAN, State.HOME):
+            return Decision(memory)
+        d = Decision(replace(memory), looked=True, seen=view.seen)
+        m, s = d.memory, self.settings
+        if view.near:
+            m.last_near_s = t
+        if m.state == State.SCAN:
+            if view.seen:
+                d.event(
+                    "detected",
+                    bearing_deg=math.degrees(view.bearing or 0.0),
+                    posterior=view.posterior,
+                    sensing=view.sensing,
+                )
+                self._home(d, percept, t)
+            elif not percept.stock_left:
+                self._rest(d, "no stock left")
+            else:
+                d.scan_turns += 1
+                d.run(m.last_side)
+                d.look_in_s = s.scan_turn_s
+            return d
+        if view.seen and self._another_farther(m, view.size, t):
+            # Steer by where the target was a moment ago (the body turns a few degrees a
+            # second at most).
+            self._steer(d, m.target_off_deg, m.target_near)
+            return d
+        if view.seen:
+            m.misses = 0
+            self._home(d, percept, t)
+            return d
+        m.misses += 1
+        d.look_in_s = s.look_s
+        if m.manoeuvre == "backward" and m.misses < s.lost_looks:
+            pass  # backing off from a target to the side: it comes back into view
+        elif t - m.last_near_s <= s.blind_s:
+            d.run("forward")  # right ahead, too close to see whole: go on
+        elif percept.flow is not None and percept.flow.avoid and m.others_about:
+            # No module in view and something near on one side: turn away from it until
+            # the next snapshot. Only with others about: the cue sees nearness, not what is
+            # near, and a lone organism's near things are spare modules (docs/physics.md).
+            side = "anticlockwise" if percept.flow.avoid > 0 else "clockwise"
+            d.event("avoiding", turn=side, parallax=list(percept.flow.parallax))
+            d.run(side)
+        elif m.misses >= s.lost_looks:
+            d.event("lost", after_looks=m.misses)
+            self._scan(d)
+        return d
+
+    def docked(self, memory: Memory, modules: int) -> Decision:
+        """The decision after the world docked a module: the body has `modules` now and
+        runs the forward gait."""
+        d = Decision(replace(memory, manoeuvre="forward", last_side="anticlockwise"))
+        stage = modules - 2
+        if stage > self.settings.stages:
+            self._rest(d, f"completed stage {self.settings.stages}")
+        elif modules >= FINAL_MODULES:
+            d.memory.state = State.SPLIT
+            d.event("waiting to split", servo=SPLIT_SERVO + 1)
+        else:
+            self._scan(d)
+        return d
+
+    def newborn(self, parent: Memory, t: float) -> Memory:
+        """A half after fission: it walks away head first for `depart_s`."""
+        return Memory(
+            state=State.DEPART,
+            generation=parent.generation + 1,
+            others_about=True,
+            manoeuvre="forward",
+            depart_until_s=t + self.settings.depart_s,
+        )
+
+    def _another_farther(self, m: Memory, size: float, t: float) -> bool:
+        """A module much smaller than the target a moment ago: another, farther away."""
+        return (
+            t - m.target_seen_s <= self.settings.blind_s
+            and size < self.settings.farther_share * m.target_size
+        )
+
+    def _home(self, d: Decision, percept: Percept, t: float) -> None:
+        m, view = d.memory, percept.view
+        assert view is not None
+        if m.state != State.HOME:
+            m.state = State.HOME
+            m.misses = 0
+            d.event("homing")
+        # The camera swings with the head; steer by the bearing from the body's heading,
+        # which the organism knows from its own joint angles.
+        off = math.degrees((view.bearing or 0.0) - (percept.body_heading or 0.0))
+        m.target_size, m.target_seen_s = view.size, t
+        m.target_off_deg, m.target_near = off, view.near
+        m.last_side = "anticlockwise" if off >= 0 else "clockwise"
+        self._steer(d, off, view.near)
+
+    def _steer(self, d: Decision, off: float, near: bool) -> None:
+        """Forward, or a turn until the next look, for a target `off` degrees from the
+        body's heading. Near, a small sideways offset reads as a large bearing: go
+        straight in unless it is well off to the side; well off to the side and near, it
+        is inside the arc the body can turn on, so back off until it is ahead. A turn goes
+        on until the bearing is within half the tolerance (hysteresis: every switch
+        restarts a gait); backing off, until it is within the tolerance."""
+        s, m = self.settings, d.memory
+        turning = m.manoeuvre in ("anticlockwise", "clockwise")
+        band = s.steer_deg / 2 if turning else s.steer_deg
+        if m.manoeuvre == "backward" and abs(off) > s.steer_deg:
+            pass  # keep backing off
+        elif near and abs(off) > 3 * s.steer_deg and s.back_off:
+            d.run("backward")
+        elif abs(off) <= band or (near and abs(off) <= 3 * s.steer_deg):
+            d.run("forward")
+        else:
+            d.run("anticlockwise" if off > 0 else "clockwise")
+        d.look_in_s = s.look_s
+
+    def _scan(self, d: Decision) -> None:
+        m = d.memory
+        m.state = State.SCAN
+        m.misses = 0
+        m.target_seen_s = -1e9  # a new search: whatever it sees first is the target
+        d.event("scan started")
+        d.run(m.last_side)
+        d.scan_turns += 1
+        d.look_in_s = self.settings.scan_turn_s
+
+    def _rest(self, d: Decision, why: str) -> None:
+        d.memory.state = State.DONE
+        d.run("hold")
+        d.event("rests", reason=why)
+
+    def _after_depart(self, d: Decision, percept: Percept) -> None:
+        m = d.memory
+        if m.generation <= self.settings.generations and percept.stock_left:
+            d.began_stage = True
+            self._scan(d)
+        else:
+            why = (
+                "no stock left"
+                if not percept.stock_left
+                else f"generation {m.generation} is past --generations"
+            )
+            self._rest(d, why)

@@ -1,0 +1,179 @@
+"""The one loop: a world, its organisms, and the rules of the run, stepped together.
+
+A `Scene` owns a World, the organisms in it, an eye (if they see) and `rules`: the world's
+side of an experiment (replication's factory, docking, fission and stage budget) or none
+(a rollout). Every physics job steps a Scene: a rollout is a Scene with one organism
+(`manoeuvre` logs one, `evolve` scores thousands, the Gymnasium env steps one), replication
+a Scene with many (the PettingZoo env steps that). Nothing else in the package steps the
+world.
+
+One physics step (`_advance`), in this order:
+1. on a control tick, the rules' turn (`on_tick`: present modules, dock what touches);
+2. the rules watch each organism (`watch`: a stage out of budget, fission at the middle
+   servo), which may replace organisms;
+3. each organism senses what it asks for (`Organism.wants`), decides and returns its servo
+   targets (`Organism.control`), which the body applies; a snapshot's `Frame` (the
+   renderer's truth) goes to `on_look`, never to the organism;
+4. the world steps.
+`step()` runs one control tick of these; `run(until, watchers)` runs them until a step
+count or a condition, calling each watcher at its own rate (a sampler, a camera log,
+progress) and the final samplers once at the end.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from selfrep_cli.behaviour.eyes import Eye, Frame
+from selfrep_cli.behaviour.organism import Organism
+from selfrep_cli.behaviour.percept import Percept
+from selfrep_cli.behaviour.policy import Decision
+from selfrep_cli.body.kinematics import body_heading_in_head_frame
+from selfrep_cli.world import World
+
+Event = dict[str, Any]
+
+
+class Rules(Protocol):
+    """The world's side of an experiment, as the scene calls it."""
+
+    def on_tick(self, scene: Scene) -> None: ...
+
+    def watch(self, scene: Scene, organism: Organism) -> None: ...
+
+    def note(self, scene: Scene, organism: Organism, decision: Decision) -> None: ...
+
+    def stock_left(self) -> bool: ...
+
+    def done(self, scene: Scene) -> bool: ...
+
+
+@dataclass(frozen=True)
+class Watcher:
+    """A callback every `every` physics steps (and once more at the end, if `final`)."""
+
+    every: int
+    call: Callable[[Scene], None]
+    final: bool = False
+
+
+class Scene:
+    def __init__(
+        self,
+        world: World,
+        tick_steps: int,
+        eye: Eye | None = None,
+        rules: Rules | None = None,
+        populate: Callable[[Scene, int], None] | None = None,
+        on_event: Callable[[Event], None] | None = None,
+        on_look: Callable[[Organism, Percept, Frame], None] | None = None,
+    ) -> None:
+        self.world, self.tick_steps = world, tick_steps
+        self.eye, self.rules = eye, rules
+        self.populate = populate
+        self.on_event, self.on_look = on_event, on_look
+        self.organisms: list[Organism] = []
+        self.everyone: dict[str, Organism] = {}  # every organism that lived, by name
+
+    # -- the scene's contents ---------------------------------------------------------
+    @property
+    def now(self) -> int:
+        return self.world.steps
+
+    @property
+    def time_s(self) -> float:
+        return self.world.time
+
+    def steps(self, seconds: float) -> int:
+        return max(1, round(seconds / self.world.physics.dt))
+
+    def emit(self, organism: str | None, kind: str, **details: Any) -> None:
+        if self.on_event is not None:
+            self.on_event({"time_s": self.time_s, "organism": organism, "event": kind, **details})
+
+    def add(self, organism: Organism) -> Organism:
+        organism.dt = self.world.physics.dt
+        organism.next_look = self.now
+        if self.eye is not None and self.eye.lead_s:
+            organism.glance_lead = round(self.eye.lead_s / self.world.physics.dt)
+        self.organisms.append(organism)
+        self.everyone[organism.name] = organism
+        self.emit(organism.name, "born", modules=organism.modules, generation=organism.generation)
+        return organism
+
+    def remove(self, organism: Organism) -> None:
+        self.organisms.remove(organism)
+
+    def reset(self, seed: int = 0) -> None:
+        """An empty world with its clock at zero, then `populate(scene, seed)`: the same
+        numbers as a new world (tests/test_scene.py). A world never used is new already."""
+        if self.world.steps or self.world.bodies:
+            self.world.reset()
+        self.organisms, self.everyone = [], {}
+        if self.populate is not None:
+            self.populate(self, seed)
+
+    def done(self) -> bool:
+        return self.rules is not None and self.rules.done(self)
+
+    # -- the loop -----------------------------------------------------------------------
+    def sense(self, organism: Organism, step: int) -> Percept:
+        """Read what the organism asked for, and nothing else."""
+        wants = organism.wants(step)
+        stock = self.rules.stock_left() if self.rules is not None else True
+        if not wants.anything:
+            return Percept(stock_left=stock)
+        body = organism.body
+        joints = tuple(body.joint_angles()) if wants.joints else None
+        if wants.glance and self.eye is not None:
+            self.eye.glance(self.world, body, organism.name)
+        if not (wants.look and self.eye is not None):
+            return Percept(joints, stock_left=stock)
+        view, flow, frame = self.eye.look(self.world, body, organism.name)
+        heading = body_heading_in_head_frame(body.genotype, joints)
+        percept = Percept(joints, heading, view, flow, stock)
+        if self.on_look is not None:
+            self.on_look(organism, percept, frame)
+        return percept
+
+    def _advance(self) -> None:
+        now = self.now
+        rules = self.rules
+        if rules is not None:
+            if now % self.tick_steps == 0:
+                rules.on_tick(self)
+            for organism in list(self.organisms):
+                rules.watch(self, organism)
+        for organism in self.organisms:
+            targets = organism.control(now, self.sense(organism, now))
+            if organism.decided is not None:
+                self.publish(organism, organism.decided)
+            organism.last_targets = organism.body.drive(targets)
+        self.world.step()
+
+    def publish(self, organism: Organism, decision: Decision) -> None:
+        """A decision's events, and its counts for the rules' ledger."""
+        for kind, details in decision.events:
+            self.emit(organism.name, kind, **details)
+        if self.rules is not None:
+            self.rules.note(self, organism, decision)
+
+    def step(self) -> None:
+        """One control tick."""
+        for _ in range(self.tick_steps):
+            self._advance()
+
+    def run(self, until: int | Callable[[], bool], watchers: Sequence[Watcher] = ()) -> None:
+        """Physics steps until the world's step count reaches `until`, or `until()` holds."""
+        stop = until if callable(until) else (lambda: self.world.steps >= until)
+        while not stop():
+            now = self.world.steps
+            for w in watchers:
+                if now % w.every == 0:
+                    w.call(self)
+            self._advance()
+        for w in watchers:
+            if w.final:
+                w.call(self)

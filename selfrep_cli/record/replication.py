@@ -1,0 +1,194 @@
+"""What a replication run logs: every organism in 3D, poses, joints, events and snapshots.
+
+The recorder owns the observer: for each snapshot it takes the organism's percept and
+the renderer's `Frame` and writes down the truth beside the verdict (was a spare in view,
+where, how near, did the judged region lie on one, how near was another organism). The
+truth is for the report only; it never goes back to an organism.
+"""
+
+from __future__ import annotations
+
+import colorsys
+import math
+from typing import Any
+
+import foxglove.channels as fch
+import numpy as np
+
+from selfrep_cli.behaviour.eyes import Frame, nearest_in_view
+from selfrep_cli.behaviour.organism import Organism
+from selfrep_cli.behaviour.percept import Percept
+from selfrep_cli.behaviour.scene import Scene
+from selfrep_cli.body import ModuleGene
+from selfrep_cli.body.kinematics import heading_of
+from selfrep_cli.record.images import compressed_png
+from selfrep_cli.record.organism import module_shapes
+from selfrep_cli.record.scene import EntityPose, ModuleShape, PopulationScene
+from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE, REPLICATION_EVENT, VISION_SNAPSHOT
+from selfrep_cli.record.writer import RunLog
+from selfrep_cli.world.factory import Factory
+
+# A spare module counts as in view when it covers at least this many pixels.
+MIN_TRUE_PIXELS = 4
+
+
+def _palette(k: int) -> tuple[float, float, float, float]:
+    r, g, b = colorsys.hsv_to_rgb((0.58 + 0.27 * k) % 1.0, 0.65, 0.85)
+    return (r, g, b, 1.0)
+
+
+def _yaw_quaternion(yaw: float) -> list[float]:
+    return [0.0, 0.0, float(np.sin(yaw / 2)), float(np.cos(yaw / 2))]
+
+
+def _nearest_spare(factory: Factory, lens: tuple[float, float, float]) -> float | None:
+    """Distance from the lens to the nearest presented spare module, if any."""
+    distances = [
+        math.hypot(spare.position[0] - lens[0], spare.position[1] - lens[1])
+        for spare in factory.presented.values()
+    ]
+    return min(distances) if distances else None
+
+
+def _nearest_other(scene: Scene, organism: Organism) -> float | None:
+    """Distance (m) from this head to the nearest module of another organism."""
+    if len(scene.organisms) < 2:
+        return None
+    head = organism.body.module_poses()[0][0, :2]
+    return min(
+        float(np.min(np.linalg.norm(o.body.module_poses()[0][:, :2] - head, axis=1)))
+        for o in scene.organisms
+        if o is not organism
+    )
+
+
+def observe(
+    scene: Scene, factory: Factory, organism: Organism, percept: Percept, frame: Frame
+) -> dict[str, Any]:
+    """The truth of one snapshot, from the renderer's mask and the world's positions."""
+    view = percept.view
+    assert view is not None
+    truth = nearest_in_view(factory, frame.lens, frame.yaw, math.radians(frame.fov_deg))
+    if frame.mask is not None:
+        spares = np.isin(frame.mask, [s.body_id for s in factory.presented.values()])
+        pixels = int(spares.sum())
+        in_view = pixels >= MIN_TRUE_PIXELS
+        on_module = (
+            None if frame.region is None else bool(spares[frame.region.astype(bool)].mean() >= 0.5)
+        )
+        distance = _nearest_spare(factory, frame.lens)
+    else:  # the oracle: what it sees is the truth
+        pixels, in_view, on_module, distance = 0, truth is not None, view.seen or None, None
+    return {
+        "truth_in_view": bool(in_view),
+        "truth_bearing_deg": None if truth is None else float(np.degrees(truth[0])),
+        "region_on_module": on_module,
+        "truth_other_m": _nearest_other(scene, organism),
+        "truth_pixels": pixels,
+        "truth_distance_m": distance,
+    }
+
+
+class ReplicationRecorder:
+    """Everything replicate logs: scene, poses, joints, events and snapshots."""
+
+    def __init__(self, log: RunLog, factory: Factory, module: ModuleGene, camera_log: bool):
+        self.log, self.factory = log, factory
+        self.scene = PopulationScene(log)
+        self.colours: dict[str, tuple[float, float, float, float]] = {}
+        self.known: set[str] = set()
+        self.paths: dict[str, list[tuple[float, float]]] = {}
+        self.events: list[dict[str, Any]] = []
+        self.snapshots: list[dict[str, Any]] = []
+        self.camera_log = camera_log
+        self.spare_shape = [ModuleShape(module.radius, module.length, module.colour)]
+        log.json_channel("/events", REPLICATION_EVENT)
+        log.json_channel("/vision/snapshot", VISION_SNAPSHOT)
+
+    def colour(self, name: str) -> tuple[float, float, float, float]:
+        if name not in self.colours:
+            self.colours[name] = _palette(len(self.colours))
+            self.log.json_channel(f"/organism/{name}/pose", ORGANISM_POSE)
+            self.log.json_channel(f"/organism/{name}/joints", JOINTS)
+            if self.camera_log:
+                self.log.typed_channel(f"/camera/{name}/image", fch.CompressedImageChannel)
+        return self.colours[name]
+
+    def on_event(self, event: dict[str, Any]) -> None:
+        self.events.append(event)
+        self.log.log("/events", event, event["time_s"])
+        if event["event"] == "born":
+            self.colour(event["organism"])
+
+    def look_logger(self, scene: Scene):
+        """The scene's `on_look`: the verdict beside the observer's truth, and the image."""
+
+        def on_look(organism: Organism, percept: Percept, frame: Frame) -> None:
+            view = percept.view
+            assert view is not None
+            flow = percept.flow
+            truth = observe(scene, self.factory, organism, percept, frame)
+            record = {
+                "time_s": scene.time_s,
+                "organism": organism.name,
+                "sensing": view.sensing,
+                "seen": view.seen,
+                "posterior_module": view.posterior,
+                "bearing_deg": None if view.bearing is None else float(np.degrees(view.bearing)),
+                "size": view.size,
+                "truth_in_view": truth["truth_in_view"],
+                "truth_bearing_deg": truth["truth_bearing_deg"],
+                "region_on_module": truth["region_on_module"],
+                "too_wide": view.too_wide,
+                "correct": bool(truth["region_on_module"])
+                if view.seen
+                else not truth["truth_in_view"],
+                "avoid": 0 if flow is None else flow.avoid,
+                "parallax": None if flow is None else list(flow.parallax),
+                "truth_other_m": truth["truth_other_m"],
+                "truth_pixels": truth["truth_pixels"],
+                "truth_distance_m": truth["truth_distance_m"],
+            }
+            self.snapshots.append(record)
+            self.log.log("/vision/snapshot", record, scene.time_s)
+            if frame.image is not None:
+                self.log.log(
+                    f"/camera/{organism.name}/image", compressed_png(frame.image), scene.time_s
+                )
+
+        return on_look
+
+    def sample(self, scene: Scene) -> None:
+        t = scene.time_s
+        entities, alive = [], set()
+        for o in scene.organisms:
+            positions, orientations = o.body.module_poses()
+            colour = self.colour(o.name)
+            entities.append(
+                EntityPose(
+                    o.name,
+                    module_shapes(o.body.genotype),
+                    positions.tolist(),
+                    orientations.tolist(),
+                    colour,
+                )
+            )
+            alive.add(o.name)
+            com = o.body.centre_of_mass()
+            heading = heading_of(positions)
+            self.paths.setdefault(o.name, []).append((float(com[0]), float(com[1])))
+            self.log.log(
+                f"/organism/{o.name}/pose", {"x": com[0], "y": com[1], "heading": heading}, t
+            )
+            self.log.log(
+                f"/organism/{o.name}/joints",
+                {"angle": o.body.joint_angles(), "target": list(o.last_targets)},
+                t,
+            )
+        for spare in self.factory.presented.values():
+            orn = _yaw_quaternion(spare.yaw)
+            entities.append(EntityPose(spare.name, self.spare_shape, [list(spare.position)], [orn]))
+            alive.add(spare.name)
+        gone = sorted(self.known - alive)
+        self.known = alive
+        self.scene.record(t, entities, gone)
