@@ -46,7 +46,7 @@ PARALLEL := hydra/launcher=joblib hydra.launcher.n_jobs=2
 reproduce-figures: setup
 	mkdir -p $(REPRO)/runs
 	$(SELFREP) train-cpg -m experiment=fig5_1_travelling $(PARALLEL) --out $(REPRO)/runs/train-cpg-travelling
-	$(SELFREP) train-cpg -m experiment=fig5_2_mixture signal=mixture $(PARALLEL) --out $(REPRO)/runs/train-cpg-mixture
+	$(SELFREP) train-cpg -m experiment=fig5_2_mixture $(PARALLEL) --out $(REPRO)/runs/train-cpg-mixture
 	$(SELFREP) manoeuvre -m experiment=fig5_4_manoeuvres $(PARALLEL) --out $(REPRO)/runs/manoeuvres
 	$(SELFREP) manoeuvre -m experiment=fig5_6_length $(PARALLEL) --out $(REPRO)/runs/length
 	$(SELFREP) manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3 camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/pulse-servo

@@ -18,8 +18,8 @@ from hydra import compose, initialize_config_dir
 
 from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
 from selfrep_cli.brain.ideal import IdealCpg
-from selfrep_cli.jobs.parts import chain_genotype, parse_world
-from selfrep_cli.jobs.schema import register
+from selfrep_cli.config.parse import chain_genotype, parse_world
+from selfrep_cli.config.schema import register
 
 CONF = str(Path(__file__).resolve().parents[1] / "conf")
 PERIOD_TICKS = 24

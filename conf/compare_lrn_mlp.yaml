@@ -4,8 +4,11 @@ defaults:
   - common/run_dirs
   - signal: travelling
   - train: lm
+  # the 4-module body each 3-servo controller drives, and its world
+  - body: cylinder
+  - world: lateral
   - _self_
-  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  # one published setting in one file (conf/experiment/), e.g. experiment=fig5_6_length
   - experiment: null
   - debug: null
   - override hydra/job_logging: none

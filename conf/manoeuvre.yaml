@@ -8,7 +8,7 @@ defaults:
   - body: cylinder
   - world: lateral
   - _self_
-  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  # one published setting in one file (conf/experiment/), e.g. experiment=fig5_6_length
   - experiment: null
   - debug: null
   - override hydra/job_logging: none

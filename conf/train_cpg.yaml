@@ -6,7 +6,7 @@ defaults:
   - brain: ftdnn
   - train: lm
   - _self_
-  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  # one published setting in one file (conf/experiment/), e.g. experiment=fig5_6_length
   - experiment: null
   # after _self_, so that debug=tiny shrinks whatever came before it
   - debug: null

@@ -3,7 +3,7 @@ defaults:
   - train_vision_schema
   - common/run_dirs
   - _self_
-  # one published setting in one file: experiment=fig5_6_length (conf/experiment/)
+  # one published setting in one file (conf/experiment/), e.g. experiment=fig5_6_length
   - experiment: null
   - override hydra/job_logging: none
 
@@ -17,6 +17,6 @@ camera:
   height: 128
   fov_deg: 60.0
 vision:
-  threshold: below-background
+  threshold: below_background
   scenes_per_class: 400
   held_out: 0.3

@@ -131,8 +131,8 @@ def test_a_tiny_comparison_has_every_row(selfrep, tmp_path: Path):
     "args, words",
     [
         (["compare.seeds=0"], "compare.seeds"),
-        (["compare.datasets=[nosuch]"], "unknown: nosuch"),
-        (["compare.networks=[rnn]"], "unknown: rnn"),
+        (["compare.datasets=[nosuch]"], "expected one of [single, travelling2"),
+        (["compare.networks=[rnn]"], "expected one of [ftdnn, mlp, lrn]"),
         (["compare.networks=[]"], "at least one"),
     ],
 )

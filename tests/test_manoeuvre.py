@@ -108,7 +108,7 @@ def test_the_same_seed_gives_the_same_path(selfrep, forward_run, tmp_path):
         (["--modules", "0"], "modules must be 3 to 12"),
         (["body.module.radius=-0.1"], "radius"),
         (["body.servo.upper=4"], "limits"),
-        (["--behaviour", "sideways"], "behaviour must be one of"),
+        (["--behaviour", "sideways"], "'sideways' is not one of 'forward', 'backward'"),
         (["--behaviour", "clockwise", "--modules", "5"], "4-module"),
         (["world.friction.model=ice"], "friction.model"),
         (["--behaviour", "anticlockwise", "signal.pulse_level=0.45"], "use pulse_level="),

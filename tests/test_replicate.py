@@ -168,8 +168,8 @@ def test_running_out_of_time_is_exit_1_with_a_report(selfrep, genomes, tmp_path)
         (["--stages", "5"], "--stages must be 1 to 4"),
         (["--stages", "abc"], "Invalid value for '--stages'"),
         (["--generations", "0"], "--generations must be 1 to 6"),
-        (["sensing=lidar"], "sensing must be one of camera, oracle"),
-        (["brain.growth=graft"], "brain.growth must be one of compose, retrain"),
+        (["sensing=lidar"], "sensing: Invalid value 'lidar', expected one of [camera, oracle]"),
+        (["brain.growth=graft"], "Invalid value 'graft', expected one of [compose, retrain]"),
         (["factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"], "the factory has no stock"),
     ],
 )
@@ -381,7 +381,7 @@ def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> li
     from selfrep_cli.brain import GenomeLibrary, load_genome
     from selfrep_cli.vision.camera import head_pose
     from selfrep_cli.world import FrictionModel, PhysicsSettings, World
-    from selfrep_cli.world.factory import DispenserSpec, Factory
+    from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
 
     library = GenomeLibrary(
         "compose", {p.stem: load_genome(p) for p in Path(genomes).glob("*.json")}
@@ -398,7 +398,7 @@ def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> li
             )
             for d, deg in spares
         ]
-        factory = Factory(world, specs, ModuleGene())
+        factory = Factory(world, FactorySettings(tuple(specs)), ModuleGene())
         events: list[dict] = []
         rules = Replication(factory, ReplicationSettings(stages=3, stage_budget_s=60.0, **settings))
         scene = Scene(world, 24, OracleEye(factory, range_m=3.0), rules, on_event=events.append)

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from selfrep_cli.cli.app import main
 from selfrep_cli.cli.hydra_bridge import config_dir
-from selfrep_cli.jobs import schema
+from selfrep_cli.config import schema
 
 settings.register_profile(
     "ci",

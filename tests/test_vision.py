@@ -133,19 +133,20 @@ def test_the_floor_width_tells_a_chain_from_one_module(modules, heading, wider):
     from selfrep_cli.vision.camera import render
     from selfrep_cli.vision.pipeline import floor_width, look
     from selfrep_cli.world import FrictionModel, PhysicsSettings, World
-    from selfrep_cli.world.factory import DispenserSpec, Factory
+    from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
 
     module = ModuleGene()
     camera = CameraSpec()
     with World(PhysicsSettings(), FrictionModel()) as world:
         if modules == 1:
-            Factory(world, [DispenserSpec(0.6, 0.0, yaw=heading)], module).restock([])
+            spare = DispenserSpec(0.6, 0.0, yaw=heading)
+            Factory(world, FactorySettings((spare,)), module).restock([])
         else:
             world.add_body(
                 BodyGenotype.chain(modules, module, ServoGene()), (0.7, 0.0), heading=heading
             )
         rgb, _ = render(world.client, camera, (0.0, 0.0, 2 * module.radius), 0.0)
-    view = look(rgb, camera, "below-background")
+    view = look(rgb, camera, "below_background")
     width = floor_width(view.region, camera, lens_height=2 * module.radius)
     widest = 1.4 * math.hypot(module.length, 2 * module.radius)
     assert width is not None

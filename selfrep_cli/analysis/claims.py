@@ -318,7 +318,7 @@ def _turn_com(tables: dict[str, pd.DataFrame]) -> Judgement | None:
 
 
 def _vision(tables: dict[str, pd.DataFrame]) -> Judgement | None:
-    rows = _rows(tables, "vision", width_px=128, threshold="below-background")
+    rows = _rows(tables, "vision", width_px=128, threshold="below_background")
     if rows is None:
         return None
     values = rows["accuracy_module_vs_rest"].astype(float).tolist()

@@ -1,9 +1,17 @@
-"""The comparison table: one row per network × dataset, rates and medians over seeds."""
+"""The comparison's outputs: the table (one row per network × dataset, rates and medians
+over seeds), the per-run CSV, the figures, and the free-run traces in the log."""
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 import numpy as np
 import pandas as pd
+
+from selfrep_cli.analysis.figures import plot_compare_traces, plot_sustained_rates
+from selfrep_cli.record import RunLog
+from selfrep_cli.terminal import console
 
 
 def _median_iqr(values: pd.Series) -> str:
@@ -49,3 +57,71 @@ def comparison_table(runs: pd.DataFrame) -> pd.DataFrame:
             }
         )
     return pd.DataFrame(rows)
+
+
+def log_traces(log: RunLog, results: list[dict[str, Any]]) -> None:
+    """The first seed's free runs, one message per step (log time: step × 0.1 s)."""
+    for result in results:
+        trace = result.get("trace")
+        if trace is None:
+            continue
+        for step, (target, generated) in enumerate(
+            zip(trace["target"], trace["generated"], strict=True)
+        ):
+            log.log_json(
+                "/compare/trace",
+                {
+                    "network": result["network"],
+                    "dataset": result["dataset"],
+                    "step": step,
+                    "target": target,
+                    "generated": generated,
+                },
+                step * 0.1,
+            )
+
+
+def write_outputs(
+    compare: Any, run_dir: Path, results: list[dict[str, Any]], first_seed: int, log: RunLog
+) -> dict[str, Any]:
+    """Table, per-run CSV, figures and summary, each also attached to the log."""
+    figures = run_dir / "figures"
+    runs = pd.DataFrame([{k: v for k, v in r.items() if k != "trace"} for r in results])
+    runs.to_csv(run_dir / "runs.csv", index=False)
+    table = comparison_table(runs)
+    table.to_csv(run_dir / "table.csv", index=False)
+    markdown = table.to_markdown(index=False)
+    (run_dir / "table.md").write_text(markdown + "\n")
+    for dataset in compare.datasets:
+        traces = {
+            r["network"]: r["trace"] for r in results if r["dataset"] == dataset and "trace" in r
+        }
+        plot_compare_traces(dataset, traces, first_seed, figures / f"traces_{dataset}.png")
+    plot_sustained_rates(table, figures / "sustained_rate.png")
+    summary = {
+        "seeds": compare.seeds,
+        "networks": list(compare.networks),
+        "datasets": list(compare.datasets),
+        "rows": table.to_dict(orient="records"),
+        "files": {
+            "log": "log.mcap",
+            "table": "table.md",
+            "runs": "runs.csv",
+            "figures": sorted(p.name for p in figures.glob("*.png")),
+        },
+    }
+    for path in [run_dir / "table.md", run_dir / "runs.csv", *sorted(figures.glob("*.png"))]:
+        media = "image/png" if path.suffix == ".png" else "text/plain"
+        log.attach(str(path.relative_to(run_dir)), media, path.read_bytes())
+    brief = [
+        "dataset",
+        "network",
+        "sustained",
+        "trained wave",
+        "fixed point",
+        "late/early amplitude",
+        "forward distance (m)",
+    ]
+    console.print(table[brief].to_string(index=False))
+    console.print(f"full table: {run_dir / 'table.md'}")
+    return summary

@@ -3,9 +3,13 @@ often its eye was right."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
+
+from selfrep_cli import reference
 
 
 def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
@@ -77,3 +81,143 @@ def snapshot_agreement(snapshots: list[dict], trained_from_m: float | None = Non
         )
         report["in_trained_range"] = _agreement(rest) if rest else {"count": 0}
     return report
+
+
+def population_series(events: list[dict], end: float) -> tuple[np.ndarray, np.ndarray]:
+    """Organisms alive over simulated time: one more at every split."""
+    times, counts, alive = [0.0], [1], 1
+    for e in events:
+        if e["event"] == "split":
+            alive += 1
+            times.append(e["time_s"])
+            counts.append(alive)
+    times.append(end)
+    counts.append(alive)
+    return np.array(times), np.array(counts)
+
+
+def print_replication_report(summary: dict[str, Any]) -> None:
+    from rich.table import Table
+
+    from selfrep_cli.terminal import console
+
+    table = Table(title=f"replication: {summary['outcome']}")
+    columns = ("who", "stage", "modules", "end", "sim s", "walked m", "scans", "looks", "seen")
+    for col in columns:
+        table.add_column(col, justify="right")
+    for r in summary["stages_table"]:
+        table.add_row(
+            r["organism"],
+            str(r["stage"]),
+            str(r["modules"]),
+            r["ended_by"],
+            f"{r['simulated_s']:.1f}",
+            f"{r['walked_m']:.2f}",
+            str(r["scan_turns"]),
+            str(r["snapshots"]),
+            str(r["seen"]),
+        )
+    console.print(table)
+    o = summary["organisms"]
+    console.print(
+        f"organisms at the end: {', '.join(f'{n} ({m} modules)' for n, m in o['final'].items())}; "
+        f"genomes {'identical' if o['identical_genomes'] else 'differ'}"
+    )
+    s = summary["snapshots"]
+    if s["count"]:
+        console.print(
+            f"snapshots: {s['count']}, classifier agrees with what was in view in "
+            f"{s['accuracy']:.0%} ({summary['detections']['count']} detections by "
+            f"{summary['detections']['by']}); something else taken for a module in "
+            f"{s['other_thing_taken_for_module']}"
+        )
+        near, rest = s.get("nearer_than_trained", {}), s.get("in_trained_range", {})
+        if near.get("count") and rest.get("count"):
+            console.print(
+                f"  {rest['accuracy']:.0%} of {rest['count']} with no module nearer than "
+                f"{near['from_m']:g} m (the classifier's nearest training view), "
+                f"{near['accuracy']:.0%} of the {near['count']} just before a dock"
+            )
+    for growth in dict.fromkeys(r["growth"] for r in summary["stage_rollouts"]):
+        rows = [r for r in summary["stage_rollouts"] if r["growth"] == growth]
+        thesis = summary["thesis_forward_per_100_iterations_m"]
+        console.print(
+            f"forward per 100 iterations by stage ({growth}): "
+            + ", ".join(f"{r['stage']}: {r['distance_per_100_iterations_m']:.3f} m" for r in rows)
+            + " (thesis: "
+            + ", ".join(f"stage {k} {v:g}" for k, v in thesis.items())
+            + ")"
+        )
+    t = summary["timing"]
+    console.print(
+        f"{t['simulated_s']:.0f} s simulated in {t['simulation_s']:.1f} s "
+        f"({t['real_time_factor']:.0f}× real time, camera {'on' if t['camera'] else 'off'})"
+    )
+    if summary["failure"]:
+        console.print(f"[bold red]failed[/bold red]: {summary['failure']}")
+    console.print(f"run directory: {summary['run_directory']}")
+
+
+def replication_figures(
+    figures: Path, recorder: Any, summary: dict[str, Any], rollouts: pd.DataFrame, end: float
+) -> None:
+    """The timeline, the paths, distance per stage, and with generations the population."""
+    from selfrep_cli.analysis.figures import (
+        plot_population,
+        plot_replication_paths,
+        plot_stage_distance,
+        plot_timeline,
+    )
+
+    stages, sensing = summary["stages"], summary["sensing"]
+    dispensers = [(d["x"], d["y"]) for d in summary["factory"]["dispensers"]]
+    intervals, marks = state_intervals(recorder.events, end)
+    title = f"replication, {stages} stages: states per organism"
+    plot_timeline(intervals, marks, title, figures / "timeline.png")
+    docks = [tuple(e["head_xy"]) for e in recorder.events if e["event"] == "docked"]
+    plot_replication_paths(
+        {n: np.array(p) for n, p in recorder.paths.items()},
+        recorder.colours,
+        dispensers,
+        docks,
+        f"centre-of-mass paths ({sensing} sensing)",
+        figures / "paths.png",
+    )
+    plot_stage_distance(
+        rollouts,
+        {s: v for s, v in reference.FORWARD_BY_STAGE.items() if s <= stages},
+        "forward distance per stage (fig. 5.6 analogue)",
+        figures / "stage_distance.png",
+    )
+    if summary["generations"] > 1:
+        times, counts = population_series(recorder.events, end)
+        plot_population(times, counts, "population over time", figures / "population.png")
+
+
+def replication_outcome(
+    scene: Any, digests: dict[str, str], recorder: Any, sensing: str, trained_from_m: float | None
+) -> dict[str, Any]:
+    """What the run came to: outcome, organisms and their genomes, modules, eye."""
+    events = recorder.events
+    rules = scene.rules
+    alive = [o.name for o in scene.organisms]
+    final = {o.name: o.modules for o in scene.organisms}
+    return {
+        "outcome": "failed" if rules.failure else "completed",
+        "failure": rules.failure,
+        "organisms": {
+            "final": final,
+            "count": len(final),
+            "genome_sha256": {n: digests[n] for n in alive},
+            "identical_genomes": len({digests[n] for n in alive}) <= 1,
+            "parents": rules.parent_of,
+        },
+        "factory": {
+            "dispensers": [d.__dict__ for d in rules.factory.specs],
+            "modules_taken": sum(e["event"] == "docked" for e in events),
+            "left": rules.factory.remaining,
+        },
+        "detections": {"by": sensing, "count": sum(e["event"] == "detected" for e in events)},
+        "snapshots": snapshot_agreement(recorder.snapshots, trained_from_m),
+        "stages_table": rules.finished,
+    }

@@ -27,8 +27,30 @@ from selfrep_cli.errors import UserError
 class Feedback(StrEnum):
     """What the brain's delay line is fed: its own outputs, or the joint angles read."""
 
-    COMMANDED = "commanded"
-    MEASURED = "measured"
+    commanded = "commanded"
+    measured = "measured"
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """The robot server's loop (`controller.*`): every job that drives a body reads it."""
+
+    # Seconds per iteration (one control tick of the robot server).
+    tick: float = 0.1
+    feedback: Feedback = Feedback.commanded
+    # Dispatch lag between consecutive servos, as a fraction of the wave's period;
+    # null = 1 / servos, the lag that makes forward and backward mirror images (for two
+    # servos, which are mirror images at any lag, the thesis's quarter period).
+    lag_periods: float | None = None
+
+    def tick_steps(self, dt: float) -> int:
+        return round(self.tick / dt)
+
+    def validate(self, dt: float) -> None:
+        if self.tick_steps(dt) < 1:
+            raise UserError(f"controller.tick must be at least one physics step ({dt:.4g} s)")
+        if self.lag_periods is not None and not 0 <= self.lag_periods <= 1:
+            raise UserError(f"controller.lag_periods must be in [0, 1], got {self.lag_periods}")
 
 
 @dataclass(frozen=True)
@@ -62,7 +84,7 @@ class CpgController:
         seed_window: np.ndarray,
         plan: DispatchPlan,
         tick_steps: int,
-        feedback: Feedback = Feedback.COMMANDED,
+        feedback: Feedback = Feedback.commanded,
     ) -> None:
         if tick_steps < 1:
             raise UserError("a control tick must last at least one physics step")
@@ -80,7 +102,7 @@ class CpgController:
 
     def _tick(self, joint_angles: Sequence[float]) -> None:
         source = self.history
-        if self.feedback == Feedback.MEASURED:
+        if self.feedback == Feedback.measured:
             if self.ticks > 0:
                 self.measured.append(list(joint_angles))
             source = self.measured
@@ -114,7 +136,7 @@ class CpgController:
         tick, with measured feedback), so commanded feedback costs no sensor read.
         """
         if step % self.tick_steps == 0:
-            self._tick(sense() if self.feedback == Feedback.MEASURED else ())
+            self._tick(sense() if self.feedback == Feedback.measured else ())
         return self.targets(step)
 
 
@@ -123,7 +145,7 @@ def gait_controller(
     order: tuple[int, ...],
     lag_periods: float,
     tick_steps: int,
-    feedback: Feedback = Feedback.COMMANDED,
+    feedback: Feedback = Feedback.commanded,
     seed: np.ndarray | None = None,
 ) -> CpgController:
     """The one way a brain becomes a running gait: dispatched in `order`, each servo

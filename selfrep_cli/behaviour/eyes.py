@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import StrEnum
 from typing import Protocol
 
 import numpy as np
@@ -24,6 +25,13 @@ from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory
+
+
+class Sensing(StrEnum):
+    """camera: the head camera and the classifier decide; oracle: true positions (tests)."""
+
+    camera = "camera"
+    oracle = "oracle"
 
 
 @dataclass(frozen=True)

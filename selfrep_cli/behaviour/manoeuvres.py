@@ -50,10 +50,10 @@ from selfrep_cli.signals import wave_from_dict
 
 
 class Behaviour(StrEnum):
-    FORWARD = "forward"
-    BACKWARD = "backward"
-    CLOCKWISE = "clockwise"
-    ANTICLOCKWISE = "anticlockwise"
+    forward = "forward"
+    backward = "backward"
+    clockwise = "clockwise"
+    anticlockwise = "anticlockwise"
 
 
 BEHAVIOURS = tuple(b.value for b in Behaviour)

@@ -75,7 +75,7 @@ class Organism:
     moves: Repertoire
     tick_steps: int = 24
     blend_steps: int = 0
-    feedback: Feedback = Feedback.COMMANDED
+    feedback: Feedback = Feedback.commanded
     # Its genome: the networks its moves are built from (copied to each half at fission).
     library: GenomeLibrary | None = None
     policy: ReplicationPolicy | None = None
@@ -159,11 +159,11 @@ class Organism:
     def wants(self, step: int) -> Wants:
         """What this organism needs its senses to read at physics step `step`."""
         joints = (
-            self.feedback == Feedback.MEASURED
+            self.feedback == Feedback.measured
             and self.controller is not None
             and (step - self.started) % self.tick_steps == 0
         )
-        if self.policy is None or self.memory.state not in (State.SCAN, State.HOME):
+        if self.policy is None or self.memory.state not in (State.scan, State.home):
             return Wants(joints=True) if joints else NOTHING
         look = step >= self.next_look
         glance = bool(self.glance_lead) and step == self.next_look - self.glance_lead

@@ -39,11 +39,11 @@ SPLIT_SERVO = 2  # the middle servo of five: two 3-module halves
 
 
 class State(StrEnum):
-    SCAN = "scan"
-    HOME = "home"
-    SPLIT = "split"
-    DEPART = "depart"
-    DONE = "done"
+    scan = "scan"
+    home = "home"
+    split = "split"
+    depart = "depart"
+    done = "done"
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,7 @@ class ReplicationSettings:
 class Memory:
     """What an organism remembers between decisions."""
 
-    state: State = State.SCAN
+    state: State = State.scan
     generation: int = 1
     # Born of fission, it knows a sibling is about: the flow cue then means "organism",
     # while alone its near things are the spare modules it homes on.
@@ -153,20 +153,20 @@ class ReplicationPolicy:
     def decide(self, memory: Memory, percept: Percept, t: float) -> Decision:
         """The decision at time `t` (s). Nothing is due without a snapshot, except the end
         of a departure; then the same memory comes back."""
-        if memory.state == State.DEPART:
+        if memory.state == State.depart:
             if t < memory.depart_until_s:
                 return Decision(memory)
             d = Decision(replace(memory))
             self._after_depart(d, percept)
             return d
         view = percept.view
-        if view is None or memory.state not in (State.SCAN, State.HOME):
+        if view is None or memory.state not in (State.scan, State.home):
             return Decision(memory)
         d = Decision(replace(memory), looked=True, seen=view.seen)
         m, s = d.memory, self.settings
         if view.near:
             m.last_near_s = t
-        if m.state == State.SCAN:
+        if m.state == State.scan:
             if view.seen:
                 d.event(
                     "detected",
@@ -217,7 +217,7 @@ class ReplicationPolicy:
         if stage > self.settings.stages:
             self._rest(d, f"completed stage {self.settings.stages}")
         elif modules >= FINAL_MODULES:
-            d.memory.state = State.SPLIT
+            d.memory.state = State.split
             d.event("waiting to split", servo=SPLIT_SERVO + 1)
         else:
             self._scan(d)
@@ -226,7 +226,7 @@ class ReplicationPolicy:
     def newborn(self, parent: Memory, t: float) -> Memory:
         """A half after fission: it walks away head first for `depart_s`."""
         return Memory(
-            state=State.DEPART,
+            state=State.depart,
             generation=parent.generation + 1,
             others_about=True,
             manoeuvre="forward",
@@ -243,8 +243,8 @@ class ReplicationPolicy:
     def _home(self, d: Decision, percept: Percept, t: float) -> None:
         m, view = d.memory, percept.view
         assert view is not None
-        if m.state != State.HOME:
-            m.state = State.HOME
+        if m.state != State.home:
+            m.state = State.home
             m.misses = 0
             d.event("homing")
         # The camera swings with the head; steer by the bearing from the body's heading,
@@ -277,7 +277,7 @@ class ReplicationPolicy:
 
     def _scan(self, d: Decision) -> None:
         m = d.memory
-        m.state = State.SCAN
+        m.state = State.scan
         m.misses = 0
         m.target_seen_s = -1e9  # a new search: whatever it sees first is the target
         d.event("scan started")
@@ -286,7 +286,7 @@ class ReplicationPolicy:
         d.look_in_s = self.settings.scan_turn_s
 
     def _rest(self, d: Decision, why: str) -> None:
-        d.memory.state = State.DONE
+        d.memory.state = State.done
         d.run("hold")
         d.event("rests", reason=why)
 

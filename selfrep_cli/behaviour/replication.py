@@ -13,11 +13,13 @@ events go out through the scene.
 from __future__ import annotations
 
 import copy
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from selfrep_cli.behaviour.eyes import Eye
 from selfrep_cli.behaviour.organism import Organism, repertoire
 from selfrep_cli.behaviour.policy import (
     FINAL_MODULES,
@@ -28,10 +30,13 @@ from selfrep_cli.behaviour.policy import (
     State,
 )
 from selfrep_cli.behaviour.scene import Scene
-from selfrep_cli.world.factory import Factory, Presented
+from selfrep_cli.body import BodyGenotype, ModuleGene
+from selfrep_cli.brain import GenomeLibrary
+from selfrep_cli.world import World
+from selfrep_cli.world.factory import Factory, FactorySettings, Presented
 from selfrep_cli.world.supervisor import dock_at_head, split
 
-__all__ = ["FINAL_MODULES", "Replication", "ReplicationSettings"]
+__all__ = ["FINAL_MODULES", "Replication", "ReplicationSettings", "ReplicationSetup"]
 
 
 @dataclass
@@ -74,7 +79,7 @@ class Replication:
 
     def done(self, scene: Scene) -> bool:
         return self.failure is not None or all(
-            o.memory.state == State.DONE for o in scene.organisms
+            o.memory.state == State.done for o in scene.organisms
         )
 
     def on_tick(self, scene: Scene) -> None:
@@ -85,7 +90,7 @@ class Replication:
             if entry.last_com is not None:
                 entry.walked_m += float(np.linalg.norm(com - entry.last_com))
             entry.last_com = com
-            if organism.memory.state not in (State.SCAN, State.HOME):
+            if organism.memory.state not in (State.scan, State.home):
                 continue
             spare = self.factory.touched_by(organism.body)
             if spare is not None:
@@ -94,7 +99,7 @@ class Replication:
     def watch(self, scene: Scene, organism: Organism) -> None:
         state = organism.memory.state
         entry = self.stages[organism.name]
-        if state in (State.SCAN, State.HOME, State.SPLIT) and (
+        if state in (State.scan, State.home, State.split) and (
             scene.time_s - entry.started_s > self.settings.stage_budget_s
         ):
             self.failure = (
@@ -103,7 +108,7 @@ class Replication:
                 f"while in {state}"
             )
             scene.emit(organism.name, "budget exhausted", stage=entry.stage, state=str(state))
-        if state == State.SPLIT:
+        if state == State.split:
             angle = organism.body.joint_angles()[SPLIT_SERVO]
             if abs(angle) < self.settings.split_tolerance:
                 self._split(scene, organism)
@@ -171,7 +176,7 @@ class Replication:
         scene.remove(parent)
         scene.emit(parent.name, "split", into=[f"{parent.name}.1", f"{parent.name}.2"])
         born = self.policy.newborn(parent.memory, scene.time_s)
-        parent.memory.state = State.DONE
+        parent.memory.state = State.done
 
         # The rear half is turned round (its head is the parent's tail): its servos are the
         # parent's last ones, in reverse, with their angles' signs flipped.
@@ -209,3 +214,46 @@ class Replication:
             scene.add(child)
             self.stages[child.name] = StageEntry(child.modules - 2, scene.time_s)
             self.parent_of[child.name] = parent.name
+
+
+@dataclass(frozen=True)
+class ReplicationSetup:
+    """Everything a replication scene is made of: the factory's layout, the first
+    organism's body and genome, its eye (made once the factory exists: the oracle reads
+    it), and the stage machine's settings."""
+
+    factory: FactorySettings
+    module: ModuleGene
+    start: BodyGenotype
+    library: GenomeLibrary
+    settings: ReplicationSettings
+    eye: Callable[[Factory], Eye]
+    lag_periods: float | None = None
+    blend_s: float = 0.5
+
+    def populate(self, scene: Scene, seed: int) -> None:
+        """The factory, the rules, the eye and the first organism, in an empty world."""
+        factory = Factory(scene.world, self.factory, self.module)
+        rules = Replication(factory, self.settings, self.lag_periods)
+        scene.rules, scene.eye = rules, self.eye(factory)
+        body = scene.world.add_body(self.start)
+        blend = max(1, round(self.blend_s / scene.world.physics.dt))
+        moves = repertoire(self.library, body.genotype.servo_count, self.lag_periods)
+        first = Organism(
+            "o1", body, moves, scene.tick_steps, blend_steps=blend, library=self.library
+        )
+        rules.start(scene, first)
+
+
+def replication_scene(
+    world: World,
+    setup: ReplicationSetup,
+    tick_steps: int,
+    on_event: Callable[[dict[str, Any]], None] | None = None,
+    seed: int = 0,
+) -> Scene:
+    """A replication, ready to run: `scene.run(scene.done)`; `scene.rules` is its
+    `Replication` (the ledger, the factory)."""
+    scene = Scene(world, tick_steps, populate=setup.populate, on_event=on_event)
+    scene.reset(seed)
+    return scene

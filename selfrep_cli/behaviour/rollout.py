@@ -15,12 +15,12 @@ import numpy as np
 
 from selfrep_cli.behaviour.controller import Feedback
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
-from selfrep_cli.behaviour.manoeuvres import ManoeuvrePlan
+from selfrep_cli.behaviour.manoeuvres import ManoeuvrePlan, manoeuvre_plan, mirror_lag_periods
 from selfrep_cli.behaviour.organism import Move, Organism
 from selfrep_cli.behaviour.scene import Scene, Watcher
 from selfrep_cli.body import BodyGenotype
 from selfrep_cli.body.kinematics import centre_of_mass, heading_of
-from selfrep_cli.brain import Brain
+from selfrep_cli.brain import Brain, GenomeLibrary
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 
@@ -35,7 +35,7 @@ class RolloutSpec:
     lag_periods: float  # dispatch lag between consecutive servos, in wave periods
     tick_steps: int  # physics steps per iteration (one control tick)
     iterations: int
-    feedback: Feedback = Feedback.COMMANDED
+    feedback: Feedback = Feedback.commanded
     sample_every: int = 8  # physics steps between samples of the body (30 Hz at 1/240 s)
 
     @property
@@ -161,3 +161,46 @@ def rollout(
     )
     period_ticks = genome.period_ticks()
     return Rollout(trace, metrics, period_ticks, spec.lag_periods * period_ticks)
+
+
+def stage_walks(
+    libraries: dict[str, GenomeLibrary],
+    stages: int,
+    chain: Callable[[int], BodyGenotype],
+    physics: PhysicsSettings,
+    friction: FrictionModel,
+    lag_periods: float | None,
+    tick_steps: int,
+    sample_every: int,
+    iterations: int = 100,
+) -> list[dict]:
+    """Each stage's brains on their body, alone, from rest: forward and the anticlockwise
+    turn, the same rollout as `selfrep manoeuvre` (forward distance per stage is the
+    thesis's fig. 5.6). `chain(modules)` is the stage's body."""
+    rows = []
+    for growth, library in libraries.items():
+        for stage in range(1, stages + 1):
+            servos = stage + 1
+            brains = library.brains(servos)
+            row: dict = {"growth": growth, "stage": stage, "modules": servos + 1}
+            for behaviour in ("forward", "anticlockwise"):
+                spec = RolloutSpec(
+                    chain(servos + 1),
+                    physics,
+                    friction,
+                    manoeuvre_plan("forward", servos),
+                    mirror_lag_periods(servos, lag_periods),
+                    tick_steps,
+                    iterations,
+                    sample_every=sample_every,
+                )
+                m = rollout(spec, brains[behaviour]).metrics
+                if behaviour == "forward":
+                    row["distance_per_100_iterations_m"] = m["progress_per_100_iterations_m"]
+                    row["forward_lateral_drift_m"] = m["lateral_drift_m"]
+                else:
+                    row["turn_per_100_iterations_deg"] = m["heading_change_per_100_iterations_deg"]
+                    row["turn_com_travel_m"] = m["displacement_m"]
+            row["composition"] = {b: [p.name for p in brain.parts] for b, brain in brains.items()}
+            rows.append(row)
+    return rows

@@ -23,6 +23,7 @@ _NEEDS_TORCH = {
     "train_genome": "selfrep_cli.brain.make_genome",
     "untrained_genome": "selfrep_cli.brain.make_genome",
     "select_genome": "selfrep_cli.brain.make_genome",
+    "train_subnets": "selfrep_cli.brain.make_genome",
 }
 
 
@@ -56,5 +57,6 @@ __all__ = [
     "select_genome",
     "train_genome",
     "train_network",
+    "train_subnets",
     "untrained_genome",
 ]

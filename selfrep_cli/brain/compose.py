@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any, Protocol
 
 import numpy as np
@@ -100,7 +101,14 @@ class ComposedBrain:
         return self.parts[0].genome.period_ticks()
 
 
-GROWTH = ("compose", "retrain")
+class Growth(StrEnum):
+    """compose: eq. 4.2 from 2- and 3-servo sub-networks; retrain: a whole network per stage."""
+
+    compose = "compose"
+    retrain = "retrain"
+
+
+GROWTH = tuple(g.value for g in Growth)
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ import numpy as np
 
 from selfrep_cli.brain.freerun import free_run
 from selfrep_cli.brain.genome import Genome
-from selfrep_cli.signals import WaveSpec, fundamental_period, generate
+from selfrep_cli.signals import WaveSpec, fundamental_period, generate, wave_from_dict
 from selfrep_cli.signals.oscillation import (
     OscillationReport,
     compare_to_target,
@@ -78,3 +78,17 @@ def judge_free_run(
         measure_oscillation(generated, servo_limit=limit),
         measure_oscillation(target, servo_limit=limit),
     )
+
+
+def free_run_verdict(genome: Genome) -> tuple[dict[str, Any], FreeRunJudgement]:
+    """The genome alone, closed loop, against its training wave: the report with the
+    verdict in words, and the judgement (its trajectories) for the figure."""
+    judged = judge_free_run(genome, wave_from_dict(genome.signal), JUDGE_PERIODS)
+    report = judged.report()
+    if report["holds_the_trained_wave"]:
+        words = "still the trained wave"
+    elif report["verdict"] == "sustained":
+        words = "another cycle than the trained wave"
+    else:
+        words = f"no oscillation ({report['verdict'].replace('_', ' ')})"
+    return {**report, "in_words": words}, judged

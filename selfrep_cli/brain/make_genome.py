@@ -155,3 +155,18 @@ def select_genome(
         if judged.holds_the_wave:
             break
     return genome, tried
+
+
+def train_subnets(
+    recipes: dict[str, GenomeRecipe], attempts: int
+) -> tuple[dict[str, Genome], dict[str, list[dict[str, Any]]]]:
+    """Every sub-network of `recipes`, each trained until it holds its wave closed loop
+    (as manoeuvre's genomes are); also every attempt's report, by name."""
+    from selfrep_cli.terminal import progress_bar
+
+    genomes, tried = {}, {}
+    with progress_bar("train the sub-networks", len(recipes)) as advance:
+        for name, recipe in recipes.items():
+            genomes[name], tried[name] = select_genome(recipe, attempts)
+            advance(1)
+    return genomes, tried

@@ -8,18 +8,29 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from enum import StrEnum
 
 from selfrep_cli.brain.ftdnn import FtdnnTopology
 from selfrep_cli.brain.lrn import LrnTopology
 from selfrep_cli.errors import UserError
 from selfrep_cli.signals import WaveSpec, wave_to_dict
 
-METHODS = ("lm", "br", "adam", "lbfgs")
+
+class TrainMethod(StrEnum):
+    """Levenberg–Marquardt, Bayesian regularisation, Adam or L-BFGS."""
+
+    lm = "lm"
+    br = "br"
+    adam = "adam"
+    lbfgs = "lbfgs"
+
+
+METHODS = tuple(m.value for m in TrainMethod)
 
 
 @dataclass(frozen=True)
 class TrainSettings:
-    method: str = "lm"
+    method: TrainMethod = TrainMethod.lm
     epochs: int = 200
     lr: float = 0.01
     mu: float = 1e-3

@@ -21,11 +21,11 @@ import hydra
 from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
+from selfrep_cli.config import schema
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs import schema
 
 Task = Callable[[DictConfig], Any]
 Validator = Callable[[DictConfig], Any]
@@ -87,20 +87,32 @@ def sweep_points(overrides: list[str]) -> list[list[str]]:
     return [list(point) for point in itertools.product(*choices)]
 
 
+def _key(override: str) -> str:
+    return override.split("=", 1)[0].lstrip("+~")
+
+
 def validate_sweep(config_name: str, overrides: list[str], validate: Validator) -> None:
-    """Compose and validate every job of a sweep before the first one starts.
+    """Compose and validate every job of a sweep before the first one starts: the sweep
+    given on the command line and the one an experiment file defines
+    (`hydra.sweeper.params`; the command line wins for a key both set).
 
     A bad value in one job would otherwise stop the sweep halfway (and, under a parallel
     launcher, kill the jobs running beside it mid-log).
     """
-    points = sweep_points(overrides)
+    number = 0
     with initialize_config_dir(version_base="1.3", config_dir=str(config_dir())):
-        for number, point in enumerate(points):
-            cfg = compose(config_name, overrides=point)
-            try:
-                validate(cfg)
-            except UserError as exc:
-                raise UserError(f"sweep job #{number} ({' '.join(point)}): {exc}") from None
+        for point in sweep_points(overrides):
+            composed = compose(config_name, overrides=point, return_hydra_config=True)
+            params = OmegaConf.select(composed, "hydra.sweeper.params") or {}
+            given = {_key(o) for o in point}
+            extra = [f"{k}={v}" for k, v in params.items() if k not in given]
+            for job in sweep_points(point + extra):
+                cfg = compose(config_name, overrides=job)
+                try:
+                    validate(cfg)
+                except UserError as exc:
+                    raise UserError(f"sweep job #{number} ({' '.join(job)}): {exc}") from None
+                number += 1
 
 
 def run_hydra(

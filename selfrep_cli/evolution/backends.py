@@ -24,6 +24,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any, Protocol
 
 import numpy as np
@@ -34,7 +35,16 @@ from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.world import World
 
-BACKENDS = ("serial", "local", "ray")
+
+class Backend(StrEnum):
+    """Where candidates are scored: in this process, a local pool, or Ray."""
+
+    serial = "serial"
+    local = "local"
+    ray = "ray"
+
+
+BACKENDS = tuple(b.value for b in Backend)
 
 
 @dataclass(frozen=True)

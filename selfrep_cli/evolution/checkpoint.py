@@ -9,13 +9,16 @@ checkpoints your own runs wrote.
 
 from __future__ import annotations
 
+import math
 import os
 import pickle
+import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.brain import Genome
 from selfrep_cli.errors import UserError
@@ -92,3 +95,70 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
         AttributeError,
     ) as exc:
         raise UserError(f"checkpoint {path} is unreadable: {exc}") from None
+
+
+def config_yaml(cfg: DictConfig) -> str:
+    """The resolved config that a checkpoint must match on resume."""
+    plain = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
+    plain.pop("resume", None)
+    return OmegaConf.to_yaml(OmegaConf.create(plain))
+
+
+def resumed_state(run_dir: Path, cfg: DictConfig) -> EvolutionState:
+    state = load_checkpoint(run_dir)
+    if state.config_yaml != config_yaml(cfg):
+        raise UserError(
+            f"{run_dir}: the config differs from the one its checkpoint was written under "
+            f"(resume takes no overrides; the selfrep version may have changed)"
+        )
+    return state
+
+
+def keep_interrupted_log(run_dir: Path) -> str | None:
+    """A stopped run's log has no footer; keep it beside the new one rather than lose it."""
+    log = run_dir / "log.mcap"
+    if not log.exists():
+        return None
+    k = 1
+    while (run_dir / f"log.interrupted-{k}.mcap").exists():
+        k += 1
+    kept = run_dir / f"log.interrupted-{k}.mcap"
+    shutil.move(log, kept)
+    return kept.name
+
+
+def resume_overrides(run_dir: Path, extra: list[str]) -> list[str]:
+    """The overrides a stopped evolve run was started with, to run it again in place."""
+    if extra:
+        raise UserError(
+            f"--resume continues a run with the config it started with; drop {' '.join(extra)}"
+        )
+    if not run_dir.is_dir():
+        raise UserError(f"--resume {run_dir}: no such directory")
+    saved, hydra_yaml = run_dir / ".hydra" / "overrides.yaml", run_dir / ".hydra" / "hydra.yaml"
+    if not saved.is_file() or not hydra_yaml.is_file():
+        raise UserError(f"--resume {run_dir}: not a run directory (it has no .hydra/)")
+    try:
+        job = OmegaConf.select(OmegaConf.load(hydra_yaml), "hydra.job.name")
+        previous = [str(o) for o in OmegaConf.load(saved)]
+    except Exception as exc:  # a hand-edited or truncated YAML file
+        raise UserError(f"--resume {run_dir}: unreadable .hydra/ files: {exc}") from None
+    if job != "evolve":
+        raise UserError(f"--resume {run_dir}: a {job} run, not an evolve run")
+    if not (run_dir / FILE_NAME).is_file():
+        raise UserError(
+            f"--resume {run_dir}: it stopped before its first checkpoint (while training its "
+            f"starting genome); start it again instead"
+        )
+    kept = [o for o in previous if not o.startswith("resume=")]
+    where = "'" + str(run_dir.resolve()).replace("\\", "\\\\").replace("'", "\\'") + "'"
+    return [*kept, f"resume={where}", f"hydra.run.dir={where}"]
+
+
+def fresh_state(
+    cfg: DictConfig, start: Genome, attempts: list[dict[str, Any]], strategy: CmaStrategy
+) -> EvolutionState:
+    """A new evolution from `start`, not yet scored (the loop scores it first)."""
+    x0 = start.flat_weights()
+    unscored = Best(x0, math.nan, {}, 0)
+    return EvolutionState(config_yaml(cfg), start, attempts, unscored, strategy, unscored)

@@ -21,13 +21,34 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 from selfrep_cli.errors import UserError
 
-KINDS = ("auto", "thesis", "signed", "turn", "spin")
+
+class FitnessKind(StrEnum):
+    """auto: signed for forward/backward, spin for the turns; thesis: eq. 4.1."""
+
+    auto = "auto"
+    thesis = "thesis"
+    signed = "signed"
+    turn = "turn"
+    spin = "spin"
+
+
+KINDS = tuple(k.value for k in FitnessKind)
 # β when the config leaves it unset: drift costs ten times progress, squared (a 5 % drift
 # then costs 2.5 % of the score); for turns, 1 cm of travel costs 0.1 rad (5.7°).
 DEFAULT_BETA = {"thesis": 1.0, "signed": 10.0, "turn": 10.0, "spin": 20.0}
+
+
+@dataclass(frozen=True)
+class FitnessSettings:
+    """`fitness.*`: the kind, α, and β (null = the kind's default, `DEFAULT_BETA`)."""
+
+    kind: FitnessKind = FitnessKind.auto
+    alpha: float = 1.0
+    beta: float | None = None
 
 
 @dataclass(frozen=True)

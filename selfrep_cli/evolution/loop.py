@@ -7,12 +7,15 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from selfrep_cli.evolution.backends import Evaluation, Evaluator
-from selfrep_cli.evolution.checkpoint import Best, EvolutionState
+from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
+from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
+from selfrep_cli.evolution.settings import EvolveSettings
+from selfrep_cli.terminal import progress_bar
 
 
 def generation_record(
@@ -76,3 +79,33 @@ def run_generations(
         )
         state.history.append(record)
         after_each(record)
+
+
+def evolve(
+    state: EvolutionState,
+    task: EvaluationTask,
+    settings: EvolveSettings,
+    run_dir: Path,
+    on_generation: Callable[[dict[str, Any]], None],
+) -> None:
+    """The evolution on the chosen back-end, each generation handed to `on_generation`
+    (the log) and checkpointed in `run_dir`; the wall time goes into `state.wall_s`."""
+    evaluator = make_evaluator(
+        str(settings.backend), task, settings.worker_count, settings.ray_address
+    )
+    clock, spent = time.perf_counter(), state.wall_s.get("evolution_s", 0.0)
+    try:
+        with progress_bar("evolve (generations)", settings.generations) as advance:
+            advance(state.generation)
+
+            def after_each(record: dict[str, Any] | None) -> None:
+                if record is not None:
+                    on_generation(record)
+                    advance(1)
+                state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
+                save_checkpoint(state, run_dir)
+
+            run_generations(state, evaluator, settings.generations, after_each)
+    finally:
+        evaluator.close()
+        state.wall_s["evolution_s"] = spent + time.perf_counter() - clock

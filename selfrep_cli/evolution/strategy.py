@@ -31,6 +31,10 @@ class SeededRandn:
 
 @dataclass(frozen=True)
 class StrategySettings:
+    """CMA-ES over the genome's weights (pycma): the population per generation and the
+    initial step size σ0, in weight units (small: "bounded stochasticity" around a
+    trained genome; from scratch a larger σ0 makes sense)."""
+
     population: int = 12
     sigma0: float = 0.01
     generations: int = 60

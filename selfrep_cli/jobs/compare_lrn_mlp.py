@@ -14,42 +14,33 @@ import math
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import nullcontext
 from dataclasses import dataclass, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 from omegaconf import DictConfig, OmegaConf
 
-from selfrep_cli.analysis.compare import comparison_table
-from selfrep_cli.analysis.figures import plot_compare_traces, plot_sustained_rates
+from selfrep_cli.analysis.compare import log_traces, write_outputs
 from selfrep_cli.analysis.floquet import cycle_stability
 from selfrep_cli.behaviour import ManoeuvrePlan, RolloutSpec, rollout
-from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import (
     FtdnnTopology,
-    Genome,
     GenomeRecipe,
     LrnTopology,
     judge_free_run,
     train_genome,
 )
+from selfrep_cli.config.parse import chain_genotype, parse_controller, parse_recipe, parse_world
+from selfrep_cli.config.schema import Dataset, Network
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import (
-    console,
-    progress_bar,
-    run_metadata,
-    start_run,
-    write_json,
-)
-from selfrep_cli.jobs.parts import parse_recipe
+from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.files import write_json
+from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.schemas import COMPARE_RESULT, COMPARE_TRACE
 from selfrep_cli.signals.oscillation import compare_to_target
-from selfrep_cli.world import FrictionModel, PhysicsSettings
+from selfrep_cli.terminal import progress_bar
 
 COMMAND = "compare-lrn-mlp"
-NETWORKS = ("ftdnn", "mlp", "lrn")
 # Datasets of the comparison: changes to the configured wave (signal.*).
 DATASETS: dict[str, dict[str, Any]] = {
     "single": {"servos": 1, "shape": "sine"},
@@ -59,7 +50,6 @@ DATASETS: dict[str, dict[str, Any]] = {
 }
 # Scaled outputs this close to ±1 count as saturated (the thesis's "settles at ±1").
 SATURATION = 0.95
-TICK_STEPS = 24  # 0.1 s iterations at 1/240 s, as manoeuvre's default
 
 
 @dataclass(frozen=True)
@@ -68,7 +58,7 @@ class Task:
     dataset: str
     seed: int
     parts: GenomeRecipe
-    physics_iterations: int  # 0: no physics
+    drive: RolloutSpec | None  # the 4-module body a 3-servo controller drives; None: no physics
     keep_trace: bool  # the first seed's free run goes on the traces figure
 
 
@@ -88,20 +78,19 @@ def parse_compare(cfg: DictConfig) -> list[Task]:
     cmp = cfg.compare
     if cmp.seeds < 1:
         raise UserError(f"compare.seeds must be at least 1, got {cmp.seeds}")
-    for name, allowed, what in (
-        (cmp.networks, NETWORKS, "network"),
-        (cmp.datasets, tuple(DATASETS), "dataset"),
+    for chosen, allowed, what in (
+        (cmp.networks, Network, "network"),
+        (cmp.datasets, Dataset, "dataset"),
     ):
-        bad = [n for n in name if n not in allowed]
-        if bad or not name:
+        if not chosen:
             raise UserError(
-                f"compare.{what}s must name at least one of {', '.join(allowed)}; "
-                f"unknown: {', '.join(bad) or '(none given)'}"
+                f"compare.{what}s must name at least one of {', '.join(a.value for a in allowed)}"
             )
     if cmp.lrn_hidden < 1 or cmp.mlp_hidden < 1:
         raise UserError("compare.lrn_hidden and compare.mlp_hidden must be at least 1")
     if cmp.lrn_epochs < 1 or cmp.physics_iterations < 1 or cmp.workers < 1:
         raise UserError("compare.lrn_epochs, physics_iterations and workers must be ≥ 1")
+    drive = _drive_spec(cfg, cmp.physics_iterations)
     tasks = []
     for dataset in cmp.datasets:
         dcfg = OmegaConf.structured(OmegaConf.to_object(cfg))
@@ -112,7 +101,7 @@ def parse_compare(cfg: DictConfig) -> list[Task]:
         for network in cmp.networks:
             parts = _network_parts(base, network, cmp)
             for k in range(cmp.seeds):
-                physics = cmp.physics_iterations if cmp.physics and dataset == "travelling3" else 0
+                physics = drive if cmp.physics and dataset == Dataset.travelling3 else None
                 seed = cfg.train.seed + k
                 tasks.append(
                     Task(network, dataset, seed, replace(parts, seed=seed), physics, k == 0)
@@ -125,19 +114,20 @@ def parse_compare(cfg: DictConfig) -> list[Task]:
 IN_SERVO_ORDER = ManoeuvrePlan("forward", (0, 1, 2), (), 1.0, "servo order, no lag")
 
 
-def drive_forward(genome: Genome, iterations: int) -> float:
-    """Progress (m) of the 4-module body driven by a 3-servo controller for `iterations`."""
-    spec = RolloutSpec(
-        BodyGenotype.chain(4, ModuleGene(), ServoGene()),
-        PhysicsSettings(),
-        FrictionModel(),
+def _drive_spec(cfg: DictConfig, iterations: int) -> RolloutSpec:
+    """The configured 4-module body, world and controller tick, driven in servo order."""
+    physics, friction = parse_world(cfg)
+    _, tick_steps = parse_controller(cfg, physics)
+    return RolloutSpec(
+        chain_genotype(cfg, 4),
+        physics,
+        friction,
         IN_SERVO_ORDER,
         lag_periods=0.0,
-        tick_steps=TICK_STEPS,
+        tick_steps=tick_steps,
         iterations=iterations,
-        sample_every=TICK_STEPS,
+        sample_every=tick_steps,
     )
-    return rollout(spec, genome).metrics["progress_along_heading_m"]
 
 
 def run_task(task: Task) -> dict[str, Any]:
@@ -182,7 +172,9 @@ def run_task(task: Task) -> dict[str, Any]:
             else cycle_stability(genome, trajectory[: genome.topology.delays + 1]).verdict
         ),
         "distance_m": (
-            drive_forward(genome, task.physics_iterations) if task.physics_iterations else None
+            rollout(task.drive, genome).metrics["progress_along_heading_m"]
+            if task.drive is not None
+            else None
         ),
     }
     if task.keep_trace:
@@ -216,75 +208,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
                     )
                     advance(1)
         log_traces(log, results)
-        summary = write_outputs(cfg, run_dir, results, first_seed, log)
-    return summary
-
-
-def log_traces(log: RunLog, results: list[dict[str, Any]]) -> None:
-    """The first seed's free runs, one message per step (log time: step × 0.1 s)."""
-    for result in results:
-        trace = result.get("trace")
-        if trace is None:
-            continue
-        for step, (target, generated) in enumerate(
-            zip(trace["target"], trace["generated"], strict=True)
-        ):
-            log.log_json(
-                "/compare/trace",
-                {
-                    "network": result["network"],
-                    "dataset": result["dataset"],
-                    "step": step,
-                    "target": target,
-                    "generated": generated,
-                },
-                step * 0.1,
-            )
-
-
-def write_outputs(
-    cfg: DictConfig, run_dir: Path, results: list[dict[str, Any]], first_seed: int, log: RunLog
-) -> dict[str, Any]:
-    """Table, per-run CSV, figures and summary, each also attached to the log."""
-    figures = run_dir / "figures"
-    runs = pd.DataFrame([{k: v for k, v in r.items() if k != "trace"} for r in results])
-    runs.to_csv(run_dir / "runs.csv", index=False)
-    table = comparison_table(runs)
-    table.to_csv(run_dir / "table.csv", index=False)
-    markdown = table.to_markdown(index=False)
-    (run_dir / "table.md").write_text(markdown + "\n")
-    for dataset in cfg.compare.datasets:
-        traces = {
-            r["network"]: r["trace"] for r in results if r["dataset"] == dataset and "trace" in r
-        }
-        plot_compare_traces(dataset, traces, first_seed, figures / f"traces_{dataset}.png")
-    plot_sustained_rates(table, figures / "sustained_rate.png")
-    summary = {
-        "command": COMMAND,
-        "seeds": cfg.compare.seeds,
-        "networks": list(cfg.compare.networks),
-        "datasets": list(cfg.compare.datasets),
-        "rows": table.to_dict(orient="records"),
-        "files": {
-            "log": "log.mcap",
-            "table": "table.md",
-            "runs": "runs.csv",
-            "figures": sorted(p.name for p in figures.glob("*.png")),
-        },
-    }
+        summary = write_outputs(cfg.compare, run_dir, results, first_seed, log)
+    summary = {"command": COMMAND, **summary}
     write_json(run_dir / "summary.json", summary)
-    for path in [run_dir / "table.md", run_dir / "runs.csv", *sorted(figures.glob("*.png"))]:
-        media = "image/png" if path.suffix == ".png" else "text/plain"
-        log.attach(str(path.relative_to(run_dir)), media, path.read_bytes())
-    brief = [
-        "dataset",
-        "network",
-        "sustained",
-        "trained wave",
-        "fixed point",
-        "late/early amplitude",
-        "forward distance (m)",
-    ]
-    console.print(table[brief].to_string(index=False))
-    console.print(f"full table: {run_dir / 'table.md'}")
     return summary

@@ -27,8 +27,10 @@ from selfrep_cli.analysis.figures import (
     plot_report_networks,
 )
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import console, discard_unstarted_run, start_run, write_json
+from selfrep_cli.jobs.run import discard_unstarted_run, start_run
 from selfrep_cli.record import read_log
+from selfrep_cli.record.files import write_json
+from selfrep_cli.terminal import console
 
 COMMAND = "evaluate"
 RUNS = Path("runs")

@@ -10,235 +10,79 @@ same result.
 
 from __future__ import annotations
 
-import math
-import shutil
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
-from selfrep_cli.analysis.figures import plot_fitness_curve, plot_free_run, plot_paths
+from selfrep_cli.analysis.evolution import evolve_figures, print_evolve_report
 from selfrep_cli.behaviour import Rollout, rollout
-from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run
+from selfrep_cli.brain import Genome
+from selfrep_cli.brain.judge import free_run_verdict
+from selfrep_cli.config.parse import RolloutParts, parse_rollout
+from selfrep_cli.config.values import from_config
 from selfrep_cli.errors import UserError
-from selfrep_cli.evolution.backends import (
-    BACKENDS,
-    EvaluationTask,
-    default_workers,
-    make_evaluator,
-    require_ray,
-)
+from selfrep_cli.evolution.backends import EvaluationTask
 from selfrep_cli.evolution.checkpoint import (
-    Best,
     EvolutionState,
-    load_checkpoint,
-    save_checkpoint,
+    fresh_state,
+    keep_interrupted_log,
+    resume_overrides,
+    resumed_state,
 )
-from selfrep_cli.evolution.fitness import Fitness
-from selfrep_cli.evolution.loop import run_generations
-from selfrep_cli.evolution.strategy import CmaStrategy, StrategySettings
-from selfrep_cli.jobs.common import (
-    console,
-    from_config,
-    progress_bar,
-    run_metadata,
-    start_run,
-    write_json,
-)
-from selfrep_cli.jobs.parts import RolloutParts, parse_rollout
+from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
+from selfrep_cli.evolution.goals import UNITS, evolved_genome, goal, metrics_row
+from selfrep_cli.evolution.loop import evolve
+from selfrep_cli.evolution.settings import EvolveSettings, Start
+from selfrep_cli.evolution.strategy import CmaStrategy
+from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.files import write_json
+from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.organism import sample_logger
 from selfrep_cli.record.schemas import EVOLVE_GENERATION, EVOLVE_RESULT
 from selfrep_cli.record.training import loss_logger
-from selfrep_cli.signals import wave_from_dict
 
 COMMAND = "evolve"
-STARTS = ("trained", "scratch")
-UNITS = {"thesis": "m²", "signed": "m²", "turn": "rad", "spin": "rad"}
+__all__ = ["main", "parse_evolve", "resume_overrides"]
 
 
 @dataclass(frozen=True)
 class EvolveParts:
     rollout: RolloutParts
     fitness: Fitness
-    strategy: StrategySettings
-    start: str
-    backend: str
-    workers: int
-    ray_address: str | None
+    settings: EvolveSettings
     resume: bool
 
 
 def parse_evolve(cfg: DictConfig) -> EvolveParts:
     """Validate everything before any work; UserError names the bad value."""
     parts = parse_rollout(cfg)
-    e, f = cfg.evolve, cfg.fitness
+    f = from_config(FitnessSettings, cfg.fitness)
     fitness = Fitness.for_behaviour(f.kind, cfg.behaviour, f.alpha, f.beta)
-    strategy = from_config(StrategySettings, e)
-    strategy.validate()
-    if e.start not in STARTS:
-        raise UserError(f"evolve.start must be one of {', '.join(STARTS)}, got {e.start!r}")
-    if e.start == "scratch" and cfg.genome is not None:
+    settings = from_config(EvolveSettings, cfg.evolve)
+    settings.validate()
+    if settings.start == Start.scratch and cfg.genome is not None:
         raise UserError("evolve.start=scratch starts from initial weights; drop --genome")
-    if e.backend not in BACKENDS:
-        raise UserError(f"evolve.backend must be one of {', '.join(BACKENDS)}, got {e.backend!r}")
-    workers = default_workers() if e.workers is None else e.workers
-    if e.backend == "serial":
-        workers = 1
-    if not 1 <= workers <= 1024:
-        raise UserError(f"evolve.workers must be 1 to 1024, got {workers}")
-    if e.ray_address is not None and e.backend != "ray":
-        raise UserError("evolve.ray_address joins a Ray cluster: it needs evolve.backend=ray")
-    if e.backend == "ray":
-        require_ray(e.ray_address)
-    return EvolveParts(
-        parts, fitness, strategy, e.start, e.backend, workers, e.ray_address, cfg.resume is not None
-    )
+    return EvolveParts(parts, fitness, settings, cfg.resume is not None)
 
 
-def _config_yaml(cfg: DictConfig) -> str:
-    """The resolved config that a checkpoint must match on resume."""
-    plain = OmegaConf.to_container(cfg, resolve=True)
-    plain.pop("resume", None)
-    return OmegaConf.to_yaml(OmegaConf.create(plain))
-
-
-def _start_genome(parts: EvolveParts, log: RunLog) -> tuple[Genome, list[dict[str, Any]]]:
+def _start(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionState:
     from selfrep_cli.brain import select_genome, untrained_genome  # torch, only to train
 
     rp = parts.rollout
-    if rp.genome is not None:
-        return rp.genome, []
-    if parts.start == "scratch":
-        return untrained_genome(rp.recipe), []
-    return select_genome(rp.recipe, rp.genome_attempts, loss_logger(log, epoch_seconds=0.0))
-
-
-def _fresh_state(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionState:
-    start, attempts = _start_genome(parts, log)
-    x0 = start.flat_weights()
-    strategy = CmaStrategy(x0, parts.strategy, parts.rollout.seed)
-    unscored = Best(x0, math.nan, {}, 0)  # scored first thing in evolve()
-    return EvolutionState(_config_yaml(cfg), start, attempts, unscored, strategy, unscored)
-
-
-def _resumed_state(run_dir: Path, cfg: DictConfig) -> EvolutionState:
-    state = load_checkpoint(run_dir)
-    if state.config_yaml != _config_yaml(cfg):
-        raise UserError(
-            f"{run_dir}: the config differs from the one its checkpoint was written under "
-            f"(resume takes no overrides; the selfrep version may have changed)"
+    genome, attempts = rp.genome, []
+    if genome is None and parts.settings.start == Start.scratch:
+        genome = untrained_genome(rp.recipe)
+    elif genome is None:
+        genome, attempts = select_genome(
+            rp.recipe, rp.genome_attempts, loss_logger(log, epoch_seconds=0.0)
         )
-    return state
-
-
-def _keep_interrupted_log(run_dir: Path) -> str | None:
-    """A stopped run's log has no footer; keep it beside the new one rather than lose it."""
-    log = run_dir / "log.mcap"
-    if not log.exists():
-        return None
-    k = 1
-    while (run_dir / f"log.interrupted-{k}.mcap").exists():
-        k += 1
-    kept = run_dir / f"log.interrupted-{k}.mcap"
-    shutil.move(log, kept)
-    return kept.name
-
-
-def evolve(parts: EvolveParts, state: EvolutionState, run_dir: Path, log: RunLog) -> None:
-    """The evolution on the chosen back-end, each generation logged and checkpointed."""
-    task = EvaluationTask(parts.rollout.spec, state.start, parts.fitness)
-    evaluator = make_evaluator(parts.backend, task, parts.workers, parts.ray_address)
-    clock, spent = time.perf_counter(), state.wall_s.get("evolution_s", 0.0)
-    try:
-        with progress_bar("evolve (generations)", parts.strategy.generations) as advance:
-            advance(state.generation)
-
-            def after_each(record: dict[str, Any] | None) -> None:
-                if record is not None:
-                    log.log("/evolve/generation", record, 0.0)
-                    advance(1)
-                state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
-                save_checkpoint(state, run_dir)
-
-            run_generations(state, evaluator, parts.strategy.generations, after_each)
-    finally:
-        evaluator.close()
-        state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
-
-
-def _verdict(genome: Genome) -> dict[str, Any]:
-    judged = judge_free_run(genome, wave_from_dict(genome.signal), JUDGE_PERIODS)
-    report = judged.report()
-    if report["holds_the_trained_wave"]:
-        words = "still the trained wave"
-    elif report["verdict"] == "sustained":
-        words = "another cycle than the trained wave"
-    else:
-        words = f"no oscillation ({report['verdict'].replace('_', ' ')})"
-    return {**report, "in_words": words, "_judged": judged}
-
-
-def _evolved_genome(state: EvolutionState, parts: EvolveParts) -> Genome:
-    training = {
-        **state.start.training,
-        "evolved": {
-            "strategy": "CMA-ES (pycma)",
-            "fitness": parts.fitness.kind,
-            "formula": parts.fitness.formula,
-            "alpha": parts.fitness.alpha,
-            "beta": parts.fitness.beta,
-            "fitness_value": state.best.fitness,
-            "start_fitness": state.start_evaluation.fitness,
-            "generation_found": state.best.generation,
-            "generations": state.generation,
-            "population": parts.strategy.population,
-            "sigma0": parts.strategy.sigma0,
-            "seed": parts.rollout.seed,
-        },
-    }
-    return state.start.with_flat_weights(state.best.weights, training)
-
-
-def _metrics_row(metrics: dict[str, float]) -> dict[str, float]:
-    keys = (
-        "progress_per_100_iterations_m",
-        "displacement_per_100_iterations_m",
-        "lateral_drift_m",
-        "heading_change_per_100_iterations_deg",
-        "displacement_m",
-        "straightness",
-    )
-    return {k: metrics[k] for k in keys}
-
-
-def _goal(parts: EvolveParts, start: dict[str, float], best: dict[str, float]) -> dict[str, Any]:
-    """The issue's goal for the behaviour, judged on the replayed rollouts."""
-    if parts.fitness.kind in ("turn", "spin"):
-        turn = parts.fitness.direction * best["heading_change_per_100_iterations_deg"]
-        travel = best["displacement_per_100_iterations_m"]
-        return {
-            "goal": "≥ 90° per 100 iterations with the centre of mass moving < 5 cm in them",
-            "turn_per_100_iterations_deg": turn,
-            "centre_of_mass_travel_per_100_iterations_m": travel,
-            "met": bool(turn >= 90 and travel < 0.05),
-        }
-    d = parts.fitness.direction
-    ratio = (
-        best["progress_per_100_iterations_m"] / start["progress_per_100_iterations_m"]
-        if d * start["progress_per_100_iterations_m"] > 0
-        else None
-    )
-    drift_share = abs(best["lateral_drift_m"]) / max(abs(best["displacement_m"]), 1e-9)
-    return {
-        "goal": "≥ 3× the starting genome's distance per 100 iterations, drift < 5 % of it",
-        "distance_ratio": ratio,
-        "drift_share": drift_share,
-        "met": bool(ratio is not None and ratio >= 3 and drift_share < 0.05),
-    }
+    strategy = CmaStrategy(genome.flat_weights(), parts.settings, rp.seed)
+    return fresh_state(cfg, genome, attempts, strategy)
 
 
 def _replay(parts: EvolveParts, genome: Genome, log: RunLog | None) -> tuple[Rollout, float]:
@@ -255,25 +99,31 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     clock = time.perf_counter()
     interrupted_log = None
     if parts.resume:
-        state = _resumed_state(run_dir, cfg)
-        interrupted_log = _keep_interrupted_log(run_dir)
+        state = resumed_state(run_dir, cfg)
+        interrupted_log = keep_interrupted_log(run_dir)
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.rollout.seed)) as log:
         log.json_channel("/evolve/generation", EVOLVE_GENERATION)
         if parts.resume:
             for record in state.history:  # the new log holds the whole run
                 log.log("/evolve/generation", record, 0.0)
         else:
-            state = _fresh_state(parts, cfg, log)
+            state = _start(parts, cfg, log)
             state.start.save(run_dir / "start_genome.json")
             state.wall_s["training_s"] = time.perf_counter() - clock
-        evolve(parts, state, run_dir, log)
+        task = EvaluationTask(parts.rollout.spec, state.start, parts.fitness)
+        evolve(
+            state,
+            task,
+            parts.settings,
+            run_dir,
+            lambda record: log.log("/evolve/generation", record, 0.0),
+        )
         clock = time.perf_counter()
-        best = _evolved_genome(state, parts)
+        best = evolved_genome(state, parts.fitness, parts.settings, parts.rollout.seed)
         best.save(run_dir / "genome.json")
         start_replay, start_s = _replay(parts, state.start, None)
         best_replay, best_s = _replay(parts, best, log)
-        verdict = _verdict(best)
-        judged = verdict.pop("_judged")
+        verdict, judged = free_run_verdict(best)
         log.json_channel("/evolve/result", EVOLVE_RESULT)
         log.log(
             "/evolve/result",
@@ -287,76 +137,67 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             },
             best_replay.simulated_s,
         )
-    replay_s = start_s + best_s
-
     table = pd.DataFrame(state.history)
     table.to_csv(run_dir / "generations.csv", index=False)
-    units = UNITS[parts.fitness.kind]
-    behaviour = parts.rollout.spec.plan.behaviour
-    plot_fitness_curve(
-        table,
-        state.start_evaluation.fitness,
-        units,
-        f"CMA-ES, {behaviour}: fitness {parts.fitness.formula.split(',')[0]}",
-        run_dir / "figures" / "fitness.png",
-    )
-    plot_paths(
-        [
-            (
-                "starting genome",
-                start_replay.trace.array("com")[:, :2],
-                start_replay.trace.samples[-1].positions,
-            ),
-            (
-                "evolved genome",
-                best_replay.trace.array("com")[:, :2],
-                best_replay.trace.samples[-1].positions,
-            ),
-        ],
-        f"{behaviour}, {len(parts.rollout.spec.genotype.modules)} modules, "
-        f"{parts.rollout.spec.iterations} iterations",
-        run_dir / "figures" / "paths.png",
-    )
-    wave = replace(wave_from_dict(best.signal), noise=0.0)
-    plot_free_run(
-        judged.target,
-        judged.generated,
-        best.signal.get("dt", 0.1),
-        judged.period,
-        wave.servo_limit,
-        f"Evolved genome, closed loop, against its training wave: {verdict['in_words']}",
-        run_dir / "figures" / "freerun.png",
-    )
-    spec = parts.rollout.spec
+    summary = _summary(parts, state, run_dir, start_replay, best_replay, verdict)
+    summary["resumed"] = {"interrupted_log": interrupted_log} if parts.resume else None
+    replays = {"starting": start_replay, "evolved": best_replay}
+    evolve_figures(run_dir / "figures", table, summary, replays, best.signal, judged)
+    spec, evolution_s = parts.rollout.spec, state.wall_s["evolution_s"]
     simulated_s = state.evaluations * spec.iterations * spec.tick_s
-    evolution_s = state.wall_s["evolution_s"]
-    start_metrics = _metrics_row(start_replay.metrics)
-    best_metrics = _metrics_row(best_replay.metrics)
-    summary = {
+    summary["timing"] = {
+        "training_s": state.wall_s.get("training_s", 0.0),
+        "evolution_s": evolution_s,
+        "replay_s": start_s + best_s,
+        "writing_s": time.perf_counter() - clock - start_s - best_s,
+        "evaluations": state.evaluations,
+        "evaluations_per_s": state.evaluations / evolution_s if evolution_s else None,
+        "simulated_s": simulated_s,
+        "real_time_factor": simulated_s / evolution_s if evolution_s else None,
+    }
+    write_json(run_dir / "summary.json", summary)
+    print_evolve_report(summary)
+    return summary
+
+
+def _summary(
+    parts: EvolveParts,
+    state: EvolutionState,
+    run_dir: Path,
+    start_replay: Rollout,
+    best_replay: Rollout,
+    verdict: dict[str, Any],
+) -> dict[str, Any]:
+    spec, fitness, settings = parts.rollout.spec, parts.fitness, parts.settings
+    start_metrics, best_metrics = (
+        metrics_row(start_replay.metrics),
+        metrics_row(best_replay.metrics),
+    )
+    return {
         "command": COMMAND,
-        "behaviour": behaviour,
+        "behaviour": spec.plan.behaviour,
         "modules": len(spec.genotype.modules),
         "iterations": spec.iterations,
         "fitness": {
-            "kind": parts.fitness.kind,
-            "formula": parts.fitness.formula,
-            "units": units,
-            "alpha": parts.fitness.alpha,
-            "beta": parts.fitness.beta,
+            "kind": fitness.kind,
+            "formula": fitness.formula,
+            "units": UNITS[fitness.kind],
+            "alpha": fitness.alpha,
+            "beta": fitness.beta,
         },
         "strategy": {
             "name": "CMA-ES (pycma)",
-            "population": parts.strategy.population,
-            "sigma0": parts.strategy.sigma0,
+            "population": settings.population,
+            "sigma0": settings.sigma0,
             "generations": state.generation,
-            "start": parts.start,
+            "start": str(settings.start),
             "weights": int(state.start.flat_weights().size),
             "final_sigma": state.strategy.sigma,
         },
         "backend": {
-            "name": parts.backend,
-            "workers": parts.workers,
-            "ray_address": parts.ray_address,
+            "name": str(settings.backend),
+            "workers": settings.worker_count,
+            "ray_address": settings.ray_address,
         },
         "start": {
             "fitness": state.start_evaluation.fitness,
@@ -366,24 +207,13 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         },
         "evolved": {
             "fitness": state.best.fitness,
-            "replayed_fitness": parts.fitness.score(best_replay.metrics),
+            "replayed_fitness": fitness.score(best_replay.metrics),
             "generation_found": state.best.generation,
             "file": "genome.json",
             **best_metrics,
         },
-        "goal": _goal(parts, start_metrics, best_metrics),
+        "goal": goal(fitness, start_metrics, best_metrics),
         "evolved_free_run": verdict,
-        "timing": {
-            "training_s": state.wall_s.get("training_s", 0.0),
-            "evolution_s": evolution_s,
-            "replay_s": replay_s,
-            "writing_s": time.perf_counter() - clock - replay_s,
-            "evaluations": state.evaluations,
-            "evaluations_per_s": state.evaluations / evolution_s if evolution_s else None,
-            "simulated_s": simulated_s,
-            "real_time_factor": simulated_s / evolution_s if evolution_s else None,
-        },
-        "resumed": {"interrupted_log": interrupted_log} if parts.resume else None,
         "run_directory": str(run_dir),
         "files": {
             "genome": "genome.json",
@@ -394,38 +224,3 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             "figures": ["figures/fitness.png", "figures/paths.png", "figures/freerun.png"],
         },
     }
-    write_json(run_dir / "summary.json", summary)
-    print_report(summary)
-    return summary
-
-
-def print_report(summary: dict[str, Any]) -> None:
-    from rich.table import Table
-
-    s, e = summary["start"], summary["evolved"]
-    table = Table(
-        title=f"evolve {summary['behaviour']}, {summary['modules']} modules: "
-        f"{summary['strategy']['generations']} generations × {summary['strategy']['population']}"
-    )
-    for col in ("measure", "starting genome", "evolved"):
-        table.add_column(col, justify="right")
-    units = summary["fitness"]["units"]
-    table.add_row(f"fitness ({units})", f"{s['fitness']:+.4f}", f"{e['fitness']:+.4f}")
-    for label, key in (
-        ("progress / 100 it (m)", "progress_per_100_iterations_m"),
-        ("lateral drift (m)", "lateral_drift_m"),
-        ("heading change / 100 it (deg)", "heading_change_per_100_iterations_deg"),
-        ("centre-of-mass travel (m)", "displacement_m"),
-    ):
-        table.add_row(label, f"{s[key]:+.3f}", f"{e[key]:+.3f}")
-    console.print(table)
-    g = summary["goal"]
-    console.print(f"goal: {g['goal']}: {'met' if g['met'] else 'not met'}")
-    console.print(f"evolved genome alone, closed loop: {summary['evolved_free_run']['in_words']}")
-    t = summary["timing"]
-    console.print(
-        f"{t['evaluations']} rollouts in {t['evolution_s']:.1f} s on "
-        f"{summary['backend']['workers']} × {summary['backend']['name']} "
-        f"({t['evaluations_per_s']:.1f}/s, {t['real_time_factor']:.0f}× real time)"
-    )
-    console.print(f"run directory: {summary['run_directory']}")

@@ -17,46 +17,32 @@ from foxglove.channels import CompressedImageChannel
 from omegaconf import DictConfig
 from rich.table import Table
 
+from selfrep_cli import reference
 from selfrep_cli.analysis.figures import plot_path
 from selfrep_cli.behaviour import ManoeuvrePlan, Rollout, Scene, Watcher, rollout
 from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run
+from selfrep_cli.config.parse import RolloutParts, parse_rollout
+from selfrep_cli.config.values import from_config
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import (
-    console,
-    from_config,
-    live_server,
-    progress_bar,
-    run_metadata,
-    start_run,
-    write_json,
-)
-from selfrep_cli.jobs.parts import RolloutParts, parse_rollout
+from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.files import write_json
 from selfrep_cli.record.images import compressed_png
+from selfrep_cli.record.live import live_server
+from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.organism import sample_logger
 from selfrep_cli.record.training import loss_logger
 from selfrep_cli.signals import wave_from_dict
+from selfrep_cli.terminal import console, progress_bar
 from selfrep_cli.vision.camera import CameraSpec, head_pose, render
 
 COMMAND = "manoeuvre"
 
 # What the thesis reports per 100 iterations (§5.2–5.4), keyed by (behaviour, modules).
 THESIS = {
-    ("forward", 4): {
-        "metric": "displacement_per_100_iterations_m",
-        "value": 0.05,
-        "source": "§5.2: the stage-2 body covers 0.05 m in 100 iterations",
-    },
-    ("forward", 6): {
-        "metric": "displacement_per_100_iterations_m",
-        "value": 0.1,
-        "source": "§5.4: stage 4 covers about 0.1 m, double stage 2",
-    },
-    ("anticlockwise", 4): {
-        "metric": "heading_change_per_100_iterations_deg",
-        "value": 30.0,
-        "source": "§5.3: a sharp 30° turn in 100 iterations, the centre of mass nearly fixed",
-    },
+    ("forward", 4): ("displacement_per_100_iterations_m", reference.STAGE2_FORWARD),
+    ("forward", 6): ("displacement_per_100_iterations_m", reference.STAGE4_FORWARD),
+    ("anticlockwise", 4): ("heading_change_per_100_iterations_deg", reference.SHARP_TURN),
 }
 
 
@@ -135,10 +121,10 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
 
 
 def _thesis(parts: ManoeuvreParts, metrics: dict[str, float]) -> dict[str, Any] | None:
-    ref = THESIS.get((parts.behaviour, parts.modules))
-    if ref is None:
+    if (parts.behaviour, parts.modules) not in THESIS:
         return None
-    return {**ref, "ours": metrics[ref["metric"]]}
+    metric, ref = THESIS[(parts.behaviour, parts.modules)]
+    return {"metric": metric, "value": ref.value, "source": ref.source, "ours": metrics[metric]}
 
 
 def print_report(summary: dict[str, Any]) -> None:

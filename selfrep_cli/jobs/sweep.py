@@ -17,7 +17,7 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.figures import plot_sweep
-from selfrep_cli.jobs.common import console
+from selfrep_cli.terminal import console
 
 COLUMNS = {
     "displacement_per_100_iterations_m": "displacement / 100 it (m)",

@@ -20,12 +20,15 @@ from rich.table import Table
 from selfrep_cli.analysis.figures import plot_free_run, plot_mse_curve
 from selfrep_cli.analysis.floquet import cycle_stability
 from selfrep_cli.brain import EpochReport, Genome, GenomeRecipe, judge_free_run, train_genome
-from selfrep_cli.jobs.common import console, progress_bar, run_metadata, start_run, write_json
-from selfrep_cli.jobs.parts import parse_recipe
+from selfrep_cli.config.parse import parse_recipe
+from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.files import write_json
+from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.schemas import SERVO_ANGLES
 from selfrep_cli.record.training import loss_logger
 from selfrep_cli.signals.oscillation import OscillationReport, compare_to_target, tracking_error
+from selfrep_cli.terminal import console, progress_bar
 
 COMMAND = "train-cpg"
 # The (and the thesis comparison's) long horizon; shorter runs are flagged.

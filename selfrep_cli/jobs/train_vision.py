@@ -14,18 +14,14 @@ import foxglove.channels as fch
 from omegaconf import DictConfig
 
 from selfrep_cli.analysis.figures import plot_confusion, plot_vision_samples
-from selfrep_cli.jobs.common import (
-    console,
-    from_config,
-    progress_bar,
-    require_valid_numbers,
-    run_metadata,
-    start_run,
-    write_json,
-)
+from selfrep_cli.config.values import from_config, require_valid_numbers
+from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.files import write_json
 from selfrep_cli.record.images import compressed_png
+from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.schemas import VISION_SAMPLE
+from selfrep_cli.terminal import console, progress_bar
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.scenes import CLASSES
 from selfrep_cli.vision.training import TrainedVision, VisionTraining, train_vision

@@ -92,8 +92,8 @@ def observe(
 class ReplicationRecorder:
     """Everything replicate logs: scene, poses, joints, events and snapshots."""
 
-    def __init__(self, log: RunLog, factory: Factory, module: ModuleGene, camera_log: bool):
-        self.log, self.factory = log, factory
+    def __init__(self, log: RunLog, module: ModuleGene, camera_log: bool) -> None:
+        self.log = log
         self.scene = PopulationScene(log)
         self.colours: dict[str, tuple[float, float, float, float]] = {}
         self.known: set[str] = set()
@@ -127,7 +127,7 @@ class ReplicationRecorder:
             view = percept.view
             assert view is not None
             flow = percept.flow
-            truth = observe(scene, self.factory, organism, percept, frame)
+            truth = observe(scene, scene.rules.factory, organism, percept, frame)
             record = {
                 "time_s": scene.time_s,
                 "organism": organism.name,
@@ -185,7 +185,7 @@ class ReplicationRecorder:
                 {"angle": o.body.joint_angles(), "target": list(o.last_targets)},
                 t,
             )
-        for spare in self.factory.presented.values():
+        for spare in scene.rules.factory.presented.values():
             orn = _yaw_quaternion(spare.yaw)
             entities.append(EntityPose(spare.name, self.spare_shape, [list(spare.position)], [orn]))
             alive.add(spare.name)

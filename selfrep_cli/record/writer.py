@@ -7,6 +7,7 @@ Ctrl-C included: a run that is stopped still leaves a readable, indexed log.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
 from typing import Any
@@ -14,9 +15,29 @@ from typing import Any
 import foxglove
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
+from selfrep_cli.errors import UserError
 from selfrep_cli.record.schemas import JsonSchema
 
 NANOSECONDS = 1_000_000_000
+MIN_RECORD_HZ = 30.0
+
+
+@dataclass(frozen=True)
+class RecordSettings:
+    """How often the 3D scene, pose and joint channels are logged (`record.*`)."""
+
+    rate_hz: float = 30.0  # simulated Hz
+
+    def validate(self, dt: float) -> None:
+        if not MIN_RECORD_HZ <= self.rate_hz <= 1.0 / dt:
+            raise UserError(
+                f"record.rate_hz must be {MIN_RECORD_HZ:g} to {1.0 / dt:g} (the physics rate), "
+                f"got {self.rate_hz}"
+            )
+
+    def sample_every(self, dt: float) -> int:
+        """Physics steps between samples."""
+        return max(1, round(1.0 / (self.rate_hz * dt)))
 
 
 class RunLog:

@@ -8,12 +8,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 import numpy as np
 
 from selfrep_cli.errors import UserError
 
-SHAPES = ("sine", "mixture")
+
+class Shape(StrEnum):
+    """A sine, or the eq. 5.1 mixture."""
+
+    sine = "sine"
+    mixture = "mixture"
+
+
+SHAPES = tuple(s.value for s in Shape)
 # eq. 5.1: F = 1/3·sin(2πX/5) + 2/3·cos(2πX/12) repeats every X = lcm(5, 12) = 60.
 _MIXTURE_PERIOD_X = 60.0
 
@@ -37,7 +46,7 @@ class WaveSpec:
     """
 
     servos: int = 2
-    shape: str = "sine"
+    shape: Shape = Shape.sine
     amplitude: float = 0.4
     period: float = 24.0
     lag: float = 6.0

@@ -6,12 +6,14 @@ Features are standardised first; a small ridge on each covariance keeps it inver
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from selfrep_cli.errors import UserError
+from selfrep_cli.vision.features import FEATURE_NAMES
 
 FORMAT = "selfrep-vision-classifier"
 
@@ -24,6 +26,9 @@ class GaussianBayes:
     prior: np.ndarray  # (C,)
     centre: np.ndarray  # (D,) standardisation
     scale: np.ndarray  # (D,)
+    # The settings it was trained under (camera, threshold, features, module): a job that
+    # loads it refuses to run it under others (`check_made_with`).
+    made_with: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
     def fit(cls, x: np.ndarray, labels: list[str], ridge: float = 1e-3) -> GaussianBayes:
@@ -75,6 +80,7 @@ class GaussianBayes:
             "prior": self.prior.tolist(),
             "centre": self.centre.tolist(),
             "scale": self.scale.tolist(),
+            "made_with": self.made_with,
         }
         path.write_text(json.dumps(doc) + "\n")
 
@@ -92,6 +98,7 @@ def load_classifier(path: str | Path) -> GaussianBayes:
             np.asarray(doc["prior"], float),
             np.asarray(doc["centre"], float),
             np.asarray(doc["scale"], float),
+            dict(doc.get("made_with") or {}),
         )
     except FileNotFoundError:
         raise UserError(f"classifier file {path} does not exist") from None
@@ -105,3 +112,34 @@ def load_classifier(path: str | Path) -> GaussianBayes:
         AttributeError,
     ) as exc:
         raise UserError(f"classifier file {path} is unreadable: {exc}") from None
+
+
+def load_module_classifier(path: str | Path, expected: dict[str, Any]) -> GaussianBayes:
+    """A classifier an organism can see spare modules with, trained under the settings
+    `expected` (`check_made_with`)."""
+    model = load_classifier(path)
+    if "module" not in model.classes:
+        raise UserError(f"classifier {path} has no 'module' class (it has {model.classes})")
+    if model.mean.shape[1] != len(FEATURE_NAMES):
+        raise UserError(
+            f"classifier {path} takes {model.mean.shape[1]} features; this pipeline makes "
+            f"{len(FEATURE_NAMES)} (train one with selfrep train-vision)"
+        )
+    check_made_with(model, expected, path)
+    return model
+
+
+def check_made_with(model: GaussianBayes, expected: dict[str, Any], path: str | Path) -> None:
+    """Refuse a classifier trained under other settings than the run's, naming the first
+    that differs: it would judge every snapshot by features it was not fitted on."""
+    if not model.made_with:
+        raise UserError(
+            f"classifier {path} records no settings it was trained under; train one with "
+            f"selfrep train-vision"
+        )
+    for key, value in expected.items():
+        if model.made_with.get(key) != value:
+            raise UserError(
+                f"classifier {path} was trained with {key}={model.made_with.get(key)}; this run "
+                f"has {key}={value} (train one with these settings, or set them to match)"
+            )

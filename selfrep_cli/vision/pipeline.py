@@ -8,14 +8,16 @@ snapshot taken during a run is judged exactly as a training view was.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from selfrep_cli.body import ModuleGene
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.features import EMPTY, region_features
-from selfrep_cli.vision.segment import greyscale, largest_region, segment
+from selfrep_cli.vision.segment import Threshold, greyscale, largest_region, segment
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,7 @@ class Detector:
 
     classifier: GaussianBayes
     camera: CameraSpec
-    threshold: str = "below-background"
+    threshold: str = Threshold.below_background
     confidence: float = 0.8  # posterior of "module" needed to call it seen
     # The region's shape moments are scale-invariant, so a chain of modules seen obliquely
     # can pass for one; its width where it meets the floor cannot. A region wider than
@@ -83,6 +85,27 @@ class Detector:
     # is the camera's height above the floor.
     max_width: float | None = None
     lens_height: float = 0.06
+
+    @classmethod
+    def for_module(
+        cls,
+        classifier: GaussianBayes,
+        camera: CameraSpec,
+        module: ModuleGene,
+        width_margin: float | None,
+        threshold: str = Threshold.below_background,
+    ) -> Detector:
+        """The eye of an organism made of `module`s, with the width test sized to that
+        module: the widest a lying module can look is its side's diagonal; the lens sits on
+        the head's top."""
+        widest = math.hypot(module.length, 2 * module.radius)
+        return cls(
+            classifier,
+            camera,
+            threshold,
+            max_width=None if width_margin is None else width_margin * widest,
+            lens_height=2 * module.radius,
+        )
 
     def detect(self, rgb: np.ndarray) -> Detection:
         view = look(rgb, self.camera, self.threshold)

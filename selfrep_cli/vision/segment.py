@@ -9,12 +9,23 @@ Otsu and adaptive thresholding are there to show the difference.
 
 from __future__ import annotations
 
+from enum import StrEnum
+
 import cv2
 import numpy as np
 
 from selfrep_cli.errors import UserError
 
-THRESHOLDS = ("below-background", "otsu", "adaptive")
+
+class Threshold(StrEnum):
+    """How a snapshot's grey levels are split into objects and background."""
+
+    below_background = "below_background"
+    otsu = "otsu"
+    adaptive = "adaptive"
+
+
+THRESHOLDS = tuple(t.value for t in Threshold)
 
 
 def smoothed_histogram(grey: np.ndarray, sigma: float = 3.0) -> np.ndarray:
@@ -50,9 +61,9 @@ def below_background_threshold(grey: np.ndarray, sigma: float = 3.0, share: floa
     return max(level - 1, 0)
 
 
-def segment(grey: np.ndarray, method: str = "below-background") -> np.ndarray:
+def segment(grey: np.ndarray, method: str = Threshold.below_background) -> np.ndarray:
     """Binary mask (uint8 0/1) of pixels taken as object."""
-    if method == "below-background":
+    if method == Threshold.below_background:
         return (grey <= below_background_threshold(grey)).astype(np.uint8)
     if method == "otsu":
         _, mask = cv2.threshold(grey, 0, 1, cv2.THRESH_BINARY_INV + cv2.THRESH_OTSU)

@@ -16,18 +16,20 @@ import numpy as np
 
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.errors import UserError
+from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
+from selfrep_cli.vision.features import FEATURE_NAMES
 from selfrep_cli.vision.pipeline import look
 from selfrep_cli.vision.scenes import CLASSES, GROUPS, Scene, SceneMaker
-from selfrep_cli.vision.segment import THRESHOLDS
+from selfrep_cli.vision.segment import THRESHOLDS, Threshold
 
 ACCURACY_GOAL = 0.95  # module against the rest, held out
 
 
 @dataclass(frozen=True)
 class VisionTraining:
-    threshold: str = "below-background"
+    threshold: Threshold = Threshold.below_background
     scenes_per_class: int = 400
     held_out: float = 0.3
     ridge: float = 1e-3
@@ -120,6 +122,22 @@ class TrainedVision:
         }
 
 
+def made_with(
+    camera: CameraSpec, settings: VisionTraining, module: ModuleGene | None
+) -> dict[str, Any]:
+    """What a classifier depends on: the image (camera), the segmentation (threshold), the
+    feature vector, and the module it learnt to see."""
+    return {
+        "camera": {"width": camera.width, "height": camera.height, "fov_deg": camera.fov_deg},
+        "threshold": str(settings.threshold),
+        "features": list(FEATURE_NAMES),
+        "module": {
+            "radius": (module or ModuleGene()).radius,
+            "length": (module or ModuleGene()).length,
+        },
+    }
+
+
 def train_vision(
     camera: CameraSpec,
     settings: VisionTraining,
@@ -128,6 +146,11 @@ def train_vision(
     advance: Callable[[int], None] | None = None,
 ) -> TrainedVision:
     """Render `scenes_per_class` scenes of each class, hold out a share, fit, predict."""
+    if advance is None:  # a progress bar of its own
+        with progress_bar(
+            "train the eye (render scenes)", settings.scenes_per_class * len(CLASSES)
+        ) as bar:
+            return train_vision(camera, settings, seed, module, bar)
     rng = np.random.default_rng(seed)
     labels = [c for c in CLASSES for _ in range(settings.scenes_per_class)]
     order = rng.permutation(len(labels))
@@ -138,8 +161,7 @@ def train_vision(
     try:
         for i in order:
             seen.append(see(maker.scene(labels[i]), camera, settings.threshold))
-            if advance is not None:
-                advance(1)
+            advance(1)
     finally:
         maker.close()
     n_test = max(len(CLASSES), round(len(seen) * settings.held_out))
@@ -147,6 +169,7 @@ def train_vision(
     model = GaussianBayes.fit(
         np.array([s.features for s in train]), [s.scene.label for s in train], ridge=settings.ridge
     )
+    model.made_with = made_with(camera, settings, module)
     posterior = model.posterior(np.array([s.features for s in test]))
     predicted = [model.classes[k] for k in np.argmax(posterior, axis=1)]
     return TrainedVision(model, seen, test, predicted, posterior)

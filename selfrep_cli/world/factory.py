@@ -58,25 +58,42 @@ class Presented:
         return f"spare-{self.dispenser}-{self.serial}"
 
 
-class Factory:
-    def __init__(
-        self,
-        world: World,
-        dispensers: list[DispenserSpec],
-        module: ModuleGene,
-        clearance: float = 0.3,
-        tolerance: float = 0.005,
-    ) -> None:
-        if not dispensers:
+@dataclass(frozen=True)
+class FactorySettings:
+    """Where modules are presented and when (`factory=` layouts in conf/factory/)."""
+
+    dispensers: tuple[DispenserSpec, ...] = ()
+    # A dispenser presents its next module once no organism is this close to its spot (m).
+    clearance: float = 0.3
+    # Docking: the head's front half this close to a presented module (m).
+    touch_tolerance: float = 0.005
+
+    def __post_init__(self) -> None:
+        specs = tuple(
+            d if isinstance(d, DispenserSpec) else DispenserSpec(**d) for d in self.dispensers
+        )
+        object.__setattr__(self, "dispensers", specs)
+
+    def validate(self) -> None:
+        if not self.dispensers:
             raise UserError("factory.dispensers lists no dispenser")
-        for i, d in enumerate(dispensers):
+        for i, d in enumerate(self.dispensers):
             d.validate(i)
-        if sum(d.stock for d in dispensers) == 0:
+        if sum(d.stock for d in self.dispensers) == 0:
             raise UserError("the factory has no stock: every dispenser's stock is 0")
-        if not 0 < tolerance <= 0.05:
-            raise UserError(f"factory.touch_tolerance must be in (0, 0.05] m, got {tolerance}")
-        if clearance < 0:
-            raise UserError(f"factory.clearance must be ≥ 0 m, got {clearance}")
+        if not 0 < self.touch_tolerance <= 0.05:
+            raise UserError(
+                f"factory.touch_tolerance must be in (0, 0.05] m, got {self.touch_tolerance}"
+            )
+        if self.clearance < 0:
+            raise UserError(f"factory.clearance must be ≥ 0 m, got {self.clearance}")
+
+
+class Factory:
+    def __init__(self, world: World, settings: FactorySettings, module: ModuleGene) -> None:
+        settings.validate()
+        dispensers = list(settings.dispensers)
+        clearance, tolerance = settings.clearance, settings.touch_tolerance
         self.world = world
         self.specs = list(dispensers)
         self.module = module

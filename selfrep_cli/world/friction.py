@@ -27,18 +27,28 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from enum import StrEnum
 
 from selfrep_cli.body.build import BuiltBody
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
 
-FRICTION_MODELS = ("lateral", "anisotropic", "isotropic")
+
+class FrictionKind(StrEnum):
+    """How the ground pushes back on a module (the module docstring)."""
+
+    lateral = "lateral"
+    anisotropic = "anisotropic"
+    isotropic = "isotropic"
+
+
+FRICTION_MODELS = tuple(k.value for k in FrictionKind)
 GRAVITY = 9.81
 
 
 @dataclass(frozen=True)
 class FrictionModel:
-    model: str = "lateral"
+    model: FrictionKind = FrictionKind.lateral
     # Contact μ of the lateral model: low, so that the explicit force does the gripping.
     contact_mu: float = 0.02
     lateral_mu: float = 1.0

@@ -1,7 +1,8 @@
-"""Config → validated parts, for the pieces several jobs share.
+"""Config → validated room settings, for the pieces several jobs share.
 
 `parse_recipe` reads the signal, brain and train groups (how a genome is trained);
-`parse_rollout` reads the body, world, controller and behaviour (how a genome is driven),
+`parse_world`, `parse_controller` and `parse_record` the world, the controller loop and
+the log rate; `parse_rollout` the body and behaviour besides (how a genome is driven),
 and the genome given or the recipe to train one. train-cpg, manoeuvre, compare-lrn-mlp,
 evolve and replicate all parse these the same way, so a knob means one thing everywhere.
 """
@@ -13,12 +14,14 @@ from dataclasses import dataclass
 from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.behaviour import RolloutSpec, check_genome_fits, manoeuvre_plan
+from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
+from selfrep_cli.config.schema import RolloutConfig, SignalConfig
+from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
-from selfrep_cli.jobs.common import from_config, require_valid_numbers
-from selfrep_cli.jobs.schema import RolloutConfig, SignalConfig
+from selfrep_cli.record.writer import RecordSettings
 from selfrep_cli.signals import WaveSpec, fundamental_period
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 
@@ -26,7 +29,6 @@ MAX_PERIOD_STEPS = 10_000
 MAX_TRAIN_STEPS = 2_000_000
 MAX_ITERATIONS = 100_000
 MAX_PHYSICS_STEPS = 20_000_000
-MIN_RECORD_HZ = 30.0
 MAX_MODULES = 12  # a network per servo: beyond a dozen, training alone would take minutes
 
 
@@ -34,8 +36,6 @@ def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
     """The signal, brain and train groups as a validated recipe; UserError names a bad value."""
     require_valid_numbers(cfg)
     s, b, t = cfg.signal, cfg.brain, cfg.train
-    if b.kind != "ftdnn":
-        raise UserError(f"brain.kind must be ftdnn, got {b.kind!r}")
     wave = from_config(WaveSpec, s)
     wave.validate()
     topology = FtdnnTopology(servos=s.servos, delays=b.delays, hidden=b.hidden)
@@ -106,6 +106,20 @@ def parse_world(cfg: DictConfig) -> tuple[PhysicsSettings, FrictionModel]:
     return physics, friction
 
 
+def parse_controller(cfg: DictConfig, physics: PhysicsSettings) -> tuple[ControllerSettings, int]:
+    """The controller loop, and its tick in physics steps."""
+    controller = from_config(ControllerSettings, cfg.controller)
+    controller.validate(physics.dt)
+    return controller, controller.tick_steps(physics.dt)
+
+
+def parse_record(cfg: DictConfig, physics: PhysicsSettings) -> int:
+    """Physics steps between logged samples of the bodies."""
+    record = from_config(RecordSettings, cfg.record)
+    record.validate(physics.dt)
+    return record.sample_every(physics.dt)
+
+
 def parse_rollout(cfg: DictConfig) -> RolloutParts:
     """Validate the rollout knobs (a RolloutConfig) before any work; UserError names the
     bad value."""
@@ -116,28 +130,15 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
     servos = genotype.servo_count
     plan = manoeuvre_plan(cfg.behaviour, servos, cfg.pulse_servo)
     physics, friction = parse_world(cfg)
-    w = cfg.world
     if not 1 <= cfg.iterations <= MAX_ITERATIONS:
         raise UserError(f"iterations must be 1 to {MAX_ITERATIONS}, got {cfg.iterations}")
-    c = cfg.controller
-    tick_steps = round(c.tick / w.dt)
-    if tick_steps < 1:
-        raise UserError(f"controller.tick must be at least one physics step ({w.dt:.4g} s)")
-    if c.feedback not in ("commanded", "measured"):
-        raise UserError(f"controller.feedback must be commanded or measured, got {c.feedback!r}")
-    lag_periods = mirror_lag_periods(servos, c.lag_periods)
-    if not 0 <= lag_periods <= 1:
-        raise UserError(f"controller.lag_periods must be in [0, 1], got {lag_periods}")
-    if not MIN_RECORD_HZ <= cfg.record.rate_hz <= 1.0 / w.dt:
-        raise UserError(
-            f"record.rate_hz must be {MIN_RECORD_HZ:g} to {1.0 / w.dt:g} (the physics rate), "
-            f"got {cfg.record.rate_hz}"
-        )
+    controller, tick_steps = parse_controller(cfg, physics)
+    lag_periods = mirror_lag_periods(servos, controller.lag_periods)
+    sample_every = parse_record(cfg, physics)
     if cfg.iterations * tick_steps > MAX_PHYSICS_STEPS:
         raise UserError(
             f"iterations × controller.tick asks for more than {MAX_PHYSICS_STEPS} physics steps"
         )
-    sample_every = max(1, round(1.0 / (cfg.record.rate_hz * w.dt)))
     if not 1 <= cfg.genome_attempts <= 50:
         raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
@@ -151,7 +152,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
         lag_periods,
         tick_steps,
         cfg.iterations,
-        c.feedback,
+        controller.feedback,
         sample_every,
     )
 

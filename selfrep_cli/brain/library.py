@@ -1,0 +1,144 @@
+"""An organism's genome library: which sub-networks a replication needs, how each is
+trained, and reading a directory of them (`replicate --genomes DIR`).
+
+Names are `<behaviour>-<servos>`: `forward-2`, `forward-3`, `anticlockwise-2`,
+`anticlockwise-3` for eq. 4.2's composition (`compose`), or `forward-N` and
+`anticlockwise-N` per servo count (`retrain`). Clockwise is always the mirror image.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from selfrep_cli.brain.compose import GenomeLibrary, Growth
+from selfrep_cli.brain.genome import Genome, load_genome
+from selfrep_cli.brain.recipe import GenomeRecipe
+from selfrep_cli.errors import UserError
+from selfrep_cli.signals import fundamental_period, wave_from_dict
+
+MAX_SERVOS = 5  # stage 4: six modules
+
+
+@dataclass(frozen=True)
+class TurnSettings:
+    """How the turning sub-networks are trained (`turn.*`): the 3-servo turn holds its
+    head servo at a pulse (as manoeuvre's); the 2-servo turn bends both waves by an
+    offset, because a 3-module chain with a held joint does not move. The 2-servo default
+    is forward's wave bent as far as the servo range allows with the training noise
+    unclipped (0.4 + 0.08 + 0.02 = 0.5 rad); `python -m bench.gaits` measures the turn
+    of each bend with an ideal CPG (docs/physics.md)."""
+
+    pulse_level: float = 0.3
+    steer_amplitude: float = 0.4
+    steer_offset: float = 0.08
+
+    def validate(self, servo_limit: float) -> None:
+        if not 0 < self.pulse_level <= servo_limit:
+            raise UserError(
+                f"turn.pulse_level must be in (0, the servo range], got {self.pulse_level}"
+            )
+
+
+def subnet_names(growth: Growth, stages: int) -> list[str]:
+    """Every network a run may need: a body of 2 + stages modules after its last dock (5
+    servos at most: the sixth module is the one fission follows), and copies after fission
+    start again at 3 modules."""
+    top = min(MAX_SERVOS, 2 + stages)
+    servos = range(2, top + 1)
+    if growth == Growth.retrain:
+        return [f"{b}-{n}" for n in servos for b in ("forward", "anticlockwise")]
+    library = GenomeLibrary(Growth.compose, {})
+    return sorted({name for n in servos for name in library.needs(n)})
+
+
+def subnet_recipe(base: GenomeRecipe, name: str, turn: TurnSettings) -> GenomeRecipe:
+    """The training set-up of one sub-network: the configured wave, for its servos."""
+    behaviour, servos = name.rsplit("-", 1)
+    n = int(servos)
+    wave = replace(base.wave, servos=n)
+    if behaviour == "anticlockwise" and n == 2:
+        # A 3-module chain with a held joint does not move; both waves bent to one side
+        # steer it (negative: a negative joint angle bends the front anticlockwise).
+        wave = replace(wave, amplitude=turn.steer_amplitude, offset=-turn.steer_offset)
+    elif behaviour == "anticlockwise":
+        wave = replace(wave, pulse_servos=(0,), pulse_level=-turn.pulse_level)  # the head joint
+    wave.validate()
+    return replace(base, wave=wave, topology=replace(base.topology, servos=n), signal_name=name)
+
+
+def check_subnet(genome: Genome, name: str, delays: int, where: str) -> None:
+    """Refuse a genome that cannot be the sub-network `name`."""
+    servos = int(name.rsplit("-", 1)[1])
+    if genome.topology.servos != servos or genome.kind == "lrn":
+        raise UserError(
+            f"genome {where} is a {genome.topology.servos}-servo {genome.kind}; "
+            f"{name} needs a {servos}-servo FTDNN"
+        )
+    if genome.topology.delays != delays:
+        raise UserError(f"genome {where} has {genome.topology.delays} delays, not {delays}")
+    wave = wave_from_dict(genome.signal)
+    if wave.lag != 0:
+        raise UserError(
+            f"genome {where} was trained with lag {wave.lag:g}; sub-networks are trained in "
+            f"phase (the dispatch makes the travelling wave)"
+        )
+    if name.startswith("forward") and wave.pulse_servos:
+        raise UserError(f"genome {where} holds a pulse: {name} must be a walking network")
+
+
+def load_subnets(directory: str | Path, names: list[str], delays: int) -> dict[str, Genome]:
+    """The sub-networks among `names` that `directory` holds (`<name>.json`), checked."""
+    root = Path(directory)
+    if not root.is_dir():
+        raise UserError(f"--genomes {root} is not a directory")
+    given = {}
+    for name in names:
+        path = root / f"{name}.json"
+        if path.exists():
+            genome = load_genome(path)
+            check_subnet(genome, name, delays, str(path))
+            given[name] = genome
+    periods = {n: g.period_ticks() for n, g in given.items()}
+    if len(set(periods.values())) > 1:
+        raise UserError(
+            f"--genomes {root}: the networks' waves have different periods {periods}; a "
+            f"composed brain needs one"
+        )
+    if not given:
+        raise UserError(f"--genomes {root} holds none of {', '.join(f'{n}.json' for n in names)}")
+    return given
+
+
+def plan_library(
+    base: GenomeRecipe,
+    turn: TurnSettings,
+    growth: Growth,
+    stages: int,
+    given_dir: str | Path | None,
+    delays: int,
+) -> tuple[dict[str, Genome], dict[str, GenomeRecipe]]:
+    """The sub-networks a run needs: those given (`--genomes`), and the recipes of the
+    rest. Retraining is compared with composition, so it needs composition's too."""
+    growths = {growth, Growth.compose}
+    names = sorted({n for g in growths for n in subnet_names(g, stages)})
+    given = load_subnets(given_dir, names, delays) if given_dir else {}
+    recipes = {n: subnet_recipe(base, n, turn) for n in names if n not in given}
+    periods = {fundamental_period(r.wave) for r in recipes.values()}
+    periods |= {g.period_ticks() for g in given.values()}
+    if len(periods) > 1:
+        raise UserError(
+            f"the given genomes' wave period is not the one the missing sub-networks would be "
+            f"trained on (signal.period): {sorted(periods)}; a composed brain needs one"
+        )
+    return given, recipes
+
+
+def genome_libraries(
+    genomes: dict[str, Genome], growth: Growth, stages: int
+) -> dict[str, GenomeLibrary]:
+    """The run's library, and composition's beside retraining (its summary compares)."""
+    return {
+        g: GenomeLibrary(g, {n: genomes[n] for n in subnet_names(g, stages)})
+        for g in dict.fromkeys([growth, Growth.compose])
+    }

@@ -1,0 +1,84 @@
+"""What an evolution reached: the evolved genome, and the goal of its behaviour judged on
+the replayed rollouts (the thresholds are in `selfrep_cli.reference`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from selfrep_cli import reference
+from selfrep_cli.brain import Genome
+from selfrep_cli.evolution.checkpoint import EvolutionState
+from selfrep_cli.evolution.fitness import Fitness
+from selfrep_cli.evolution.strategy import StrategySettings
+
+METRICS = (
+    "progress_per_100_iterations_m",
+    "displacement_per_100_iterations_m",
+    "lateral_drift_m",
+    "heading_change_per_100_iterations_deg",
+    "displacement_m",
+    "straightness",
+)
+UNITS = {"thesis": "m²", "signed": "m²", "turn": "rad", "spin": "rad"}
+
+
+def metrics_row(metrics: dict[str, float]) -> dict[str, float]:
+    return {k: metrics[k] for k in METRICS}
+
+
+def evolved_genome(
+    state: EvolutionState, fitness: Fitness, strategy: StrategySettings, seed: int
+) -> Genome:
+    """The best weights found, as a genome that says how it was evolved."""
+    training = {
+        **state.start.training,
+        "evolved": {
+            "strategy": "CMA-ES (pycma)",
+            "fitness": fitness.kind,
+            "formula": fitness.formula,
+            "alpha": fitness.alpha,
+            "beta": fitness.beta,
+            "fitness_value": state.best.fitness,
+            "start_fitness": state.start_evaluation.fitness,
+            "generation_found": state.best.generation,
+            "generations": state.generation,
+            "population": strategy.population,
+            "sigma0": strategy.sigma0,
+            "seed": seed,
+        },
+    }
+    return state.start.with_flat_weights(state.best.weights, training)
+
+
+def goal(fitness: Fitness, start: dict[str, float], best: dict[str, float]) -> dict[str, Any]:
+    """The behaviour's goal, judged on the replayed rollouts."""
+    if fitness.kind in ("turn", "spin"):
+        turn = fitness.direction * best["heading_change_per_100_iterations_deg"]
+        travel = best["displacement_per_100_iterations_m"]
+        return {
+            "goal": f"≥ {reference.EVOLVED_TURN_DEG:g}° per 100 iterations with the centre of "
+            f"mass moving < {reference.EVOLVED_TURN_TRAVEL_M * 100:g} cm in them",
+            "turn_per_100_iterations_deg": turn,
+            "centre_of_mass_travel_per_100_iterations_m": travel,
+            "met": bool(
+                turn >= reference.EVOLVED_TURN_DEG and travel < reference.EVOLVED_TURN_TRAVEL_M
+            ),
+        }
+    d = fitness.direction
+    ratio = (
+        best["progress_per_100_iterations_m"] / start["progress_per_100_iterations_m"]
+        if d * start["progress_per_100_iterations_m"] > 0
+        else None
+    )
+    drift_share = abs(best["lateral_drift_m"]) / max(abs(best["displacement_m"]), 1e-9)
+    return {
+        "goal": f"≥ {reference.EVOLVED_WALK_RATIO:g}× the starting genome's distance per 100 "
+        f"iterations, drift < {reference.EVOLVED_WALK_DRIFT_SHARE * 100:g} % of it",
+        "distance_ratio": ratio,
+        "drift_share": drift_share,
+        "met": bool(
+            ratio is not None
+            and ratio >= reference.EVOLVED_WALK_RATIO
+            and drift_share < reference.EVOLVED_WALK_DRIFT_SHARE
+        ),
+    }

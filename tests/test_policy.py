@@ -1,0 +1,163 @@
+"""Replication's decisions on hand-made percepts: no physics, no renderer, no world.
+
+The policy sees a `Percept` and its own `Memory`; these tests give it the situations a
+replicating organism meets (a module ahead, one near and to the side, a far one showing
+behind a near one, nothing in view, a sibling in view) and read the decision.
+"""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import inspect
+from pathlib import Path
+
+import pytest
+
+from selfrep_cli.behaviour import percept as percept_module
+from selfrep_cli.behaviour import policy as policy_module
+from selfrep_cli.behaviour.percept import Flow, Percept, View
+from selfrep_cli.behaviour.policy import Memory, ReplicationPolicy, ReplicationSettings, State
+
+POLICY = ReplicationPolicy(ReplicationSettings())
+
+
+def seen(bearing_deg: float, size: float = 0.01, near: bool = False) -> Percept:
+    import math
+
+    return Percept(
+        joint_angles=(0.0, 0.0, 0.0),
+        body_heading=0.0,
+        view=View(True, math.radians(bearing_deg), size, near, posterior=0.99),
+    )
+
+
+NOTHING_IN_VIEW = Percept(
+    joint_angles=(0.0, 0.0), body_heading=0.0, view=View(False, None, 0, False)
+)
+
+
+def test_a_module_ahead_is_homed_on_walking_forward():
+    d = POLICY.decide(Memory(), seen(2.0), t=10.0)
+    assert d.memory.state == State.home
+    assert d.memory.manoeuvre == "forward"
+    assert [kind for kind, _ in d.events] == ["detected", "homing"]
+    assert d.look_in_s == POLICY.settings.look_s
+    assert d.looked and d.seen
+
+
+def test_a_module_well_to_one_side_is_turned_towards():
+    d = POLICY.decide(Memory(), seen(20.0), t=10.0)
+    assert d.memory.manoeuvre == "anticlockwise"
+    d = POLICY.decide(Memory(), seen(-20.0), t=10.0)
+    assert d.memory.manoeuvre == "clockwise"
+    assert d.memory.last_side == "clockwise"
+
+
+def test_a_module_near_and_inside_the_turning_arc_is_backed_off_from():
+    d = POLICY.decide(Memory(), seen(28.0, size=0.06, near=True), t=10.0)
+    assert d.memory.manoeuvre == "backward"
+    off = ReplicationPolicy(ReplicationSettings(back_off=False))
+    assert off.decide(Memory(), seen(28.0, size=0.06, near=True), t=10.0).memory.manoeuvre != (
+        "backward"
+    )
+
+
+def test_a_far_module_showing_behind_the_near_one_does_not_steal_the_target():
+    near = POLICY.decide(Memory(), seen(25.0, size=0.05), t=10.0).memory
+    assert near.manoeuvre == "anticlockwise"
+    # A second later the near one has swung out of view; a far, small one shows to the right.
+    d = POLICY.decide(near, seen(-20.0, size=0.005), t=11.0)
+    assert d.memory.manoeuvre == "anticlockwise"  # still steering by the near one
+    assert d.memory.target_off_deg == pytest.approx(25.0)
+    # Without the rule it turns to whatever it sees.
+    rule_off = ReplicationPolicy(ReplicationSettings(farther_share=0.0))
+    assert rule_off.decide(near, seen(-20.0, size=0.005), t=11.0).memory.manoeuvre == "clockwise"
+
+
+def test_nothing_in_view_scans_in_discrete_turns_and_rests_when_stock_is_gone():
+    d = POLICY.decide(Memory(), NOTHING_IN_VIEW, t=5.0)
+    assert d.memory.state == State.scan
+    assert d.memory.manoeuvre == "anticlockwise"
+    assert d.scan_turns == 1 and d.look_in_s == POLICY.settings.scan_turn_s
+    empty = dataclasses.replace(NOTHING_IN_VIEW, stock_left=False)
+    d = POLICY.decide(Memory(), empty, t=5.0)
+    assert d.memory.state == State.done and d.memory.manoeuvre == "hold"
+
+
+def test_a_homing_organism_that_loses_its_module_scans_after_lost_looks():
+    memory = POLICY.decide(Memory(), seen(20.0), t=1.0).memory
+    t = 1.0 + POLICY.settings.blind_s + 1.0
+    for _ in range(POLICY.settings.lost_looks - 1):
+        memory = POLICY.decide(memory, NOTHING_IN_VIEW, t=t).memory
+        assert memory.state == State.home
+        t += 1.0
+    d = POLICY.decide(memory, NOTHING_IN_VIEW, t=t)
+    assert d.memory.state == State.scan
+    assert ("lost", {"after_looks": POLICY.settings.lost_looks}) in d.events
+
+
+def test_a_sibling_near_on_one_side_is_turned_away_from_only_with_others_about():
+    memory = POLICY.decide(Memory(others_about=True), seen(0.0), t=1.0).memory
+    sibling_left = dataclasses.replace(NOTHING_IN_VIEW, flow=Flow(-1, (40.0, 2.0), 0.01))
+    d = POLICY.decide(memory, sibling_left, t=10.0)
+    assert d.memory.manoeuvre == "clockwise"
+    assert d.events[0][0] == "avoiding"
+    alone = dataclasses.replace(memory, others_about=False)
+    assert POLICY.decide(alone, sibling_left, t=10.0).memory.manoeuvre == "forward"
+
+
+def test_nothing_is_decided_between_snapshots_and_the_memory_is_not_changed():
+    memory = Memory()
+    before = dataclasses.asdict(memory)
+    d = POLICY.decide(memory, Percept(joint_angles=(0.1, 0.2)), t=3.0)
+    assert d.memory is memory and not d.events
+    POLICY.decide(memory, seen(30.0), t=3.0)  # decides on a copy
+    assert dataclasses.asdict(memory) == before
+
+
+def test_a_departing_half_starts_its_next_stage_or_rests_after_its_last_generation():
+    born = POLICY.newborn(Memory(), t=100.0)
+    assert born.state == State.depart and born.generation == 2 and born.others_about
+    assert POLICY.decide(born, Percept(), t=101.0).memory is born
+    two = ReplicationPolicy(ReplicationSettings(generations=2))
+    d = two.decide(born, Percept(), t=100.0 + two.settings.depart_s)
+    assert d.began_stage and d.memory.state == State.scan
+    d = POLICY.decide(born, Percept(), t=100.0 + POLICY.settings.depart_s)
+    assert d.memory.state == State.done
+    assert d.events[-1] == ("rests", {"reason": "generation 2 is past --generations"})
+
+
+def test_after_the_last_dock_it_waits_to_split():
+    assert POLICY.docked(Memory(state=State.home), modules=6).memory.state == State.split
+    assert POLICY.docked(Memory(state=State.home), modules=4).memory.state == State.scan
+    two_stages = ReplicationPolicy(ReplicationSettings(stages=2))
+    assert two_stages.docked(Memory(), modules=5).memory.state == State.done
+
+
+# -- the policy cannot see the truth ----------------------------------------------------
+
+TRUTH_WORDS = ("truth", "mask", "segmentation", "position", "distance", "true_")
+
+
+def test_a_percept_holds_only_what_the_organism_senses():
+    names = {f.name for cls in (Percept, View, Flow) for f in dataclasses.fields(cls)}
+    assert not [n for n in names if any(w in n for w in TRUTH_WORDS)], names
+
+
+def test_the_policy_imports_no_physics_renderer_or_world():
+    for module in (policy_module, percept_module):
+        tree = ast.parse(Path(inspect.getfile(module)).read_text())
+        imported = {
+            node.module if isinstance(node, ast.ImportFrom) else alias.name
+            for node in ast.walk(tree)
+            if isinstance(node, (ast.Import, ast.ImportFrom))
+            for alias in node.names
+        }
+        forbidden = ("pybullet", "selfrep_cli.world", "selfrep_cli.vision", "selfrep_cli.body")
+        assert not [m for m in imported if m and m.startswith(forbidden)], imported
+
+
+def test_decide_takes_only_memory_percept_and_time():
+    parameters = list(inspect.signature(ReplicationPolicy.decide).parameters)
+    assert parameters == ["self", "memory", "percept", "t"]
