@@ -5,7 +5,7 @@ PIP    := $(VENV)/bin/pip
 STAMP  := $(VENV)/.installed
 RAY    := $(VENV)/.installed-ray
 
-.PHONY: setup setup-ray test lint bench reproduce-figures clean
+.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures clean
 
 setup: $(STAMP)
 
@@ -21,12 +21,21 @@ $(STAMP): pyproject.toml
 	python3 -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q torch==2.13.0
-	$(PIP) install -q -e '.[dev]'
+	$(PIP) install -q -e '.[dev,rl]'
 	touch $(STAMP)
 
+# Everything, over both cores (what CI runs): a few minutes.
 test: setup setup-ray
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/pytest
+	$(VENV)/bin/pytest -n 2
+
+# The everyday tier: no test over a few seconds, about a minute in all.
+test-fast: setup
+	$(VENV)/bin/pytest -n 2 -m "not slow"
+
+# The property-based suite at 100 examples a test (CI runs 12): tens of minutes.
+fuzz: setup
+	HYPOTHESIS_PROFILE=fuzz $(VENV)/bin/pytest -n 2 tests/test_robustness.py
 
 lint: setup
 	$(VENV)/bin/ruff check .

@@ -13,7 +13,7 @@ import pytest
 
 from selfrep_cli.analysis.claims import judge_claims
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.schemas import ORGANISM_POSE, SERVO_ANGLES, TRAIN_LOSS
+from selfrep_cli.record.channels import OrganismPose, ServoAngles, TrainLoss
 
 MANOEUVRE_CONFIG = """
 behaviour: {behaviour}
@@ -35,7 +35,7 @@ def manoeuvre_log(run: Path, behaviour: str, dx: float, turn_deg: float, seed: i
         "config": {"yaml": MANOEUVRE_CONFIG.format(behaviour=behaviour) + f"seed: {seed}\n"},
     }
     with RunLog(run / "log.mcap", meta) as log:
-        log.json_channel("/organism/pose", ORGANISM_POSE)
+        log.json_channel("/organism/pose", OrganismPose)
         for k in range(301):
             t = k / 30
             pose = {"x": dx * t / 10, "y": 0.0, "heading": math.radians(turn_deg) * t / 10}
@@ -56,15 +56,15 @@ def train_cpg_log(run: Path, holds: bool) -> Path:
     wave = 0.4 * np.stack([np.sin(2 * np.pi * t / 24), np.sin(2 * np.pi * (t - 6) / 24)], 1)
     generated = wave if holds else wave * np.exp(-t / 100)[:, None]
     with RunLog(run / "log.mcap", meta) as log:
-        log.json_channel("/train/loss", TRAIN_LOSS)
+        log.json_channel("/train/loss", TrainLoss)
         for epoch in range(201):
             log.log(
                 "/train/loss",
                 {"epoch": epoch, "train_mse": 0.9 * 10 ** (-epoch / 25), "val_mse": None},
                 float(epoch),
             )
-        log.json_channel("/cpg/target", SERVO_ANGLES)
-        log.json_channel("/cpg/generated", SERVO_ANGLES)
+        log.json_channel("/cpg/target", ServoAngles)
+        log.json_channel("/cpg/generated", ServoAngles)
         for step in range(len(t)):
             log.log("/cpg/target", {"step": step, "angles": wave[step].tolist()}, step * 0.1)
             log.log(

@@ -215,3 +215,29 @@ def test_measured_feedback_feeds_the_brain_what_the_joints_read(selfrep, forward
     # The targets differ from the commanded-feedback run once the measured angles enter.
     reference = [m.data for m in read_messages(forward_run / "log.mcap", ["/joints"])]
     assert joints[-1]["target"] != reference[len(joints) - 1]["target"]
+
+
+def test_a_genome_trained_for_another_body_is_refused(selfrep, tmp_path):
+    first = tmp_path / "first"
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--out",
+        str(first),
+        "debug=tiny",
+        "iterations=5",
+        "camera_rate_hz=0",
+        "genome_attempts=1",
+    )
+    assert code == 0, err
+    code, _, err = selfrep(
+        "manoeuvre",
+        "--genome",
+        str(first / "genome.json"),
+        "--out",
+        str(tmp_path / "again"),
+        "iterations=5",
+        "camera_rate_hz=0",
+        "body.module.length=0.12",
+    )
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert "was trained for module=" in err

@@ -112,7 +112,11 @@ def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     assert any(m["seen"] and m["truth_in_view"] for m in snaps)
     # A "seen" is right only when the region the classifier judged lies on a spare.
     assert any(m["seen"] and m["region_on_module"] for m in snaps)
-    assert all(m["correct"] == bool(m["region_on_module"]) for m in snaps if m["seen"])
+    from selfrep_cli.analysis.replication import is_right
+    from selfrep_cli.record.channels import VisionSnapshot, from_message
+
+    snapshots = [from_message(VisionSnapshot, m) for m in snaps]  # the data contract
+    assert all(is_right(s) == bool(s.region_on_module) for s in snapshots if s.seen)
     assert {m["avoid"] for m in snaps} <= {-1, 0, 1}  # the flow cue, computed per snapshot
     assert topic_counts(out / "log.mcap")["/camera/o1/image"] == len(snaps)
     assert (out / "classifier.json").is_file()
@@ -227,7 +231,10 @@ def test_ctrl_c_leaves_a_readable_log(genomes, tmp_path):
     time.sleep(8)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
+    # 130 from `main`; CPython may instead end the process by SIGINT itself once `main`
+    # has reported it (a shell reports that as 130 too).
+    assert proc.returncode in (130, -signal.SIGINT), err
+    assert b"interrupted" in err and b"Traceback" not in err
     assert topic_counts(out / "log.mcap")["/scene"] > 0
 
 
@@ -436,14 +443,30 @@ def test_a_module_near_and_to_the_side_is_reached_by_backing_off(genomes):
 
 def test_a_sibling_taken_for_a_module_is_not_agreement_though_a_module_is_in_view():
     from selfrep_cli.analysis.replication import snapshot_agreement
+    from selfrep_cli.record.channels import VisionSnapshot
 
     snaps = [
-        {"seen": True, "truth_in_view": True, "region_on_module": True},
-        {"seen": True, "truth_in_view": True, "region_on_module": False},  # the sibling
-        {"seen": False, "truth_in_view": False, "region_on_module": None},
-        {"seen": True, "truth_in_view": False, "region_on_module": False},
+        VisionSnapshot("o1", seen=True, truth_in_view=True, region_on_module=True),
+        VisionSnapshot("o1", seen=True, truth_in_view=True, region_on_module=False),  # sibling
+        VisionSnapshot("o1", seen=False, truth_in_view=False, region_on_module=None),
+        VisionSnapshot("o1", seen=True, truth_in_view=False, region_on_module=False),
     ]
     report = snapshot_agreement(snaps)
     assert report["accuracy"] == 0.5
     assert report["detected_when_in_view"] == 0.5
     assert report["other_thing_taken_for_module"] == 2
+
+
+def test_a_classifier_trained_under_other_settings_is_refused_in_one_line(selfrep, tmp_path):
+    """An eye trained with Otsu's threshold never sees a module through the default
+    threshold: the run is refused before it starts, not after 900 s of blindness."""
+    trained = tmp_path / "otsu"
+    code, _, err = selfrep(
+        "train-vision", "--out", str(trained), "vision.threshold=otsu", "vision.scenes_per_class=4"
+    )
+    assert code == 0, err
+    code, _, err = selfrep(
+        "replicate", "--classifier", str(trained / "classifier.json"), "--out", str(tmp_path / "r")
+    )
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert "was trained with threshold=otsu; this run has threshold=below_background" in err

@@ -160,7 +160,7 @@ def test_sigint_during_training_leaves_a_readable_log(tmp_path: Path):
     deadline = time.monotonic() + 60
     while not (log.exists() and log.stat().st_size > 0) and time.monotonic() < deadline:
         time.sleep(0.1)
-    time.sleep(4.0)  # past the first optimizer step's lazy imports, well into training
+    time.sleep(10.0)  # past torch's import (seconds on a loaded machine), well into training
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     # 130 from `main`; with stdout on a pipe CPython may instead end the process by

@@ -11,6 +11,7 @@ import pandas as pd
 
 from selfrep_cli.analysis.figures import plot_compare_traces, plot_sustained_rates
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import CompareTrace
 from selfrep_cli.terminal import console
 
 
@@ -68,17 +69,8 @@ def log_traces(log: RunLog, results: list[dict[str, Any]]) -> None:
         for step, (target, generated) in enumerate(
             zip(trace["target"], trace["generated"], strict=True)
         ):
-            log.log_json(
-                "/compare/trace",
-                {
-                    "network": result["network"],
-                    "dataset": result["dataset"],
-                    "step": step,
-                    "target": target,
-                    "generated": generated,
-                },
-                step * 0.1,
-            )
+            row = CompareTrace(result["network"], result["dataset"], step, target, generated)
+            log.log("/compare/trace", row, step * 0.1)
 
 
 def write_outputs(

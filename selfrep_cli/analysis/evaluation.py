@@ -9,14 +9,29 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
+from selfrep_cli.analysis.replication import is_right
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.record import LogContents
+from selfrep_cli.record.channels import (
+    CompareResult,
+    EvolveGeneration,
+    EvolveResult,
+    OrganismPose,
+    ReplicationEvent,
+    ServoAngles,
+    StageRollout,
+    TrainLoss,
+    VisionSample,
+    VisionSnapshot,
+    from_message,
+)
 from selfrep_cli.signals.oscillation import compare_to_target, measure_oscillation
 
 Row = dict[str, Any]
@@ -55,16 +70,16 @@ def _base(log: LogContents, run_dir: Path) -> Row:
 
 def train_cpg_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
-    loss = log.topic("/train/loss")
-    target = np.array([m["angles"] for m in log.topic("/cpg/target")])
-    generated = np.array([m["angles"] for m in log.topic("/cpg/generated")])
+    loss = log.read("/train/loss", TrainLoss)
+    target = np.array([m.angles for m in log.read("/cpg/target", ServoAngles)])
+    generated = np.array([m.angles for m in log.read("/cpg/generated", ServoAngles)])
     row = {
         **_base(log, run_dir),
         "signal": OmegaConf.select(cfg, "signal.name"),
         "servos": OmegaConf.select(cfg, "signal.servos"),
-        "epochs": max((m["epoch"] for m in loss), default=None),
-        "initial_mse": loss[0]["train_mse"] if loss else None,
-        "final_mse": loss[-1]["train_mse"] if loss else None,
+        "epochs": max((m.epoch for m in loss), default=None),
+        "initial_mse": loss[0].train_mse if loss else None,
+        "final_mse": loss[-1].train_mse if loss else None,
     }
     if row["initial_mse"] and row["final_mse"]:
         row["mse_reduction"] = row["initial_mse"] / row["final_mse"]
@@ -97,19 +112,20 @@ def _stability(path: Path) -> Row:
 def loss_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
     return [
-        {"run": str(run_dir), "signal": OmegaConf.select(cfg, "signal.name"), **m}
-        for m in log.topic("/train/loss")
+        {"run": str(run_dir), "signal": OmegaConf.select(cfg, "signal.name"), **asdict(m)}
+        for m in log.read("/train/loss", TrainLoss)
     ]
 
 
 def manoeuvre_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
-    poses = [m for m in log.messages if m.topic == "/organism/pose"]
-    if len(poses) < 4:
+    stamped = [m for m in log.messages if m.topic == "/organism/pose"]
+    if len(stamped) < 4:
         return []
-    time = np.array([m.log_time_ns for m in poses]) / 1e9
-    com = np.array([[m.data["x"], m.data["y"]] for m in poses])
-    heading = np.array([m.data["heading"] for m in poses])
+    time = np.array([m.log_time_ns for m in stamped]) / 1e9
+    poses = [from_message(OrganismPose, m.data) for m in stamped]
+    com = np.array([[p.x, p.y] for p in poses])
+    heading = np.array([p.heading for p in poses])
     iterations = int(OmegaConf.select(cfg, "iterations") or round(time[-1] / 0.1))
     tick = float(OmegaConf.select(cfg, "controller.tick") or 0.1)
     period_ticks = float(OmegaConf.select(cfg, "signal.period") or 24)
@@ -140,20 +156,18 @@ def manoeuvre_rows(log: LogContents, run_dir: Path) -> list[Row]:
 
 
 def compare_rows(log: LogContents, run_dir: Path) -> list[Row]:
-    return [{"run": str(run_dir), **m} for m in log.topic("/compare/result")]
+    return [{"run": str(run_dir), **asdict(m)} for m in log.read("/compare/result", CompareResult)]
 
 
 def vision_rows(log: LogContents, run_dir: Path) -> list[Row]:
-    samples = log.topic("/vision/sample")
+    samples = log.read("/vision/sample", VisionSample)
     if not samples:
         return []
-    binary = [(s["label"] == "module") == (s["predicted"] == "module") for s in samples]
+    binary = [(s.label == "module") == (s.predicted == "module") for s in samples]
     errors = [
-        abs(math.degrees(s["bearing_estimate"] - s["bearing"]))
+        abs(math.degrees(s.bearing_estimate - s.bearing))
         for s in samples
-        if s["label"] == "module"
-        and s["predicted"] == "module"
-        and s["bearing_estimate"] is not None
+        if s.label == "module" and s.predicted == "module" and s.bearing_estimate is not None
     ]
     cfg = run_config(log)
     return [
@@ -163,24 +177,24 @@ def vision_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "threshold": OmegaConf.select(cfg, "vision.threshold"),
             "held_out": len(samples),
             "accuracy_module_vs_rest": float(np.mean(binary)),
-            "accuracy_5_classes": float(np.mean([s["label"] == s["predicted"] for s in samples])),
+            "accuracy_5_classes": float(np.mean([s.label == s.predicted for s in samples])),
             "bearing_error_median_deg": float(np.median(errors)) if errors else None,
         }
     ]
 
 
 def evolve_rows(log: LogContents, run_dir: Path) -> list[Row]:
-    results = log.topic("/evolve/result")
+    results = log.read("/evolve/result", EvolveResult)
     if not results:
         return []
     r = results[-1]
-    start, evolved = r["start"], r["evolved"]
+    start, evolved = r.start, r.evolved
     return [
         {
             **_base(log, run_dir),
-            "behaviour": r["behaviour"],
-            "fitness_kind": r["fitness_kind"],
-            "generations": r["generations"],
+            "behaviour": r.behaviour,
+            "fitness_kind": r.fitness_kind,
+            "generations": r.generations,
             "start_fitness": start["fitness"],
             "evolved_fitness": evolved["fitness"],
             "start_progress_per_100_iterations_m": start["progress_per_100_iterations_m"],
@@ -190,31 +204,30 @@ def evolve_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "evolved_com_travel_m": evolved["displacement_m"],
             "evolved_drift_share": abs(evolved["lateral_drift_m"])
             / max(evolved["displacement_m"], 1e-9),
-            "evolved_free_run": r.get("evolved_free_run"),
+            "evolved_free_run": r.evolved_free_run,
         }
     ]
 
 
 def evolve_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
-    results = log.topic("/evolve/result")
-    behaviour = results[-1]["behaviour"] if results else None
-    return [
-        {"run": str(run_dir), "behaviour": behaviour, **g} for g in log.topic("/evolve/generation")
-    ]
+    results = log.read("/evolve/result", EvolveResult)
+    behaviour = results[-1].behaviour if results else None
+    generations = log.read("/evolve/generation", EvolveGeneration)
+    return [{"run": str(run_dir), "behaviour": behaviour, **asdict(g)} for g in generations]
 
 
 def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
-    events = log.topic("/events")
+    events = log.read("/events", ReplicationEvent)
     alive: dict[str, int] = {}
     for e in events:
-        if e["event"] == "born":
-            alive[e["organism"]] = e.get("modules", 3)
-        elif e["event"] == "docked" and e["organism"] in alive:
-            alive[e["organism"]] = e.get("modules", alive[e["organism"]] + 1)
-        elif e["event"] == "split":
-            alive.pop(e["organism"], None)
-    snapshots = log.topic("/vision/snapshot")
+        if e.event == "born":
+            alive[e.organism] = e.details.get("modules", 3)
+        elif e.event == "docked" and e.organism in alive:
+            alive[e.organism] = e.details.get("modules", alive[e.organism] + 1)
+        elif e.event == "split":
+            alive.pop(e.organism, None)
+    snapshots = log.read("/vision/snapshot", VisionSnapshot)
     digests = {
         p.parent.name: p.read_bytes()
         for p in (run_dir / "organisms").glob("*/genome.json")
@@ -230,11 +243,11 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "organisms_at_end": len(alive),
             "all_three_modules": bool(alive) and set(alive.values()) == {3},
             "identical_genomes": len(set(digests.values())) == 1 and len(digests) == len(alive),
-            "docks": sum(e["event"] == "docked" for e in events),
-            "splits": sum(e["event"] == "split" for e in events),
-            "failed": any(e["event"] == "budget exhausted" for e in events),
-            "simulated_s": max((e["time_s"] for e in events), default=0.0),
-            "snapshot_agreement": float(np.mean([s["correct"] for s in snapshots]))
+            "docks": sum(e.event == "docked" for e in events),
+            "splits": sum(e.event == "split" for e in events),
+            "failed": any(e.event == "budget exhausted" for e in events),
+            "simulated_s": max((e.time_s for e in events), default=0.0),
+            "snapshot_agreement": float(np.mean([is_right(s) for s in snapshots]))
             if snapshots
             else None,
         }
@@ -243,8 +256,8 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
 
 def stage_rollout_rows(log: LogContents, run_dir: Path) -> list[Row]:
     return [
-        {"run": str(run_dir), **{k: v for k, v in m.items() if k != "composition"}}
-        for m in log.topic("/replicate/stage_rollout")
+        {"run": str(run_dir), **{k: v for k, v in asdict(m).items() if k != "composition"}}
+        for m in log.read("/replicate/stage_rollout", StageRollout)
     ]
 
 

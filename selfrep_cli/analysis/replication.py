@@ -10,9 +10,10 @@ import numpy as np
 import pandas as pd
 
 from selfrep_cli import reference
+from selfrep_cli.record.channels import ReplicationEvent, VisionSnapshot
 
 
-def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
+def state_intervals(events: list[ReplicationEvent], end: float) -> tuple[dict, list]:
     """States over time per organism, from the events; and the docks and splits."""
     starts = {
         "born": None,
@@ -26,7 +27,7 @@ def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
     intervals: dict[str, list[tuple[float, float, str]]] = {}
     marks = []
     for e in events:
-        name, kind, t = e["organism"], e["event"], e["time_s"]
+        name, kind, t = e.organism, e.event, e.time_s
         if kind in ("docked", "split"):
             marks.append((name, t, kind))
         if kind not in starts:
@@ -41,16 +42,18 @@ def state_intervals(events: list[dict], end: float) -> tuple[dict, list]:
     return intervals, marks
 
 
-def _agreement(snapshots: list[dict]) -> dict[str, Any]:
-    """A "seen" agrees when the region judged lay on a spare module; a "not seen" when no
-    spare was in view. (Logs from before `region_on_module` was recorded count a "seen"
-    right whenever a spare was anywhere in view.)"""
-    seen = np.array([s["seen"] for s in snapshots], dtype=bool)
-    truth = np.array([s["truth_in_view"] for s in snapshots], dtype=bool)
-    on_module = np.array(
-        [s.get("region_on_module", s["truth_in_view"]) or False for s in snapshots], dtype=bool
-    )
-    right = np.where(seen, on_module, ~truth)
+def is_right(s: VisionSnapshot) -> bool:
+    """A "seen" agrees with the truth when the region judged lay on a spare module (a spare
+    in view elsewhere does not make a sibling taken for one right); a "not seen" when no
+    spare was in view."""
+    return bool(s.region_on_module) if s.seen else not s.truth_in_view
+
+
+def _agreement(snapshots: list[VisionSnapshot]) -> dict[str, Any]:
+    seen = np.array([s.seen for s in snapshots], dtype=bool)
+    truth = np.array([s.truth_in_view for s in snapshots], dtype=bool)
+    on_module = np.array([bool(s.region_on_module) for s in snapshots], dtype=bool)
+    right = np.array([is_right(s) for s in snapshots], dtype=bool)
     return {
         "count": len(snapshots),
         "accuracy": float(np.mean(right)),
@@ -63,7 +66,9 @@ def _agreement(snapshots: list[dict]) -> dict[str, Any]:
     }
 
 
-def snapshot_agreement(snapshots: list[dict], trained_from_m: float | None = None) -> dict:
+def snapshot_agreement(
+    snapshots: list[VisionSnapshot], trained_from_m: float | None = None
+) -> dict:
     """How often the eye's verdict agreed with what the renderer says was in view; with
     `trained_from_m` (the classifier's nearest training distance) also apart for the views
     taken with a spare module nearer than that (the last moments before a dock) and the
@@ -74,7 +79,7 @@ def snapshot_agreement(snapshots: list[dict], trained_from_m: float | None = Non
     if trained_from_m is not None:
         near, rest = [], []
         for s in snapshots:
-            d = s.get("truth_distance_m")
+            d = s.truth_distance_m
             (near if d is not None and d < trained_from_m else rest).append(s)
         report["nearer_than_trained"] = (
             {"from_m": trained_from_m, **_agreement(near)} if near else {"count": 0}
@@ -83,13 +88,13 @@ def snapshot_agreement(snapshots: list[dict], trained_from_m: float | None = Non
     return report
 
 
-def population_series(events: list[dict], end: float) -> tuple[np.ndarray, np.ndarray]:
+def population_series(events: list[ReplicationEvent], end: float) -> tuple[np.ndarray, np.ndarray]:
     """Organisms alive over simulated time: one more at every split."""
     times, counts, alive = [0.0], [1], 1
     for e in events:
-        if e["event"] == "split":
+        if e.event == "split":
             alive += 1
-            times.append(e["time_s"])
+            times.append(e.time_s)
             counts.append(alive)
     times.append(end)
     counts.append(alive)
@@ -174,7 +179,7 @@ def replication_figures(
     intervals, marks = state_intervals(recorder.events, end)
     title = f"replication, {stages} stages: states per organism"
     plot_timeline(intervals, marks, title, figures / "timeline.png")
-    docks = [tuple(e["head_xy"]) for e in recorder.events if e["event"] == "docked"]
+    docks = [tuple(e.details["head_xy"]) for e in recorder.events if e.event == "docked"]
     plot_replication_paths(
         {n: np.array(p) for n, p in recorder.paths.items()},
         recorder.colours,
@@ -214,10 +219,10 @@ def replication_outcome(
         },
         "factory": {
             "dispensers": [d.__dict__ for d in rules.factory.specs],
-            "modules_taken": sum(e["event"] == "docked" for e in events),
+            "modules_taken": sum(e.event == "docked" for e in events),
             "left": rules.factory.remaining,
         },
-        "detections": {"by": sensing, "count": sum(e["event"] == "detected" for e in events)},
+        "detections": {"by": sensing, "count": sum(e.event == "detected" for e in events)},
         "snapshots": snapshot_agreement(recorder.snapshots, trained_from_m),
         "stages_table": rules.finished,
     }

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -56,10 +56,17 @@ class Replication:
     """The rules of a replication scene: factory, supervisor, stage budget and ledger."""
 
     def __init__(
-        self, factory: Factory, settings: ReplicationSettings, lag_periods: float | None = None
+        self,
+        factory: Factory,
+        settings: ReplicationSettings,
+        lag_periods: float | None = None,
+        autonomous: bool = True,
     ) -> None:
         self.factory, self.settings = factory, settings
         self.policy = ReplicationPolicy(settings)
+        # False: the organisms' manoeuvres come from outside (the PettingZoo env's agents);
+        # the world still docks, splits and keeps the ledger.
+        self.autonomous = autonomous
         self.lag_periods = lag_periods
         self.stages: dict[str, StageEntry] = {}
         self.finished: list[dict[str, Any]] = []  # every completed stage, all organisms
@@ -69,7 +76,7 @@ class Replication:
 
     def start(self, scene: Scene, organism: Organism) -> None:
         """The first organism: it scans for its first module."""
-        organism.policy = self.policy
+        organism.policy = self.policy if self.autonomous else None
         scene.add(organism)
         self.stages[organism.name] = StageEntry(organism.modules - 2, scene.time_s)
 
@@ -176,6 +183,9 @@ class Replication:
         scene.remove(parent)
         scene.emit(parent.name, "split", into=[f"{parent.name}.1", f"{parent.name}.2"])
         born = self.policy.newborn(parent.memory, scene.time_s)
+        if not self.autonomous:  # no departure to sit out: the agent moves it from now on
+            last = born.generation > self.settings.generations
+            born = replace(born, state=State.done if last else State.scan)
         parent.memory.state = State.done
 
         # The rear half is turned round (its head is the parent's tail): its servos are the
@@ -197,7 +207,7 @@ class Replication:
                 tick_steps=parent.tick_steps,
                 blend_steps=parent.blend_steps,
                 library=library,
-                policy=self.policy,
+                policy=self.policy if self.autonomous else None,
                 memory=copy.copy(born),
                 manoeuvre=parent.manoeuvre,
                 controller=parent.controller,
@@ -230,11 +240,12 @@ class ReplicationSetup:
     eye: Callable[[Factory], Eye]
     lag_periods: float | None = None
     blend_s: float = 0.5
+    autonomous: bool = True
 
     def populate(self, scene: Scene, seed: int) -> None:
         """The factory, the rules, the eye and the first organism, in an empty world."""
         factory = Factory(scene.world, self.factory, self.module)
-        rules = Replication(factory, self.settings, self.lag_periods)
+        rules = Replication(factory, self.settings, self.lag_periods, self.autonomous)
         scene.rules, scene.eye = rules, self.eye(factory)
         body = scene.world.add_body(self.start)
         blend = max(1, round(self.blend_s / scene.world.physics.dt))

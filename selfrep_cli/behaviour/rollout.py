@@ -204,3 +204,25 @@ def stage_walks(
             row["composition"] = {b: [p.name for p in brain.parts] for b, brain in brains.items()}
             rows.append(row)
     return rows
+
+
+def default_spec(
+    behaviour: str = "forward", modules: int = 4, iterations: int = 100
+) -> RolloutSpec:
+    """A rollout in the defaults every command starts from (conf/): the cylinder chain,
+    the lateral-friction world, 0.1 s ticks, the behaviour's own dispatch. For notebooks:
+    `rollout(default_spec("forward"), load_genome("genome.json")).metrics`."""
+    from selfrep_cli.body import ModuleGene, ServoGene
+
+    servos = modules - 1
+    physics = PhysicsSettings()
+    tick_steps = round(0.1 / physics.dt)
+    return RolloutSpec(
+        BodyGenotype.chain(modules, ModuleGene(), ServoGene()),
+        physics,
+        FrictionModel(),
+        manoeuvre_plan(behaviour, servos),
+        mirror_lag_periods(servos),
+        tick_steps,
+        iterations,
+    )

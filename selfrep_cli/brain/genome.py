@@ -208,3 +208,18 @@ def load_genome(path: str | Path) -> Genome:
         return genome_from_dict(doc)
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise UserError(f"genome file {path} is malformed: {exc}") from None
+
+
+def check_made_for(genome: Genome, expected: dict[str, Any], where: str) -> None:
+    """Refuse a genome trained to drive another body or at another control tick than the
+    run's, naming the first difference (a genome that records none is taken as it is: a
+    train-cpg genome knows no body)."""
+    made_for = genome.training.get("made_for")
+    if not made_for:
+        return
+    for key, value in expected.items():
+        if key in made_for and made_for[key] != value:
+            raise UserError(
+                f"genome {where} was trained for {key}={made_for[key]}; this run has "
+                f"{key}={value} (train one for this body, or set it to match)"
+            )

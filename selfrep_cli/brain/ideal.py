@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from selfrep_cli.brain.ftdnn import FtdnnTopology
+
 
 @dataclass(frozen=True)
 class IdealCpg:
@@ -51,3 +53,13 @@ class IdealCpg:
 
     def period_ticks(self) -> float:
         return self.period
+
+    @property
+    def topology(self) -> FtdnnTopology:
+        """As a composed brain sees a part: its servos and its delay line."""
+        return FtdnnTopology(self.servos, delays=self.taps - 1)
+
+    def mirrored(self) -> IdealCpg:
+        """The mirror image (the clockwise turn of an anticlockwise one)."""
+        held = {s: -v for s, v in self.held.items()}
+        return IdealCpg(self.servos, self.period, self.amplitude, -self.offset, held, self.taps)

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 from selfrep_cli.brain.compose import GenomeLibrary, Growth
-from selfrep_cli.brain.genome import Genome, load_genome
+from selfrep_cli.brain.genome import Genome, check_made_for, load_genome
 from selfrep_cli.brain.recipe import GenomeRecipe
 from selfrep_cli.errors import UserError
 from selfrep_cli.signals import fundamental_period, wave_from_dict
@@ -87,8 +88,11 @@ def check_subnet(genome: Genome, name: str, delays: int, where: str) -> None:
         raise UserError(f"genome {where} holds a pulse: {name} must be a walking network")
 
 
-def load_subnets(directory: str | Path, names: list[str], delays: int) -> dict[str, Genome]:
-    """The sub-networks among `names` that `directory` holds (`<name>.json`), checked."""
+def load_subnets(
+    directory: str | Path, names: list[str], delays: int, made_for: dict[str, Any]
+) -> dict[str, Genome]:
+    """The sub-networks among `names` that `directory` holds (`<name>.json`), checked
+    against the run's body and tick (`made_for`)."""
     root = Path(directory)
     if not root.is_dir():
         raise UserError(f"--genomes {root} is not a directory")
@@ -98,6 +102,7 @@ def load_subnets(directory: str | Path, names: list[str], delays: int) -> dict[s
         if path.exists():
             genome = load_genome(path)
             check_subnet(genome, name, delays, str(path))
+            check_made_for(genome, made_for, str(path))
             given[name] = genome
     periods = {n: g.period_ticks() for n, g in given.items()}
     if len(set(periods.values())) > 1:
@@ -122,7 +127,7 @@ def plan_library(
     rest. Retraining is compared with composition, so it needs composition's too."""
     growths = {growth, Growth.compose}
     names = sorted({n for g in growths for n in subnet_names(g, stages)})
-    given = load_subnets(given_dir, names, delays) if given_dir else {}
+    given = load_subnets(given_dir, names, delays, base.made_for or {}) if given_dir else {}
     recipes = {n: subnet_recipe(base, n, turn) for n in names if n not in given}
     periods = {fundamental_period(r.wave) for r in recipes.values()}
     periods |= {g.period_ticks() for g in given.values()}

@@ -102,6 +102,7 @@ def train_genome(
             "seed": recipe.seed,
             "train_mse": final.train_mse,
             "val_mse": final.val_mse,
+            **({"made_for": recipe.made_for} if recipe.made_for else {}),
         },
     )
     return genome, history, trajectory

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import Any
 
 from selfrep_cli.brain.ftdnn import FtdnnTopology
 from selfrep_cli.brain.lrn import LrnTopology
@@ -81,6 +82,8 @@ class GenomeRecipe:
     freerun_periods: float
     dt: float
     signal_name: str
+    # The body and control tick it is trained to drive (`made_for`); None: no body.
+    made_for: dict[str, Any] | None = None
 
     def signal_record(self) -> dict:
         """The training signal as the genome file keeps it."""

@@ -9,7 +9,10 @@ evolve and replicate all parse these the same way, so a knob means one thing eve
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+import json
+from dataclasses import dataclass, replace
+from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -18,6 +21,7 @@ from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
+from selfrep_cli.brain.genome import check_made_for
 from selfrep_cli.config.schema import RolloutConfig, SignalConfig
 from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
@@ -106,6 +110,18 @@ def parse_world(cfg: DictConfig) -> tuple[PhysicsSettings, FrictionModel]:
     return physics, friction
 
 
+def made_for(genotype: BodyGenotype, tick_s: float) -> dict[str, Any]:
+    """What a genome trained here is trained to drive: the module, the servo, the gap and
+    the control tick (JSON-shaped, as the genome file keeps it)."""
+    record = {
+        "module": dataclasses.asdict(genotype.modules[0]),
+        "servo": dataclasses.asdict(genotype.edges[0].servo),
+        "gap": genotype.gap,
+        "tick_s": tick_s,
+    }
+    return json.loads(json.dumps(record))
+
+
 def parse_controller(cfg: DictConfig, physics: PhysicsSettings) -> tuple[ControllerSettings, int]:
     """The controller loop, and its tick in physics steps."""
     controller = from_config(ControllerSettings, cfg.controller)
@@ -169,6 +185,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
                 f"{cfg.modules}-module body has {servos}"
             )
         check_genome_fits(genome, plan, cfg.genome)
+        check_made_for(genome, made_for(genotype, controller.tick), cfg.genome)
         return RolloutParts(spec, cfg.seed, genome, None, cfg.genome_attempts)
 
     trained = OmegaConf.structured(OmegaConf.to_object(cfg))
@@ -177,7 +194,8 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
     trained.signal.pulse_level = plan.pulse_sign * cfg.pulse_level
     trained.signal.name = f"{plan.behaviour}-{servos}-servo"
     trained.train.seed = cfg.seed
-    return RolloutParts(spec, cfg.seed, None, parse_recipe(trained), cfg.genome_attempts)
+    recipe = replace(parse_recipe(trained), made_for=made_for(genotype, controller.tick))
+    return RolloutParts(spec, cfg.seed, None, recipe, cfg.genome_attempts)
 
 
 def refuse_what_the_behaviour_sets(signal: DictConfig) -> None:

@@ -34,9 +34,9 @@ from selfrep_cli.config.schema import Dataset, Network
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import CompareResult, CompareTrace
 from selfrep_cli.record.files import write_json
 from selfrep_cli.record.metadata import run_metadata
-from selfrep_cli.record.schemas import COMPARE_RESULT, COMPARE_TRACE
 from selfrep_cli.signals.oscillation import compare_to_target
 from selfrep_cli.terminal import progress_bar
 
@@ -192,8 +192,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     first_seed = cfg.train.seed
     results: list[dict[str, Any]] = []
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, first_seed)) as log:
-        log.json_channel("/compare/result", COMPARE_RESULT)
-        log.json_channel("/compare/trace", COMPARE_TRACE)
+        log.json_channel("/compare/result", CompareResult)
+        log.json_channel("/compare/trace", CompareTrace)
         with progress_bar("compare", len(tasks)) as advance:
             workers = min(cfg.compare.workers, len(tasks))
             with ProcessPoolExecutor(workers) if workers > 1 else nullcontext() as pool:
@@ -201,11 +201,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
                 # Each run is logged as it arrives, so a stopped comparison keeps its runs.
                 for index, result in enumerate(outcomes):
                     results.append(result)
-                    log.log_json(
-                        "/compare/result",
-                        {k: v for k, v in result.items() if k != "trace"},
-                        float(index),
-                    )
+                    row = {k: v for k, v in result.items() if k != "trace"}
+                    log.log("/compare/result", CompareResult(**row), float(index))
                     advance(1)
         log_traces(log, results)
         summary = write_outputs(cfg.compare, run_dir, results, first_seed, log)

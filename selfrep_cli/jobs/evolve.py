@@ -40,10 +40,10 @@ from selfrep_cli.evolution.settings import EvolveSettings, Start
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import EvolveGeneration, EvolveResult
 from selfrep_cli.record.files import write_json
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.organism import sample_logger
-from selfrep_cli.record.schemas import EVOLVE_GENERATION, EVOLVE_RESULT
 from selfrep_cli.record.training import loss_logger
 
 COMMAND = "evolve"
@@ -102,10 +102,10 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         state = resumed_state(run_dir, cfg)
         interrupted_log = keep_interrupted_log(run_dir)
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, parts.rollout.seed)) as log:
-        log.json_channel("/evolve/generation", EVOLVE_GENERATION)
+        log.json_channel("/evolve/generation", EvolveGeneration)
         if parts.resume:
             for record in state.history:  # the new log holds the whole run
-                log.log("/evolve/generation", record, 0.0)
+                log.log("/evolve/generation", EvolveGeneration(**record), 0.0)
         else:
             state = _start(parts, cfg, log)
             state.start.save(run_dir / "start_genome.json")
@@ -116,7 +116,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             task,
             parts.settings,
             run_dir,
-            lambda record: log.log("/evolve/generation", record, 0.0),
+            lambda record: log.log("/evolve/generation", EvolveGeneration(**record), 0.0),
         )
         clock = time.perf_counter()
         best = evolved_genome(state, parts.fitness, parts.settings, parts.rollout.seed)
@@ -124,19 +124,16 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         start_replay, start_s = _replay(parts, state.start, None)
         best_replay, best_s = _replay(parts, best, log)
         verdict, judged = free_run_verdict(best)
-        log.json_channel("/evolve/result", EVOLVE_RESULT)
-        log.log(
-            "/evolve/result",
-            {
-                "behaviour": parts.rollout.spec.plan.behaviour,
-                "fitness_kind": parts.fitness.kind,
-                "start": {"fitness": state.start_evaluation.fitness, **start_replay.metrics},
-                "evolved": {"fitness": state.best.fitness, **best_replay.metrics},
-                "generations": state.generation,
-                "evolved_free_run": verdict["in_words"],
-            },
-            best_replay.simulated_s,
+        log.json_channel("/evolve/result", EvolveResult)
+        result = EvolveResult(
+            parts.rollout.spec.plan.behaviour,
+            {"fitness": state.start_evaluation.fitness, **start_replay.metrics},
+            {"fitness": state.best.fitness, **best_replay.metrics},
+            parts.fitness.kind,
+            state.generation,
+            verdict["in_words"],
         )
+        log.log("/evolve/result", result, best_replay.simulated_s)
     table = pd.DataFrame(state.history)
     table.to_csv(run_dir / "generations.csv", index=False)
     summary = _summary(parts, state, run_dir, start_replay, best_replay, verdict)

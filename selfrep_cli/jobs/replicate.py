@@ -33,6 +33,7 @@ from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, genome_libraries, plan_library
 from selfrep_cli.config.parse import (
     chain_genotype,
+    made_for,
     parse_controller,
     parse_recipe,
     parse_record,
@@ -43,11 +44,11 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import StageRollout
 from selfrep_cli.record.files import with_real_time, write_genomes, write_json
 from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.replication import ReplicationRecorder
-from selfrep_cli.record.schemas import STAGE_ROLLOUT
 from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
@@ -97,7 +98,8 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
     factory.validate()
     if cfg.width_margin is not None and not cfg.width_margin >= 1:
         raise UserError(f"width_margin must be ≥ 1 or null, got {cfg.width_margin}")
-    base = replace(parse_recipe(cfg), seed=cfg.seed)
+    body = made_for(start, cfg.controller.tick)
+    base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=body)
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
     given, recipes = plan_library(
@@ -210,9 +212,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             parts.tick_steps,
             parts.sample_every,
         )
-        log.json_channel("/replicate/stage_rollout", STAGE_ROLLOUT)
+        log.json_channel("/replicate/stage_rollout", StageRollout)
         for row in stage_rows:
-            log.log("/replicate/stage_rollout", row, simulated_s)
+            log.log("/replicate/stage_rollout", StageRollout(**row), simulated_s)
         timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
     rules = scene.rules

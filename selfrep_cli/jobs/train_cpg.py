@@ -23,9 +23,9 @@ from selfrep_cli.brain import EpochReport, Genome, GenomeRecipe, judge_free_run,
 from selfrep_cli.config.parse import parse_recipe
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import ServoAngles
 from selfrep_cli.record.files import write_json
 from selfrep_cli.record.metadata import run_metadata
-from selfrep_cli.record.schemas import SERVO_ANGLES
 from selfrep_cli.record.training import loss_logger
 from selfrep_cli.signals.oscillation import OscillationReport, compare_to_target, tracking_error
 from selfrep_cli.terminal import console, progress_bar
@@ -49,15 +49,15 @@ class CpgTraining:
 def run_train_cpg(parts: GenomeRecipe, log: RunLog, advance: Callable[[int], None]) -> CpgTraining:
     """Train, free-run and measure, logging every epoch and step to `log`."""
     on_epoch = loss_logger(log, advance)
-    log.json_channel("/cpg/target", SERVO_ANGLES)
-    log.json_channel("/cpg/generated", SERVO_ANGLES)
+    log.json_channel("/cpg/target", ServoAngles)
+    log.json_channel("/cpg/generated", ServoAngles)
 
     genome, history, trajectory = train_genome(parts, on_epoch)
     judged = judge_free_run(genome, parts.wave, parts.freerun_periods, trajectory)
     for step in range(len(judged.generated)):
         t = step * parts.dt
-        log.log_json("/cpg/target", {"step": step, "angles": judged.target[step].tolist()}, t)
-        log.log_json("/cpg/generated", {"step": step, "angles": judged.generated[step].tolist()}, t)
+        log.log("/cpg/target", ServoAngles(step, judged.target[step].tolist()), t)
+        log.log("/cpg/generated", ServoAngles(step, judged.generated[step].tolist()), t)
     return CpgTraining(
         genome,
         history,

@@ -17,10 +17,10 @@ from selfrep_cli.analysis.figures import plot_confusion, plot_vision_samples
 from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import VisionSample
 from selfrep_cli.record.files import write_json
 from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.metadata import run_metadata
-from selfrep_cli.record.schemas import VISION_SAMPLE
 from selfrep_cli.terminal import console, progress_bar
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.scenes import CLASSES
@@ -40,25 +40,23 @@ def parse(cfg: DictConfig) -> tuple[CameraSpec, VisionTraining]:
 
 def log_samples(log: RunLog, trained: TrainedVision, images: int = 40) -> None:
     """Every held-out scene on /vision/sample, the first `images` views on /camera/image."""
-    log.json_channel("/vision/sample", VISION_SAMPLE)
+    log.json_channel("/vision/sample", VisionSample)
     log.typed_channel("/camera/image", fch.CompressedImageChannel)
     classes = trained.model.classes
     for k, (s, pred, post) in enumerate(
         zip(trained.test, trained.predicted, trained.posterior, strict=True)
     ):
-        log.log(
-            "/vision/sample",
-            {
-                "label": s.scene.label,
-                "predicted": pred,
-                "posterior": dict(zip(classes, post.tolist(), strict=True)),
-                "bearing": s.scene.bearing,
-                "bearing_estimate": s.bearing_estimate,
-                "distance": s.scene.distance,
-                "iou": s.iou,
-            },
-            float(k),
+        posterior = dict(zip(classes, post.tolist(), strict=True))
+        sample = VisionSample(
+            s.scene.label,
+            pred,
+            posterior,
+            s.scene.bearing,
+            s.bearing_estimate,
+            s.scene.distance,
+            s.iou,
         )
+        log.log("/vision/sample", sample, float(k))
         if k < images:
             log.log("/camera/image", compressed_png(s.scene.rgb), float(k))
 

@@ -6,8 +6,8 @@ from collections.abc import Callable
 
 from selfrep_cli.behaviour.rollout import Sample
 from selfrep_cli.body import BodyGenotype
+from selfrep_cli.record.channels import Joints, OrganismPose
 from selfrep_cli.record.scene import ModuleShape, SceneRecorder
-from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE
 from selfrep_cli.record.writer import RunLog
 
 
@@ -23,13 +23,13 @@ def sample_logger(
     entity: str = "organism",
 ) -> Callable[[Sample], None]:
     """A per-sample callback for `rollout`: the 3D scene, the pose, the joints."""
-    log.json_channel(pose_topic, ORGANISM_POSE)
-    log.json_channel(joints_topic, JOINTS)
+    log.json_channel(pose_topic, OrganismPose)
+    log.json_channel(joints_topic, Joints)
     scene = SceneRecorder(log, entity, module_shapes(genotype))
 
     def on_sample(s: Sample) -> None:
         scene.record(s.time, s.positions.tolist(), s.orientations.tolist())
-        log.log(pose_topic, {"x": s.com[0], "y": s.com[1], "heading": s.heading}, s.time)
-        log.log(joints_topic, {"angle": s.angles.tolist(), "target": s.targets.tolist()}, s.time)
+        log.log(pose_topic, OrganismPose(float(s.com[0]), float(s.com[1]), s.heading), s.time)
+        log.log(joints_topic, Joints(s.angles.tolist(), s.targets.tolist()), s.time)
 
     return on_sample

@@ -10,7 +10,7 @@ from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from mcap.decoder import DecoderFactory as McapDecoderFactory
 from mcap.exceptions import McapError
@@ -19,6 +19,9 @@ from mcap.records import Schema
 from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
 
 from selfrep_cli.errors import UserError
+from selfrep_cli.record.channels import from_message
+
+T = TypeVar("T")
 
 
 class JsonDecoderFactory(McapDecoderFactory):
@@ -100,6 +103,10 @@ class LogContents:
 
     def topic(self, name: str) -> list[Any]:
         return [m.data for m in self.messages if m.topic == name]
+
+    def read(self, name: str, message_type: type[T]) -> list[T]:
+        """A JSON channel's messages, read back into its dataclass (record/channels.py)."""
+        return [from_message(message_type, data) for data in self.topic(name)]
 
 
 def _stream(path: Path) -> LogContents:

@@ -21,10 +21,10 @@ from selfrep_cli.behaviour.percept import Percept
 from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.kinematics import heading_of
+from selfrep_cli.record.channels import Joints, OrganismPose, ReplicationEvent, VisionSnapshot
 from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.organism import module_shapes
 from selfrep_cli.record.scene import EntityPose, ModuleShape, PopulationScene
-from selfrep_cli.record.schemas import JOINTS, ORGANISM_POSE, REPLICATION_EVENT, VISION_SNAPSHOT
 from selfrep_cli.record.writer import RunLog
 from selfrep_cli.world.factory import Factory
 
@@ -98,27 +98,28 @@ class ReplicationRecorder:
         self.colours: dict[str, tuple[float, float, float, float]] = {}
         self.known: set[str] = set()
         self.paths: dict[str, list[tuple[float, float]]] = {}
-        self.events: list[dict[str, Any]] = []
-        self.snapshots: list[dict[str, Any]] = []
+        self.events: list[ReplicationEvent] = []
+        self.snapshots: list[VisionSnapshot] = []
         self.camera_log = camera_log
         self.spare_shape = [ModuleShape(module.radius, module.length, module.colour)]
-        log.json_channel("/events", REPLICATION_EVENT)
-        log.json_channel("/vision/snapshot", VISION_SNAPSHOT)
+        log.json_channel("/events", ReplicationEvent)
+        log.json_channel("/vision/snapshot", VisionSnapshot)
 
     def colour(self, name: str) -> tuple[float, float, float, float]:
         if name not in self.colours:
             self.colours[name] = _palette(len(self.colours))
-            self.log.json_channel(f"/organism/{name}/pose", ORGANISM_POSE)
-            self.log.json_channel(f"/organism/{name}/joints", JOINTS)
+            self.log.json_channel(f"/organism/{name}/pose", OrganismPose)
+            self.log.json_channel(f"/organism/{name}/joints", Joints)
             if self.camera_log:
                 self.log.typed_channel(f"/camera/{name}/image", fch.CompressedImageChannel)
         return self.colours[name]
 
-    def on_event(self, event: dict[str, Any]) -> None:
+    def on_event(self, message: dict[str, Any]) -> None:
+        event = ReplicationEvent.from_message(message)
         self.events.append(event)
-        self.log.log("/events", event, event["time_s"])
-        if event["event"] == "born":
-            self.colour(event["organism"])
+        self.log.log("/events", event, event.time_s)
+        if event.event == "born":
+            self.colour(event.organism)
 
     def look_logger(self, scene: Scene):
         """The scene's `on_look`: the verdict beside the observer's truth, and the image."""
@@ -128,27 +129,24 @@ class ReplicationRecorder:
             assert view is not None
             flow = percept.flow
             truth = observe(scene, scene.rules.factory, organism, percept, frame)
-            record = {
-                "time_s": scene.time_s,
-                "organism": organism.name,
-                "sensing": view.sensing,
-                "seen": view.seen,
-                "posterior_module": view.posterior,
-                "bearing_deg": None if view.bearing is None else float(np.degrees(view.bearing)),
-                "size": view.size,
-                "truth_in_view": truth["truth_in_view"],
-                "truth_bearing_deg": truth["truth_bearing_deg"],
-                "region_on_module": truth["region_on_module"],
-                "too_wide": view.too_wide,
-                "correct": bool(truth["region_on_module"])
-                if view.seen
-                else not truth["truth_in_view"],
-                "avoid": 0 if flow is None else flow.avoid,
-                "parallax": None if flow is None else list(flow.parallax),
-                "truth_other_m": truth["truth_other_m"],
-                "truth_pixels": truth["truth_pixels"],
-                "truth_distance_m": truth["truth_distance_m"],
-            }
+            record = VisionSnapshot(
+                organism.name,
+                view.seen,
+                truth["truth_in_view"],
+                scene.time_s,
+                view.sensing,
+                view.posterior,
+                None if view.bearing is None else float(np.degrees(view.bearing)),
+                view.size,
+                view.too_wide,
+                0 if flow is None else flow.avoid,
+                None if flow is None else list(flow.parallax),
+                truth["truth_bearing_deg"],
+                truth["region_on_module"],
+                truth["truth_other_m"],
+                truth["truth_pixels"],
+                truth["truth_distance_m"],
+            )
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
             if frame.image is not None:
@@ -177,14 +175,10 @@ class ReplicationRecorder:
             com = o.body.centre_of_mass()
             heading = heading_of(positions)
             self.paths.setdefault(o.name, []).append((float(com[0]), float(com[1])))
-            self.log.log(
-                f"/organism/{o.name}/pose", {"x": com[0], "y": com[1], "heading": heading}, t
-            )
-            self.log.log(
-                f"/organism/{o.name}/joints",
-                {"angle": o.body.joint_angles(), "target": list(o.last_targets)},
-                t,
-            )
+            pose = OrganismPose(float(com[0]), float(com[1]), heading)
+            self.log.log(f"/organism/{o.name}/pose", pose, t)
+            joints = Joints(o.body.joint_angles(), list(o.last_targets))
+            self.log.log(f"/organism/{o.name}/joints", joints, t)
         for spare in scene.rules.factory.presented.values():
             orn = _yaw_quaternion(spare.yaw)
             entities.append(EntityPose(spare.name, self.spare_shape, [list(spare.position)], [orn]))

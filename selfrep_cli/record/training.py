@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from selfrep_cli.brain import EpochReport
-from selfrep_cli.record.schemas import TRAIN_LOSS
+from selfrep_cli.record.channels import TrainLoss
 from selfrep_cli.record.writer import RunLog
 
 
@@ -20,14 +20,11 @@ def loss_logger(
     also simulates passes 0, so that training sits at the start and does not stretch the
     log's timeline (the epoch is in every message).
     """
-    log.json_channel("/train/loss", TRAIN_LOSS)
+    log.json_channel("/train/loss", TrainLoss)
 
     def on_epoch(rep: EpochReport) -> None:
-        log.log_json(
-            "/train/loss",
-            {"epoch": rep.epoch, "train_mse": rep.train_mse, "val_mse": rep.val_mse},
-            time_s=rep.epoch * epoch_seconds,
-        )
+        loss = TrainLoss(rep.epoch, rep.train_mse, rep.val_mse)
+        log.log("/train/loss", loss, time_s=rep.epoch * epoch_seconds)
         if rep.epoch and advance is not None:
             advance(1)
 

@@ -7,6 +7,7 @@ Ctrl-C included: a run that is stopped still leaves a readable, indexed log.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
@@ -16,7 +17,7 @@ import foxglove
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
 from selfrep_cli.errors import UserError
-from selfrep_cli.record.schemas import JsonSchema
+from selfrep_cli.record.channels import json_schema, to_message
 
 NANOSECONDS = 1_000_000_000
 MIN_RECORD_HZ = 30.0
@@ -60,9 +61,11 @@ class RunLog:
         the same channels the file records."""
         return self._context
 
-    def json_channel(self, topic: str, schema: JsonSchema) -> foxglove.Channel:
-        """Declare (once) a JSON channel with its schema; later calls return the same one."""
+    def json_channel(self, topic: str, message_type: type) -> foxglove.Channel:
+        """Declare (once) a JSON channel of one of selfrep's channel dataclasses
+        (record/channels.py), its schema generated from it; later calls return the same."""
         if topic not in self._channels:
+            schema = json_schema(message_type)
             self._channels[topic] = foxglove.Channel(topic, schema=schema, context=self._context)
         return self._channels[topic]
 
@@ -73,10 +76,11 @@ class RunLog:
         return self._channels[topic]
 
     def log(self, topic: str, message: Any, time_s: float) -> None:
-        """Log on a declared channel (a dict on JSON ones); `time_s` is simulated time."""
+        """Log on a declared channel (a channel dataclass on JSON ones, a Foxglove message
+        on typed ones); `time_s` is simulated time."""
+        if dataclasses.is_dataclass(message):
+            message = to_message(message)
         self._channels[topic].log(message, log_time=round(time_s * NANOSECONDS))
-
-    log_json = log
 
     def attach(self, name: str, media_type: str, data: bytes, time_s: float = 0.0) -> None:
         """Store a file (a table, a figure) inside the log, beside the messages."""

@@ -1,0 +1,172 @@
+"""`colony_v0`: the replication Scene as a PettingZoo `ParallelEnv`.
+
+Agents are organisms. Each step every live agent chooses a manoeuvre (`MANOEUVRES`), which
+its brain runs for `look_s` of simulated time; then it takes a snapshot, and its
+observation is what it senses: the eye's verdict (seen, bearing, apparent size, near),
+its module count and its joint angles. The dock and the split are the world's doing: a
+head that touches a presented module docks it (reward 1), a 6-module body splits at its
+middle servo when that servo passes 0 rad (reward 1; the parent ends, `terminated`, and
+its two copies appear as new agents in the same step). An organism that completes its
+last generation rests (terminated). `possible_agents` is the whole lineage the
+generations asked can make: o1, o1.1, o1.2, o1.1.1, …
+
+    from selfrep_cli.envs import colony_v0
+    env = colony_v0.parallel_env(generations=2)
+    observations, infos = env.reset(seed=0)
+    while env.agents:
+        actions = {a: env.action_space(a).sample() for a in env.agents}
+        observations, rewards, terminations, truncations, infos = env.step(actions)
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from selfrep_cli.behaviour.eyes import OracleEye
+from selfrep_cli.behaviour.policy import ReplicationSettings, State
+from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.brain import GenomeLibrary
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+from selfrep_cli.world.factory import DispenserSpec, FactorySettings
+
+MANOEUVRES = ("hold", "forward", "backward", "anticlockwise", "clockwise")
+MAX_SERVOS = 5
+# seen, bearing (rad), apparent size (1/m, the oracle's), near, modules, then joint angles.
+LOW = np.array([0.0, -math.pi, 0.0, 0.0, 0.0, *[-math.pi] * MAX_SERVOS], dtype=np.float32)
+HIGH = np.array([1.0, math.pi, 100.0, 1.0, 6.0, *[math.pi] * MAX_SERVOS], dtype=np.float32)
+
+
+def lineage(generations: int) -> list[str]:
+    """Every name the organisms of `generations` generations can have."""
+    names, level = ["o1"], ["o1"]
+    for _ in range(generations):
+        level = [f"{n}.{k}" for n in level for k in (1, 2)]
+        names += level
+    return names
+
+
+def parallel_env(**kwargs: Any) -> ColonyEnv:
+    return ColonyEnv(**kwargs)
+
+
+def _default_library() -> GenomeLibrary:
+    """Ideal-CPG sub-networks: a colony runs without training a network first."""
+    from selfrep_cli.brain.ideal import IdealCpg
+
+    genomes = {
+        "forward-2": IdealCpg(2),
+        "forward-3": IdealCpg(3),
+        "anticlockwise-2": IdealCpg(2, offset=-0.08),
+        "anticlockwise-3": IdealCpg(3, held={0: -0.3}),
+    }
+    return GenomeLibrary("compose", genomes)  # type: ignore[arg-type]
+
+
+class ColonyEnv(ParallelEnv):
+    metadata = {"name": "selfrep_colony_v0", "render_modes": []}
+
+    def __init__(
+        self,
+        generations: int = 1,
+        library: GenomeLibrary | None = None,
+        dispensers: tuple[DispenserSpec, ...] | None = None,
+        look_s: float = 1.0,
+        stage_budget_s: float = 900.0,
+        max_steps: int = 2000,
+        start_modules: int = 3,
+    ) -> None:
+        self.generations, self.look_s, self.max_steps = generations, look_s, max_steps
+        self.possible_agents = lineage(generations)
+        module, servo = ModuleGene(), ServoGene()
+        spares = dispensers or tuple(
+            DispenserSpec(0.45 + 0.5 * k, 0.0, yaw=math.pi / 2, stock=2) for k in range(4)
+        )
+        settings = ReplicationSettings(
+            stages=4, generations=generations, stage_budget_s=stage_budget_s
+        )
+        self.setup = ReplicationSetup(
+            FactorySettings(spares),
+            module,
+            BodyGenotype.chain(start_modules, module, servo),
+            library or _default_library(),
+            settings,
+            lambda factory: OracleEye(factory),
+            autonomous=False,
+        )
+        self.world = World(PhysicsSettings(), FrictionModel())
+        self.scene = None
+
+    @functools.lru_cache(maxsize=None)  # noqa: B019 (one space per agent name, as PettingZoo asks)
+    def observation_space(self, agent: str) -> spaces.Space:
+        return spaces.Box(LOW, HIGH, dtype=np.float32)
+
+    @functools.lru_cache(maxsize=None)  # noqa: B019
+    def action_space(self, agent: str) -> spaces.Space:
+        return spaces.Discrete(len(MANOEUVRES))
+
+    def _observe(self, organism) -> np.ndarray:
+        scene = self.scene
+        view, _, _ = scene.eye.look(scene.world, organism.body, organism.name)
+        angles = organism.body.joint_angles()[:MAX_SERVOS]
+        padded = [*angles, *[0.0] * (MAX_SERVOS - len(angles))]
+        values = [
+            float(view.seen),
+            view.bearing or 0.0,
+            view.size,
+            float(view.near),
+            float(organism.modules),
+            *padded,
+        ]
+        return np.clip(np.array(values, dtype=np.float32), LOW, HIGH)
+
+    def _live(self) -> dict[str, Any]:
+        return {o.name: o for o in self.scene.organisms if o.memory.state != State.done}
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        self.scene = replication_scene(self.world, self.setup, 24, seed=seed or 0)
+        self.steps = 0
+        live = self._live()
+        self.agents = list(live)
+        self._modules = {n: o.modules for n, o in live.items()}
+        self._last = {n: self._observe(o) for n, o in live.items()}
+        return dict(self._last), {n: {} for n in self.agents}
+
+    def step(self, actions: dict[str, int]):
+        scene = self.scene
+        for name, organism in self._live().items():
+            if name in actions:
+                organism.run(MANOEUVRES[int(actions[name])], scene.now)
+        before = set(self.agents)
+        end = scene.now + scene.steps(self.look_s)
+        scene.run(lambda: scene.now >= end or scene.done())
+        self.steps += 1
+        live = self._live()
+        everyone = scene.everyone
+        rewards, terminations, truncations, observations, infos = {}, {}, {}, {}, {}
+        for name in before | set(live):
+            organism = everyone[name]
+            gained = organism.modules - self._modules.get(name, organism.modules)
+            split = name in before and name not in live and organism not in scene.organisms
+            rewards[name] = float(max(gained, 0) + split)
+            terminations[name] = name not in live
+            truncations[name] = self.steps >= self.max_steps and name in live
+            removed = organism not in scene.organisms  # split: its body is gone
+            if not removed:
+                self._last[name] = self._observe(organism)
+            observations[name] = self._last[name]
+            infos[name] = {"modules": organism.modules, "state": str(organism.memory.state)}
+            self._modules[name] = organism.modules
+        if scene.rules.failure:
+            truncations = {n: True for n in observations}
+        self.agents = [n for n in observations if not (terminations[n] or truncations[n])]
+        return observations, rewards, terminations, truncations, infos
+
+    def close(self) -> None:
+        self.world.close()

@@ -1,0 +1,74 @@
+"""The Gymnasium and PettingZoo faces of the Scene pass their libraries' own checks."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium", reason="make test installs the [rl] extra")
+pytest.importorskip("pettingzoo", reason="make test installs the [rl] extra")
+
+
+def _episode(env, seed: int):
+    obs, _ = env.reset(seed=seed)
+    env.action_space.seed(seed)
+    rewards = []
+    while True:
+        obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+        rewards.append(reward)
+        if terminated or truncated:
+            return np.array(rewards), info, obs
+
+
+def test_the_manoeuvre_env_passes_gymnasiums_checker_and_repeats_itself():
+    from gymnasium.utils.env_checker import check_env
+
+    import selfrep_cli.envs  # noqa: F401 (registers selfrep/Manoeuvre-v0)
+
+    env = gym.make("selfrep/Manoeuvre-v0", modules=4, behaviour="anticlockwise", iterations=15)
+    check_env(env.unwrapped)
+    first, info, last_obs = _episode(env, seed=7)
+    again, info_again, last_again = _episode(env, seed=7)
+    assert len(first) == 15  # truncated at `iterations`
+    assert np.array_equal(first, again) and np.array_equal(last_obs, last_again)
+    assert info["fitness"] == info_again["fitness"]
+    env.close()
+
+
+def test_walking_forward_is_rewarded_and_standing_still_is_not():
+    from selfrep_cli.envs.manoeuvre import ManoeuvreEnv
+
+    env = ManoeuvreEnv(modules=4, behaviour="forward", iterations=60)
+    env.reset(seed=0)
+    omega = 2 * math.pi / 24
+    walked = 0.0
+    for t in range(60):  # a travelling wave, head first (servo 0 leads)
+        action = [0.4 * math.sin(omega * t - 2 * math.pi * k / 3) for k in range(3)]
+        walked += env.step(np.array(action, dtype=np.float32))[1]
+    env.reset(seed=0)
+    still = sum(env.step(np.zeros(3, dtype=np.float32))[1] for _ in range(60))
+    env.close()
+    assert abs(still) < 0.005
+    assert abs(walked) > 0.05
+
+
+def test_the_colony_passes_the_parallel_api_test_and_fission_makes_two_agents():
+    from pettingzoo.test import parallel_api_test
+
+    from selfrep_cli.envs import colony_v0
+    from selfrep_cli.world.factory import DispenserSpec
+
+    ahead = (DispenserSpec(0.3, 0.0, yaw=math.pi / 2),)  # one dock from fission
+    env = colony_v0.parallel_env(generations=2, max_steps=30, start_modules=5, dispensers=ahead)
+    parallel_api_test(env, num_cycles=30)
+    env.reset(seed=0)
+    ended, appeared = set(), set()
+    while env.agents:
+        _, rewards, terminations, _, _ = env.step({a: 1 for a in env.agents})  # forward
+        ended |= {a for a, t in terminations.items() if t}
+        appeared |= set(env.agents)
+    assert "o1" in ended and {"o1.1", "o1.2"} <= appeared
+    assert set(env.possible_agents) >= {"o1", "o1.1", "o1.2", "o1.1.1", "o1.2.2"}
+    env.close()
