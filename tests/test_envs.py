@@ -66,7 +66,7 @@ def test_the_colony_passes_the_parallel_api_test_and_fission_makes_two_agents():
     env.reset(seed=0)
     ended, appeared = set(), set()
     while env.agents:
-        _, rewards, terminations, _, _ = env.step({a: 1 for a in env.agents})  # forward
+        _, _, terminations, _, _ = env.step({a: 1 for a in env.agents})  # forward
         ended |= {a for a, t in terminations.items() if t}
         appeared |= set(env.agents)
     assert "o1" in ended and {"o1.1", "o1.2"} <= appeared

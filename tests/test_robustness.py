@@ -3,11 +3,11 @@ subcommand. Each call either runs (on tiny settings) or exits 2 with one line on
 never a traceback, never a hang. `replicate` may also exit 1 (a stage out of its time
 budget) with its one-line report.
 
-Examples per test: 12 (the `ci` profile, drawn from a fixed seed so that CI runs the same
-ones every time and `make test` stays within minutes); `make fuzz` runs 100 a test
-(`HYPOTHESIS_PROFILE=fuzz`), `HYPOTHESIS_PROFILE=thorough` 300. The suite found two bugs on its way in: a
-comparison whose runs all ended off the cycle crashed the table, and `--modules 6511`
-tried to allocate 150 GB.
+Examples per test: 12 (the `ci` profile, drawn from a fixed seed so that CI runs the
+same ones every time and `make test` stays within minutes); `make fuzz` runs 100 a test
+(`HYPOTHESIS_PROFILE=fuzz`), `HYPOTHESIS_PROFILE=thorough` 300. The suite found two
+bugs on its way in: a comparison whose runs all ended off the cycle crashed the table,
+and `--modules 6511` tried to allocate 150 GB.
 """
 
 from __future__ import annotations

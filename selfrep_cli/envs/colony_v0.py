@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import functools
 import math
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -70,7 +70,7 @@ def _default_library() -> GenomeLibrary:
 
 
 class ColonyEnv(ParallelEnv):
-    metadata = {"name": "selfrep_colony_v0", "render_modes": []}
+    metadata: ClassVar[dict[str, Any]] = {"name": "selfrep_colony_v0", "render_modes": []}
 
     def __init__(
         self,
@@ -103,11 +103,11 @@ class ColonyEnv(ParallelEnv):
         self.world = World(PhysicsSettings(), FrictionModel())
         self.scene = None
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019 (one space per agent name, as PettingZoo asks)
+    @functools.cache  # noqa: B019 (one space per agent name, as PettingZoo asks)
     def observation_space(self, agent: str) -> spaces.Space:
         return spaces.Box(LOW, HIGH, dtype=np.float32)
 
-    @functools.lru_cache(maxsize=None)  # noqa: B019
+    @functools.cache  # noqa: B019
     def action_space(self, agent: str) -> spaces.Space:
         return spaces.Discrete(len(MANOEUVRES))
 
