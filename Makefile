@@ -5,7 +5,12 @@ PIP    := $(VENV)/bin/pip
 STAMP  := $(VENV)/.installed
 RAY    := $(VENV)/.installed-ray
 
-.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures clean
+.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures lock clean
+
+# Elsewhere than this machine, point pip at a CPU-only index for torch, e.g.
+#   make setup TORCH_INDEX=https://download.pytorch.org/whl/cpu
+TORCH_INDEX ?=
+TORCH := torch==2.13.0 $(if $(TORCH_INDEX),--index-url $(TORCH_INDEX),)
 
 setup: $(STAMP)
 
@@ -17,12 +22,27 @@ $(RAY): $(STAMP)
 	touch $(RAY)
 
 # torch first, pinned to the CPU wheel on this machine's disk: a looser pin pulls a CUDA build.
-$(STAMP): pyproject.toml
+# Then the locked environment, then selfrep itself (its dependencies are all in the lock).
+$(STAMP): pyproject.toml requirements.lock
+	@python3 -c 'import sys; sys.exit(sys.version_info < (3, 11))' || \
+		{ echo "selfrep needs Python 3.11 or newer; python3 is $$(python3 --version 2>&1)"; exit 2; }
 	python3 -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
-	$(PIP) install -q torch==2.13.0
-	$(PIP) install -q -e '.[dev,rl]'
+	$(PIP) install -q $(TORCH)
+	$(PIP) install -q -r requirements.lock
+	$(PIP) install -q --no-deps -e '.[dev,rl]'
 	touch $(STAMP)
+
+# Remake requirements.lock from a clean venv (after changing pyproject's dependencies).
+lock:
+	rm -rf .venv-lock
+	python3 -m venv .venv-lock
+	.venv-lock/bin/pip install -q --upgrade pip
+	.venv-lock/bin/pip install -q $(TORCH)
+	.venv-lock/bin/pip install -q -e '.[dev,rl]'
+	{ sed -n '1,4p' requirements.lock; .venv-lock/bin/pip freeze --exclude-editable | grep -v '^torch=='; } > requirements.lock.new
+	mv requirements.lock.new requirements.lock
+	rm -rf .venv-lock
 
 # Everything, over both cores (what CI runs): a few minutes.
 test: setup setup-ray

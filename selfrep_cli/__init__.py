@@ -1,6 +1,12 @@
 """selfrep: an experiment pipeline for self-replicating modular robots (after Dutta, 2007)."""
 
+import sys
 from importlib.metadata import PackageNotFoundError, version
+
+if sys.version_info < (3, 11):  # noqa: UP036 (what an older Python meets first)
+    raise SystemExit(
+        f"selfrep needs Python 3.11 or newer; this is {sys.version.split()[0]} ({sys.executable})"
+    )
 
 try:
     __version__ = version("selfrep")

@@ -35,11 +35,11 @@ def manoeuvre_log(run: Path, behaviour: str, dx: float, turn_deg: float, seed: i
         "config": {"yaml": MANOEUVRE_CONFIG.format(behaviour=behaviour) + f"seed: {seed}\n"},
     }
     with RunLog(run / "log.mcap", meta) as log:
-        log.json_channel("/organism/pose", OrganismPose)
+        log.json_channel("/organism/o1/pose", OrganismPose)
         for k in range(301):
             t = k / 30
             pose = {"x": dx * t / 10, "y": 0.0, "heading": math.radians(turn_deg) * t / 10}
-            log.log("/organism/pose", pose, t)
+            log.log("/organism/o1/pose", pose, t)
     return run
 
 

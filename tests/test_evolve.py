@@ -103,7 +103,7 @@ def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: P
     assert s["timing"]["real_time_factor"] > 1
     counts = topic_counts(serial_run / "log.mcap")
     assert counts["/evolve/generation"] == 2
-    assert {"/scene", "/tf", "/organism/pose", "/joints"} <= set(counts)
+    assert {"/scene", "/tf", "/organism/o1/pose", "/organism/o1/joints"} <= set(counts)
     gens = [m.data for m in read_messages(serial_run / "log.mcap", ["/evolve/generation"])]
     assert [g["generation"] for g in gens] == [1, 2]  # 0 is the starting genome
     assert all(g["best"] >= g["mean"] >= g["worst"] for g in gens)

@@ -49,17 +49,28 @@ def test_forward_moves_the_four_module_body_head_first(forward_run: Path):
 def test_the_log_replays_in_foxglove(forward_run: Path):
     log = forward_run / "log.mcap"
     counts = topic_counts(log)
-    assert {"/scene", "/tf", "/organism/pose", "/joints", "/train/loss"} <= set(counts)
-    # The head camera at its own 5 Hz: 40 iterations of 0.1 s.
-    assert counts["/camera/image"] == 20
-    assert next(read_messages(log, ["/camera/image"])).schema == "foxglove.CompressedImage"
+    assert {"/scene", "/tf", "/organism/o1/pose", "/organism/o1/joints", "/train/loss"} <= set(
+        counts
+    )
+    # The head camera at its own 5 Hz: 40 iterations of 0.1 s, each frame calibrated.
+    assert counts["/camera/o1/image"] == counts["/camera/o1/calibration"] == 20
+    image = next(read_messages(log, ["/camera/o1/image"]))
+    assert image.schema == "foxglove.CompressedImage" and image.data.frame_id == "o1/head_camera"
+    frames = {
+        t.child_frame_id: t.parent_frame_id
+        for m in read_messages(log, ["/tf"])
+        for t in m.data.transforms
+    }
+    assert frames["o1/head_camera"] == "o1/module0"
+    events = [m for m in read_messages(log, ["/events"])]
+    assert events and events[0].schema == "foxglove.Log"
     # 40 iterations of 0.1 s at 30 Hz, plus the final sample.
-    assert counts["/scene"] == counts["/organism/pose"] == 121
+    assert counts["/scene"] == counts["/organism/o1/pose"] == 121
     scene = next(read_messages(log, ["/scene"]))
     assert scene.schema == "foxglove.SceneUpdate"
     assert len(scene.data.entities[0].cylinders) == 4
     assert next(read_messages(log, ["/tf"])).schema == "foxglove.FrameTransforms"
-    times = [m.log_time_ns for m in read_messages(log, ["/organism/pose"])]
+    times = [m.log_time_ns for m in read_messages(log, ["/organism/o1/pose"])]
     assert times[0] == 0 and times[-1] == pytest.approx(4e9, rel=1e-6)  # simulated time
 
 
@@ -96,7 +107,7 @@ def test_the_same_seed_gives_the_same_path(selfrep, forward_run, tmp_path):
         )
         assert selfrep(*args)[0] == 0
     paths = [
-        [m.data for m in read_messages(tmp_path / n / "log.mcap", ["/organism/pose"])]
+        [m.data for m in read_messages(tmp_path / n / "log.mcap", ["/organism/o1/pose"])]
         for n in ("a", "b")
     ]
     assert paths[0] == paths[1]
@@ -209,11 +220,11 @@ def test_measured_feedback_feeds_the_brain_what_the_joints_read(selfrep, forward
     s = summary(out)
     assert s["feedback"] == "measured"
     assert s["metrics"]["progress_along_heading_m"] > 0.0
-    joints = [m.data for m in read_messages(out / "log.mcap", ["/joints"])]
+    joints = [m.data for m in read_messages(out / "log.mcap", ["/organism/o1/joints"])]
     commanded = summary(forward_run)
     assert commanded["feedback"] == "commanded"
     # The targets differ from the commanded-feedback run once the measured angles enter.
-    reference = [m.data for m in read_messages(forward_run / "log.mcap", ["/joints"])]
+    reference = [m.data for m in read_messages(forward_run / "log.mcap", ["/organism/o1/joints"])]
     assert joints[-1]["target"] != reference[len(joints) - 1]["target"]
 
 
@@ -241,3 +252,18 @@ def test_a_genome_trained_for_another_body_is_refused(selfrep, tmp_path):
     )
     assert code == 2 and len(err.strip().splitlines()) == 1, err
     assert "was trained for module=" in err
+
+
+def test_the_shipped_layout_names_only_what_the_log_holds(forward_run: Path):
+    from layouts import check_layout
+
+    check_layout("manoeuvre", forward_run / "log.mcap")
+
+
+def test_the_shipped_layouts_are_what_the_layout_module_makes():
+    from layouts import ROOT
+
+    from selfrep_cli.record.layouts import LAYOUTS, layout_json
+
+    for command in LAYOUTS:
+        assert (ROOT / "foxglove" / f"{command}.json").read_text() == layout_json(command)

@@ -63,7 +63,8 @@ def test_the_log_replays_every_organism_and_spare(oracle_run):
     log = oracle_run / "log.mcap"
     counts = topic_counts(log)
     assert {"/scene", "/tf", "/events", "/organism/o1/pose", "/organism/o1.2/joints"} <= set(counts)
-    events = [m.data["event"] for m in read_messages(log, ["/events"])]
+    assert next(read_messages(log, ["/events"])).schema == "foxglove.Log"
+    events = [m.data["event"] for m in read_messages(log, ["/replication/events"])]
     for kind in ("born", "detected", "homing", "touched", "docked", "grown", "split"):
         assert kind in events, kind
     scenes = [m.data for m in read_messages(log, ["/scene"])]
@@ -119,6 +120,9 @@ def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     assert all(is_right(s) == bool(s.region_on_module) for s in snapshots if s.seen)
     assert {m["avoid"] for m in snaps} <= {-1, 0, 1}  # the flow cue, computed per snapshot
     assert topic_counts(out / "log.mcap")["/camera/o1/image"] == len(snaps)
+    from layouts import check_layout
+
+    check_layout("replicate", out / "log.mcap")
     assert (out / "classifier.json").is_file()
 
 
@@ -139,7 +143,7 @@ def test_the_same_seed_gives_the_same_event_times(selfrep, genomes, tmp_path):
         times.append(
             [
                 (m.data["event"], m.data["time_s"])
-                for m in read_messages(out / "log.mcap", ["/events"])
+                for m in read_messages(out / "log.mcap", ["/replication/events"])
             ]
         )
     assert times[0] == times[1]
@@ -161,7 +165,7 @@ def test_running_out_of_time_is_exit_1_with_a_report(selfrep, genomes, tmp_path)
     assert "ran out of its stage budget" in err and len(err.strip().splitlines()) == 1
     assert summary(out)["outcome"] == "failed"
     assert "budget exhausted" in [
-        m.data["event"] for m in read_messages(out / "log.mcap", ["/events"])
+        m.data["event"] for m in read_messages(out / "log.mcap", ["/replication/events"])
     ]
 
 

@@ -177,3 +177,20 @@ def test_a_sweep_with_one_bad_point_is_refused_before_any_job_runs(selfrep, tmp_
     code, _, err = selfrep("train-cpg", "-m", "--out", str(out), "debug=tiny", "brain.hidden=5,-1")
     assert code == 2 and "sweep job #1" in err and "brain.hidden" in err
     assert not any(out.glob("*/log.mcap"))
+
+
+def test_a_launcher_from_a_missing_extra_names_the_extra(selfrep, tmp_path):
+    import importlib.util
+
+    if importlib.util.find_spec("hydra_plugins.hydra_submitit_launcher") is not None:
+        pytest.skip("the [cluster] extra is installed here")
+    code, _, err = selfrep(
+        "train-cpg",
+        "-m",
+        "hydra/launcher=submitit_local",
+        "debug=tiny",
+        "--out",
+        str(tmp_path / "s"),
+    )
+    assert code == 2 and len(err.strip().splitlines()) == 1, err
+    assert "needs the [cluster] extra: pip install -e '.[cluster]'" in err

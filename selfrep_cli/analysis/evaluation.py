@@ -119,7 +119,7 @@ def loss_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
 
 def manoeuvre_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
-    stamped = [m for m in log.messages if m.topic == "/organism/pose"]
+    stamped = [m for m in log.messages if m.topic == "/organism/o1/pose"]
     if len(stamped) < 4:
         return []
     time = np.array([m.log_time_ns for m in stamped]) / 1e9
@@ -218,7 +218,7 @@ def evolve_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
 
 def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
-    events = log.read("/events", ReplicationEvent)
+    events = log.read("/replication/events", ReplicationEvent)
     alive: dict[str, int] = {}
     for e in events:
         if e.event == "born":

@@ -25,7 +25,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from selfrep_cli.config import schema
-from selfrep_cli.errors import UserError
+from selfrep_cli.errors import UserError, missing_extra
 
 Task = Callable[[DictConfig], Any]
 Validator = Callable[[DictConfig], Any]
@@ -49,7 +49,10 @@ def config_dir() -> Path:
 
 
 def describe_config_error(exc: BaseException) -> str:
-    """One line from a Hydra/OmegaConf error, naming the key and what was wrong."""
+    """One line from a Hydra/OmegaConf error, naming the key and what was wrong (or, for a
+    launcher an extra provides, the extra)."""
+    if "Could not find 'hydra/launcher/submitit" in str(exc):
+        return missing_extra("cluster")
     full_key = getattr(exc, "full_key", None)
     cause = exc.__cause__
     if not full_key and cause is not None:

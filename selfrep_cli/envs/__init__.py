@@ -8,9 +8,9 @@ parallel_env(...)` is the replication Scene as a PettingZoo ParallelEnv.
 try:
     import gymnasium
 except ImportError:  # pragma: no cover - the message is the point
-    raise ImportError(
-        "selfrep_cli.envs needs Gymnasium and PettingZoo: pip install -e '.[rl]'"
-    ) from None
+    from selfrep_cli.errors import missing_extra
+
+    raise ImportError(missing_extra("rl")) from None
 
 ENV_ID = "selfrep/Manoeuvre-v0"
 

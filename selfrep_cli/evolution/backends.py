@@ -31,7 +31,7 @@ import numpy as np
 
 from selfrep_cli.behaviour import RolloutSpec, rollout
 from selfrep_cli.brain import Genome
-from selfrep_cli.errors import RunFailed, UserError
+from selfrep_cli.errors import RunFailed, UserError, missing_extra
 from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.world import World
 
@@ -167,9 +167,7 @@ def require_ray(address: str | None) -> None:
     try:
         import ray  # noqa: F401
     except ImportError:
-        raise UserError(
-            "evolve.backend=ray needs Ray: pip install -e '.[ray]' (or make setup-ray)"
-        ) from None
+        raise UserError(missing_extra("ray")) from None
     if address is not None:
         check_ray_address(address)
 

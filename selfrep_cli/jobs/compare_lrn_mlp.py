@@ -35,7 +35,7 @@ from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.channels import CompareResult, CompareTrace
-from selfrep_cli.record.files import write_json
+from selfrep_cli.record.files import write_summary
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.signals.oscillation import compare_to_target
 from selfrep_cli.terminal import progress_bar
@@ -207,5 +207,5 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         log_traces(log, results)
         summary = write_outputs(cfg.compare, run_dir, results, first_seed, log)
     summary = {"command": COMMAND, **summary}
-    write_json(run_dir / "summary.json", summary)
+    write_summary(run_dir, summary)
     return summary

@@ -41,7 +41,7 @@ from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.channels import EvolveGeneration, EvolveResult
-from selfrep_cli.record.files import write_json
+from selfrep_cli.record.files import write_summary
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.organism import sample_logger
 from selfrep_cli.record.training import loss_logger
@@ -152,7 +152,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "simulated_s": simulated_s,
         "real_time_factor": simulated_s / evolution_s if evolution_s else None,
     }
-    write_json(run_dir / "summary.json", summary)
+    write_summary(run_dir, summary)
     print_evolve_report(summary)
     return summary
 

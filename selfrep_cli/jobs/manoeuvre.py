@@ -13,7 +13,6 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from foxglove.channels import CompressedImageChannel
 from omegaconf import DictConfig
 from rich.table import Table
 
@@ -26,8 +25,9 @@ from selfrep_cli.config.values import from_config
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.files import write_json
-from selfrep_cli.record.images import compressed_png
+from selfrep_cli.record.camera import CameraLog
+from selfrep_cli.record.events import EventLog
+from selfrep_cli.record.files import write_summary
 from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.organism import sample_logger
@@ -91,15 +91,20 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
     """One rollout, logged at the record rate, with the head camera at its own rate."""
     spec = parts.rollout.spec
 
-    def on_camera(scene: Scene) -> None:
-        lens, yaw = head_pose(scene.organisms[0].body)
-        rgb, _ = render(scene.world.client, parts.camera, lens, yaw)
-        log.log("/camera/image", compressed_png(rgb), scene.time_s)
-
     watchers = []
     if parts.camera_every:
-        log.typed_channel("/camera/image", CompressedImageChannel)
+        camera = CameraLog(log, "o1", parts.camera, spec.genotype.modules[0])
+
+        def on_camera(scene: Scene) -> None:
+            lens, yaw = head_pose(scene.organisms[0].body)
+            rgb, _ = render(scene.world.client, parts.camera, lens, yaw)
+            camera.log_frame(rgb, scene.time_s)
+
         watchers.append(Watcher(parts.camera_every, on_camera))
+    events = EventLog(log)
+    events.note(
+        0.0, "o1", f"{parts.behaviour}, {parts.modules} modules, {spec.iterations} iterations"
+    )
     started = time.perf_counter()
     result = rollout(
         spec,
@@ -109,6 +114,13 @@ def drive(parts: ManoeuvreParts, genome: Genome, log: RunLog, advance) -> tuple[
         watchers=watchers,
     )
     wall = time.perf_counter() - started
+    m = result.metrics
+    events.note(
+        m["seconds"],
+        "o1",
+        f"done: {m['displacement_per_100_iterations_m']:.3f} m and "
+        f"{m['heading_change_per_100_iterations_deg']:+.1f}° per 100 iterations",
+    )
     alone = judge_free_run(genome, wave_from_dict(genome.signal), JUDGE_PERIODS)
     info = {
         "genome_free_run": alone.report(),
@@ -238,6 +250,6 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "real_time_factor": metrics["seconds"] / simulation_s if simulation_s > 0 else None,
         "camera_rate_hz": cfg.camera_rate_hz,
     }
-    write_json(run_dir / "summary.json", summary)
+    write_summary(run_dir, summary)
     print_report(summary)
     return summary

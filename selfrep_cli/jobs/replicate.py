@@ -45,7 +45,7 @@ from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.channels import StageRollout
-from selfrep_cli.record.files import with_real_time, write_genomes, write_json
+from selfrep_cli.record.files import with_real_time, write_genomes, write_summary
 from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.replication import ReplicationRecorder
@@ -141,7 +141,8 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
     """The replication scene, run until every organism rests or a stage fails."""
     cfg = parts.cfg
     physics, friction = parse_world(cfg)
-    recorder = ReplicationRecorder(log, parts.start.modules[0], cfg.sensing == Sensing.camera)
+    camera = cfg.sensing == Sensing.camera
+    recorder = ReplicationRecorder(log, parts.start.modules[0], camera, parts.camera)
     setup = ReplicationSetup(
         parts.factory,
         parts.start.modules[0],
@@ -241,7 +242,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     replication_figures(run_dir / "figures", recorder, summary, rollouts, simulated_s)
     timing["writing_s"] = time.perf_counter() - clock
     summary["timing"] = {**with_real_time(timing, simulated_s), "camera": camera}
-    write_json(run_dir / "summary.json", summary)
+    write_summary(run_dir, summary)
     print_replication_report(summary)
     if rules.failure:
         raise RunFailed(f"{rules.failure}; the log and summary are in {run_dir}")

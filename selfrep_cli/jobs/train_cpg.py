@@ -24,7 +24,7 @@ from selfrep_cli.config.parse import parse_recipe
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.channels import ServoAngles
-from selfrep_cli.record.files import write_json
+from selfrep_cli.record.files import write_summary
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.training import loss_logger
 from selfrep_cli.signals.oscillation import OscillationReport, compare_to_target, tracking_error
@@ -201,6 +201,6 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         f"verdict: {verdict_phrase(summary['free_run'])}",
         run_dir / files["freerun_figure"],
     )
-    write_json(run_dir / "summary.json", summary)
+    write_summary(run_dir, summary)
     print_report(summary, run_dir)
     return summary

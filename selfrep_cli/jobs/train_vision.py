@@ -18,7 +18,7 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.channels import VisionSample
-from selfrep_cli.record.files import write_json
+from selfrep_cli.record.files import write_summary
 from selfrep_cli.record.images import compressed_png
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.terminal import console, progress_bar
@@ -58,7 +58,7 @@ def log_samples(log: RunLog, trained: TrainedVision, images: int = 40) -> None:
         )
         log.log("/vision/sample", sample, float(k))
         if k < images:
-            log.log("/camera/image", compressed_png(s.scene.rgb), float(k))
+            log.log("/camera/image", compressed_png(s.scene.rgb, "training_scene"), float(k))
 
 
 def main(cfg: DictConfig) -> dict[str, Any]:
@@ -86,7 +86,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             "figures": ["figures/confusion.png", "figures/samples.png"],
         },
     }
-    write_json(run_dir / "summary.json", summary)
+    write_summary(run_dir, summary)
     print_accuracy(metrics)
     console.print(f"run directory: {run_dir}")
     return summary

@@ -25,6 +25,13 @@ def write_json(path: Path, data: Any) -> Path:
     return path
 
 
+def write_summary(run_dir: Path, summary: dict[str, Any]) -> Path:
+    """A run's summary.json, with the environment its numbers were measured in."""
+    from selfrep_cli.record.metadata import environment
+
+    return write_json(run_dir / "summary.json", {**summary, "environment": environment()})
+
+
 def with_real_time(phases: dict[str, float], simulated_s: float) -> dict[str, float | None]:
     """A job's wall time per phase, the simulated time, and the real-time factor of its
     `simulation_s` phase."""

@@ -7,8 +7,12 @@ import foxglove.messages as fm
 import numpy as np
 
 
-def compressed_png(rgb: np.ndarray, frame_id: str = "head_camera") -> fm.CompressedImage:
+def compressed_png(
+    rgb: np.ndarray, frame_id: str, timestamp: fm.Timestamp | None = None
+) -> fm.CompressedImage:
     ok, data = cv2.imencode(".png", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
     if not ok:
         raise ValueError("OpenCV could not encode the frame as PNG")
-    return fm.CompressedImage(frame_id=frame_id, data=data.tobytes(), format="png")
+    return fm.CompressedImage(
+        timestamp=timestamp, frame_id=frame_id, data=data.tobytes(), format="png"
+    )

@@ -16,13 +16,11 @@ def module_shapes(genotype: BodyGenotype) -> list[ModuleShape]:
 
 
 def sample_logger(
-    log: RunLog,
-    genotype: BodyGenotype,
-    pose_topic: str = "/organism/pose",
-    joints_topic: str = "/joints",
-    entity: str = "organism",
+    log: RunLog, genotype: BodyGenotype, name: str = "o1"
 ) -> Callable[[Sample], None]:
-    """A per-sample callback for `rollout`: the 3D scene, the pose, the joints."""
+    """A per-sample callback for `rollout`: the 3D scene, `/organism/<name>/pose` and
+    `/organism/<name>/joints` (the topics replicate writes for each of its organisms)."""
+    pose_topic, joints_topic, entity = f"/organism/{name}/pose", f"/organism/{name}/joints", name
     log.json_channel(pose_topic, OrganismPose)
     log.json_channel(joints_topic, Joints)
     scene = SceneRecorder(log, entity, module_shapes(genotype))

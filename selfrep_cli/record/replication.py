@@ -12,7 +12,6 @@ import colorsys
 import math
 from typing import Any
 
-import foxglove.channels as fch
 import numpy as np
 
 from selfrep_cli.behaviour.eyes import Frame, nearest_in_view
@@ -21,13 +20,17 @@ from selfrep_cli.behaviour.percept import Percept
 from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.kinematics import heading_of
+from selfrep_cli.record.camera import CameraLog
 from selfrep_cli.record.channels import Joints, OrganismPose, ReplicationEvent, VisionSnapshot
-from selfrep_cli.record.images import compressed_png
+from selfrep_cli.record.events import EventLog, describe
 from selfrep_cli.record.organism import module_shapes
 from selfrep_cli.record.scene import EntityPose, ModuleShape, PopulationScene
 from selfrep_cli.record.writer import RunLog
+from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.world.factory import Factory
 
+# Events, structured, for `evaluate` (`/events` holds them as foxglove.Log for a Log panel).
+STRUCTURED_EVENTS = "/replication/events"
 # A spare module counts as in view when it covers at least this many pixels.
 MIN_TRUE_PIXELS = 4
 
@@ -92,7 +95,9 @@ def observe(
 class ReplicationRecorder:
     """Everything replicate logs: scene, poses, joints, events and snapshots."""
 
-    def __init__(self, log: RunLog, module: ModuleGene, camera_log: bool) -> None:
+    def __init__(
+        self, log: RunLog, module: ModuleGene, camera_log: bool, camera: CameraSpec
+    ) -> None:
         self.log = log
         self.scene = PopulationScene(log)
         self.colours: dict[str, tuple[float, float, float, float]] = {}
@@ -102,8 +107,11 @@ class ReplicationRecorder:
         self.snapshots: list[VisionSnapshot] = []
         self.camera_log = camera_log
         self.spare_shape = [ModuleShape(module.radius, module.length, module.colour)]
-        log.json_channel("/events", ReplicationEvent)
+        self.event_log = EventLog(log)
+        log.json_channel(STRUCTURED_EVENTS, ReplicationEvent)
         log.json_channel("/vision/snapshot", VisionSnapshot)
+        self.cameras: dict[str, CameraLog] = {}
+        self.camera_spec, self.module = camera, module
 
     def colour(self, name: str) -> tuple[float, float, float, float]:
         if name not in self.colours:
@@ -111,13 +119,16 @@ class ReplicationRecorder:
             self.log.json_channel(f"/organism/{name}/pose", OrganismPose)
             self.log.json_channel(f"/organism/{name}/joints", Joints)
             if self.camera_log:
-                self.log.typed_channel(f"/camera/{name}/image", fch.CompressedImageChannel)
+                self.cameras[name] = CameraLog(self.log, name, self.camera_spec, self.module)
         return self.colours[name]
 
     def on_event(self, message: dict[str, Any]) -> None:
         event = ReplicationEvent.from_message(message)
         self.events.append(event)
-        self.log.log("/events", event, event.time_s)
+        self.log.log(STRUCTURED_EVENTS, event, event.time_s)
+        warning = event.event in ("budget exhausted", "lost")
+        text = describe(event.event, event.details)
+        self.event_log.note(event.time_s, event.organism or "selfrep", text, warning)
         if event.event == "born":
             self.colour(event.organism)
 
@@ -150,9 +161,7 @@ class ReplicationRecorder:
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
             if frame.image is not None:
-                self.log.log(
-                    f"/camera/{organism.name}/image", compressed_png(frame.image), scene.time_s
-                )
+                self.cameras[organism.name].log_frame(frame.image, scene.time_s)
 
         return on_look
 
