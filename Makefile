@@ -18,7 +18,7 @@ setup: $(STAMP)
 setup-ray: $(RAY)
 
 $(RAY): $(STAMP)
-	$(PIP) install -q -e '.[ray]'
+	$(PIP) install -q -c requirements.lock -e '.[ray]'
 	touch $(RAY)
 
 # torch first, pinned to the CPU wheel on this machine's disk: a looser pin pulls a CUDA build.

@@ -9,7 +9,7 @@ from selfrep_cli import reference
 from selfrep_cli.brain import Genome
 from selfrep_cli.evolution.checkpoint import EvolutionState
 from selfrep_cli.evolution.fitness import Fitness
-from selfrep_cli.evolution.strategy import StrategySettings
+from selfrep_cli.evolution.settings import StrategySettings
 
 METRICS = (
     "progress_per_100_iterations_m",

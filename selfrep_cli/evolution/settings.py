@@ -3,12 +3,31 @@ and where its candidates are scored."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import StrEnum
 
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.backends import Backend, default_workers, require_ray
-from selfrep_cli.evolution.strategy import StrategySettings
+
+
+@dataclass(frozen=True)
+class StrategySettings:
+    """CMA-ES over the genome's weights (pycma): the population per generation and the
+    initial step size σ0, in weight units (small: "bounded stochasticity" around a
+    trained genome; from scratch a larger σ0 makes sense)."""
+
+    population: int = 12
+    sigma0: float = 0.01
+    generations: int = 60
+
+    def validate(self) -> None:
+        if self.population < 2:
+            raise UserError(f"evolve.population must be at least 2, got {self.population}")
+        if not (math.isfinite(self.sigma0) and self.sigma0 > 0):
+            raise UserError(f"evolve.sigma0 must be a positive number, got {self.sigma0}")
+        if not 1 <= self.generations <= 100_000:
+            raise UserError(f"evolve.generations must be 1 to 100000, got {self.generations}")
 
 
 class Start(StrEnum):

@@ -11,12 +11,10 @@ from __future__ import annotations
 import math
 import pickle
 import warnings
-from dataclasses import dataclass
 
-import cma
 import numpy as np
 
-from selfrep_cli.errors import UserError
+from selfrep_cli.evolution.settings import StrategySettings
 
 
 class SeededRandn:
@@ -27,25 +25,6 @@ class SeededRandn:
 
     def __call__(self, *shape: int) -> np.ndarray:
         return self.rng.standard_normal(shape)
-
-
-@dataclass(frozen=True)
-class StrategySettings:
-    """CMA-ES over the genome's weights (pycma): the population per generation and the
-    initial step size σ0, in weight units (small: "bounded stochasticity" around a
-    trained genome; from scratch a larger σ0 makes sense)."""
-
-    population: int = 12
-    sigma0: float = 0.01
-    generations: int = 60
-
-    def validate(self) -> None:
-        if self.population < 2:
-            raise UserError(f"evolve.population must be at least 2, got {self.population}")
-        if not (math.isfinite(self.sigma0) and self.sigma0 > 0):
-            raise UserError(f"evolve.sigma0 must be a positive number, got {self.sigma0}")
-        if not 1 <= self.generations <= 100_000:
-            raise UserError(f"evolve.generations must be 1 to 100000, got {self.generations}")
 
 
 class CmaStrategy:
@@ -64,6 +43,8 @@ class CmaStrategy:
             "tolstagnation": 10**9,
             "tolfunhist": 0,
         }
+        import cma  # half a second to import: only where a strategy is made
+
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             self.es = cma.CMAEvolutionStrategy(np.asarray(x0, float), settings.sigma0, options)

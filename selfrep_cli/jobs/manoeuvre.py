@@ -17,7 +17,6 @@ from omegaconf import DictConfig
 from rich.table import Table
 
 from selfrep_cli import reference
-from selfrep_cli.analysis.figures import plot_path
 from selfrep_cli.behaviour import ManoeuvrePlan, Rollout, Scene, Watcher, rollout
 from selfrep_cli.brain import JUDGE_PERIODS, Genome, judge_free_run
 from selfrep_cli.config.parse import RolloutParts, parse_rollout
@@ -203,6 +202,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         with progress_bar(f"{parts.behaviour} ({parts.modules} modules)", spec.steps) as advance:
             result, info = drive(parts, genome, log, advance)
         clock = time.perf_counter()
+
+    from selfrep_cli.analysis.figures import plot_path  # matplotlib: after the physics
 
     trace, metrics = result.trace, result.metrics
     positions = trace.array("positions")

@@ -12,11 +12,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from selfrep_cli.analysis.figures import plot_sweep
 from selfrep_cli.terminal import console
 
 COLUMNS = {
@@ -36,7 +34,9 @@ def _overrides(job_dir: Path) -> str:
     return " ".join(OmegaConf.load(saved))
 
 
-def sweep_table(sweep_dir: Path) -> pd.DataFrame:
+def sweep_table(sweep_dir: Path):
+    import pandas as pd  # only when a sweep ends: every single run loads this callback
+
     rows: list[dict[str, Any]] = []
     for path in sorted(sweep_dir.glob("*/summary.json"), key=lambda p: int(p.parent.name)):
         s = json.loads(path.read_text())
@@ -55,7 +55,7 @@ def sweep_table(sweep_dir: Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _x_axis(table: pd.DataFrame) -> tuple[str, pd.Series]:
+def _x_axis(table):
     """The x axis that tells the rows apart: one varied summary column if it alone does,
     else what differs between the rows' overrides (e.g. behaviour and pulse_servo)."""
     varied = [c for c in ("modules", "behaviour", "friction") if table[c].nunique() > 1]
@@ -64,6 +64,8 @@ def _x_axis(table: pd.DataFrame) -> tuple[str, pd.Series]:
     tokens = [row.split() for row in table["overrides"]]
     common = set.intersection(*(set(t) for t in tokens)) if tokens else set()
     labels = [" ".join(t for t in row if t not in common) or "—" for row in tokens]
+    import pandas as pd
+
     return "varied", pd.Series(labels, index=table.index)
 
 
@@ -76,6 +78,8 @@ class ManoeuvreSweepSummary(Callback):
         table.to_csv(sweep_dir / "sweep.csv", index=False)
         (sweep_dir / "sweep.md").write_text(table.to_markdown(index=False, floatfmt=".3f") + "\n")
         (sweep_dir / "figures").mkdir(exist_ok=True)
+        from selfrep_cli.analysis.figures import plot_sweep
+
         by, x = _x_axis(table)
         plot_sweep(table.assign(**{by: x}), by, sweep_dir / "figures" / "sweep.png")
         console.print(table.to_string(index=False, float_format=lambda v: f"{v:.3f}"))
