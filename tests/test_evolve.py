@@ -95,7 +95,7 @@ def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: P
     # The frozen genome scores what the evolution measured when manoeuvre's rollout
     # replays it.
     assert s["evolved"]["replayed_fitness"] == pytest.approx(s["evolved"]["fitness"], abs=1e-12)
-    for name in ("genome.json", "start_genome.json", "checkpoint.pkl", "generations.csv"):
+    for name in ("genome.json", "start_genome.json", "checkpoint.npz", "generations.csv"):
         assert (serial_run / name).is_file(), name
     for fig in ("fitness", "paths", "freerun"):
         assert (serial_run / "figures" / f"{fig}.png").is_file()
@@ -164,7 +164,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
     cut = tmp_path / "cut"
     proc = _selfrep_process("evolve", "--out", str(cut), *args)
     deadline = time.monotonic() + 120
-    while not (cut / "checkpoint.pkl").exists() and time.monotonic() < deadline:
+    while not (cut / "checkpoint.npz").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
     time.sleep(0.3)
     proc.send_signal(signal.SIGKILL)
@@ -242,7 +242,7 @@ def test_resume_refuses_what_is_not_a_stopped_evolve_run(selfrep, tiny_run, seri
     assert code == 2 and "--resume continues a run with the config it started with" in err
     broken = tmp_path / "broken"
     broken.mkdir()
-    (broken / "checkpoint.pkl").write_bytes(b"not a pickle")
+    (broken / "checkpoint.npz").write_bytes(b"not a checkpoint")
     (broken / ".hydra").mkdir()
     for name in ("overrides.yaml", "hydra.yaml", "config.yaml"):
         (broken / ".hydra" / name).write_text((serial_run / ".hydra" / name).read_text())
@@ -301,3 +301,31 @@ def test_a_worker_error_or_death_fails_the_evaluation_never_hangs(task):
         del futures
     finally:
         pool.close()
+
+
+def test_a_checkpoint_is_data_and_names_no_code_but_pycmas(selfrep, serial_run, tmp_path):
+    """A run directory from someone else cannot make --resume run code: the checkpoint is
+    arrays and JSON, and the only objects it may ask for are pycma's own classes."""
+    import json
+
+    import numpy as np
+
+    with np.load(serial_run / "checkpoint.npz", allow_pickle=False) as saved:
+        arrays = {k: saved[k] for k in saved.files}
+    meta = json.loads(str(arrays["meta"]))
+    assert meta["format"] == "selfrep-evolve-checkpoint" and "es" in meta["strategy"]["state"]
+    meta["strategy"]["state"]["es"]["children"]["planted"] = {
+        "class": "os:system",
+        "data": {},
+        "children": {},
+    }
+    forged = tmp_path / "forged"
+    forged.mkdir()
+    for name in (".hydra",):
+        import shutil
+
+        shutil.copytree(serial_run / name, forged / name)
+    arrays["meta"] = np.array(json.dumps(meta))
+    np.savez(forged / "checkpoint.npz", **arrays)
+    code, _, err = selfrep("evolve", "--resume", str(forged))
+    assert code == 2 and "may not ask for a os:system" in err, err

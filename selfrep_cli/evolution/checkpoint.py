@@ -3,15 +3,16 @@
 Written after every generation to a temporary file and then renamed over the old one
 (an atomic replace on POSIX), so a `kill -9` at any moment leaves either the previous
 generation's checkpoint or this one's, never half a file: a resumed run loses at most the
-generation that was running. It is a pickle, like pycma's own state; load only
-checkpoints your own runs wrote.
+generation that was running. It is data, not a pickle: one `.npz` of arrays with the rest as
+JSON inside it, and the CMA-ES rebuilt from its settings with its state laid back on
+(evolution/state_data.py), so resuming a run directory from anyone runs no code from it.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import os
-import pickle
 import shutil
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,12 +22,14 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.brain import Genome
+from selfrep_cli.brain.genome import genome_from_dict
 from selfrep_cli.errors import UserError
+from selfrep_cli.evolution.settings import StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
 FORMAT = "selfrep-evolve-checkpoint"
-VERSION = 1
-FILE_NAME = "checkpoint.pkl"
+VERSION = 2
+FILE_NAME = "checkpoint.npz"
 
 
 @dataclass
@@ -56,16 +59,40 @@ class EvolutionState:
         return self.strategy.generation
 
 
+def _best(best: Best, key: str, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
+    arrays[key] = np.asarray(best.weights, float)
+    return {"fitness": best.fitness, "metrics": best.metrics, "generation": best.generation}
+
+
+def _best_from(doc: dict[str, Any], key: str, arrays: dict[str, np.ndarray]) -> Best:
+    return Best(arrays[key], float(doc["fitness"]), dict(doc["metrics"]), int(doc["generation"]))
+
+
 def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
-    path = run_dir / FILE_NAME
-    temporary = path.with_suffix(".tmp")
-    payload = {
+    arrays: dict[str, np.ndarray] = {}
+    meta = {
         "format": FORMAT,
         "version": VERSION,
-        "state": {**state.__dict__, "strategy": state.strategy.to_bytes()},
+        "config_yaml": state.config_yaml,
+        "start": state.start.to_dict(),
+        "start_attempts": state.start_attempts,
+        "start_evaluation": _best(state.start_evaluation, "start_weights", arrays),
+        "best": _best(state.best, "best_weights", arrays),
+        "history": state.history,
+        "evaluations": state.evaluations,
+        "wall_s": state.wall_s,
+        "strategy": {
+            "population": state.strategy.settings.population,
+            "sigma0": state.strategy.settings.sigma0,
+            "generations": state.strategy.settings.generations,
+            "seed": state.strategy.seed,
+            "state": state.strategy.state(arrays),
+        },
     }
+    path = run_dir / FILE_NAME
+    temporary = run_dir / f"{FILE_NAME}.tmp"
     with open(temporary, "wb") as f:
-        pickle.dump(payload, f, protocol=pickle.HIGHEST_PROTOCOL)
+        np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
         f.flush()
         os.fsync(f.fileno())
     os.replace(temporary, path)
@@ -78,22 +105,29 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
     if not path.is_file():
         raise UserError(f"{run_dir} holds no {FILE_NAME}: it is not an evolve run directory")
     try:
-        with open(path, "rb") as f:
-            payload = pickle.load(f)
-        if payload.get("format") != FORMAT or payload.get("version") != VERSION:
+        with np.load(path, allow_pickle=False) as saved:
+            arrays = {k: saved[k] for k in saved.files}
+        meta = json.loads(str(arrays.pop("meta")))
+        if meta.get("format") != FORMAT or meta.get("version") != VERSION:
             raise ValueError(f"not a {FORMAT} version {VERSION}")
-        fields = dict(payload["state"])
-        fields["strategy"] = CmaStrategy.from_bytes(fields["strategy"])
-        return EvolutionState(**fields)
-    except (
-        OSError,
-        EOFError,
-        pickle.UnpicklingError,
-        ValueError,
-        KeyError,
-        TypeError,
-        AttributeError,
-    ) as exc:
+        start = genome_from_dict(meta["start"])
+        s = meta["strategy"]
+        settings = StrategySettings(s["population"], s["sigma0"], s["generations"])
+        strategy = CmaStrategy.rebuilt(
+            start.flat_weights(), settings, int(s["seed"]), s["state"], arrays
+        )
+        return EvolutionState(
+            meta["config_yaml"],
+            start,
+            meta["start_attempts"],
+            _best_from(meta["start_evaluation"], "start_weights", arrays),
+            strategy,
+            _best_from(meta["best"], "best_weights", arrays),
+            meta["history"],
+            int(meta["evaluations"]),
+            dict(meta["wall_s"]),
+        )
+    except (OSError, EOFError, ValueError, KeyError, TypeError, AttributeError) as exc:
         raise UserError(f"checkpoint {path} is unreadable: {exc}") from None
 
 

@@ -9,12 +9,13 @@ uninterrupted one would.
 from __future__ import annotations
 
 import math
-import pickle
 import warnings
+from typing import Any
 
 import numpy as np
 
 from selfrep_cli.evolution.settings import StrategySettings
+from selfrep_cli.evolution.state_data import restore, snapshot
 
 
 class SeededRandn:
@@ -31,9 +32,11 @@ class CmaStrategy:
     """Maximises a fitness: pycma minimises, so fitnesses go in negated."""
 
     def __init__(self, x0: np.ndarray, settings: StrategySettings, seed: int) -> None:
+        self.settings, self.seed = settings, seed
+        self.randn = SeededRandn(seed)
         options = {
             "popsize": settings.population,
-            "randn": SeededRandn(seed),
+            "randn": self.randn,
             "seed": float("nan"),  # "do nothing" to numpy.random's global state
             "verbose": -9,
             "verb_log": 0,
@@ -63,12 +66,27 @@ class CmaStrategy:
     def sigma(self) -> float:
         return float(self.es.sigma)
 
-    def to_bytes(self) -> bytes:
-        return pickle.dumps(self)
+    def state(self, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
+        """Everything ask and tell depend on, as data (arrays go into `arrays`)."""
+        return {
+            "generation": self.generation,
+            "randn": self.randn.rng.bit_generator.state,
+            "es": snapshot(self.es, arrays),
+        }
 
-    @staticmethod
-    def from_bytes(data: bytes) -> CmaStrategy:
-        strategy = pickle.loads(data)
-        if not isinstance(strategy, CmaStrategy):
-            raise ValueError("not a pickled CmaStrategy")
+    @classmethod
+    def rebuilt(
+        cls,
+        x0: np.ndarray,
+        settings: StrategySettings,
+        seed: int,
+        state: dict[str, Any],
+        arrays: dict[str, np.ndarray],
+    ) -> CmaStrategy:
+        """The strategy built afresh from its settings, with a saved `state` laid on it:
+        it asks and tells exactly as the one that saved it would have."""
+        strategy = cls(x0, settings, seed)
+        restore(strategy.es, state["es"], arrays)
+        strategy.randn.rng.bit_generator.state = state["randn"]
+        strategy.generation = int(state["generation"])
         return strategy

@@ -215,7 +215,7 @@ def _summary(
         "files": {
             "genome": "genome.json",
             "start_genome": "start_genome.json",
-            "checkpoint": "checkpoint.pkl",
+            "checkpoint": "checkpoint.npz",
             "generations": "generations.csv",
             "log": "log.mcap",
             "figures": ["figures/fitness.png", "figures/paths.png", "figures/freerun.png"],
