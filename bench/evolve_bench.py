@@ -40,7 +40,7 @@ def _task(modules: int) -> EvaluationTask:
         tick_steps=24,
         iterations=100,
     )
-    return EvaluationTask(spec, genome, Fitness.for_behaviour("auto", "forward"))
+    return EvaluationTask(spec, genome, (Fitness.for_behaviour("auto", "forward"),))
 
 
 def _candidates(task: EvaluationTask) -> list[np.ndarray]:

@@ -29,16 +29,9 @@ signal:
   lag: 0
   noise: 0.02
 
-evolve:
-  population: 12
-  sigma0: 0.01
-  generations: 60
-  start: trained
-  backend: local
-  workers: null
-  ray_address: null
-
-fitness:
-  kind: auto
-  alpha: 1.0
-  beta: null
+# Two CMA-ES runs from the trained genome (docs/evolution.md: how these were chosen): one
+# that explores (turns: the sharpest turn, travel barely counted), then one from its best
+# that refines (turns: the turn kept on the spot; walks: straight), in about 2 minutes on
+# two cores with the start genome's training.
+# The values are evolve.* and fitness.* in `--cfg job` (their defaults live with the
+# settings: selfrep_cli/evolution/settings.py and fitness.py).

@@ -35,12 +35,15 @@ def straight(distance: float, steps: int = 101) -> dict:
 
 def test_fitness_of_straight_paths_is_signed_by_the_behaviour():
     forward, backward = straight(0.1), straight(-0.1)
-    signed = Fitness.for_behaviour("auto", "forward")
-    assert signed.kind == "signed"
+    stride = Fitness.for_behaviour("auto", "forward")
+    assert stride.kind == "stride"
+    assert stride.score(forward) == pytest.approx(0.1)  # straight: the progress itself
+    assert stride.score(backward) == pytest.approx(-0.1)
+    reverse = Fitness.for_behaviour("auto", "backward")
+    assert reverse.score(backward) == pytest.approx(0.1)
+    signed = Fitness.for_behaviour("signed", "forward")
     assert signed.score(forward) == pytest.approx(0.01)
     assert signed.score(backward) == pytest.approx(-0.01)
-    reverse = Fitness.for_behaviour("auto", "backward")
-    assert reverse.score(backward) == pytest.approx(0.01)
     # Eq. 4.1 as written squares the x progress: backward scores as well as forward.
     thesis = Fitness.for_behaviour("thesis", "forward", alpha=1.0, beta=1.0)
     assert thesis.score(forward) == pytest.approx(0.01)
@@ -55,6 +58,10 @@ def test_drift_is_punished():
     assert signed.score(drifting) == pytest.approx(0.01 - 10 * 0.02**2)
     thesis = Fitness.for_behaviour("thesis", "forward", alpha=1.0, beta=1.0)
     assert thesis.score(drifting) == pytest.approx(0.01 - 0.02**2)
+    # stride keeps the progress while the drift is within about β of it: 20 % drift at
+    # β = 0.03 leaves almost nothing.
+    stride = Fitness.for_behaviour("stride", "forward")
+    assert stride.score(drifting) < 0.001 * stride.score(straight(0.1))
 
 
 def test_a_turn_on_the_spot_scores_its_angle():
@@ -63,16 +70,22 @@ def test_a_turn_on_the_spot_scores_its_angle():
     turn = path_metrics(np.zeros((steps, 2)), heading)
     # Each end's heading is its mean over one second: 30° less 1.5° at either end.
     assert turn["heading_change_deg"] == pytest.approx(27.0, abs=0.5)
-    spin = Fitness.for_behaviour("auto", "anticlockwise")
-    assert spin.kind == "spin"
+    assert Fitness.for_behaviour("auto", "anticlockwise").kind == "turn"  # exploring
+    pivot = Fitness.for_behaviour("auto", "anticlockwise", refining=True)
+    assert pivot.kind == "pivot"
+    assert pivot.score(turn) == pytest.approx(math.radians(turn["heading_change_deg"]))
+    spin = Fitness.for_behaviour("spin", "anticlockwise")
     assert spin.score(turn) == pytest.approx(math.radians(turn["heading_change_deg"]))
     assert Fitness.for_behaviour("auto", "clockwise").score(turn) < 0
+    assert Fitness.for_behaviour("auto", "clockwise", refining=True).score(turn) < 0
     # Moving the centre of mass 5 cm while turning halves the spin score (β = 20).
     com = np.stack([np.linspace(0.0, 0.05, steps), np.zeros(steps)], axis=1)
     moving = path_metrics(com, heading)
     assert spin.score(moving) == pytest.approx(spin.score(turn) / 2, rel=0.02)
     linear = Fitness.for_behaviour("turn", "anticlockwise", beta=10.0)
     assert linear.score(moving) == pytest.approx(spin.score(turn) - 0.5, rel=0.02)
+    # The pivot keeps a quarter of the turn after 5 cm of travel (β = 3 cm: 9/(9 + 25)).
+    assert pivot.score(moving) == pytest.approx(pivot.score(turn) * 9 / 34, rel=0.02)
 
 
 def summary(run: Path) -> dict:
@@ -90,7 +103,9 @@ def serial_run(tmp_path_factory) -> Path:
 
 def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: Path):
     s = summary(serial_run)
-    assert s["strategy"]["generations"] == 2 and s["timing"]["evaluations"] == 1 + 2 * 4
+    # The start, two generations exploring, the best scored again, two refining.
+    assert s["strategy"]["generations"] == 4 and s["timing"]["evaluations"] == 1 + 4 * 4 + 1
+    assert [p["phase"] for p in s["fitness"]["phases"]] == ["explore", "refine"]
     assert s["evolved"]["fitness"] >= s["start"]["fitness"]
     # The frozen genome scores what the evolution measured when manoeuvre's rollout
     # replays it.
@@ -102,16 +117,17 @@ def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: P
     assert s["evolved_free_run"]["in_words"]
     assert s["timing"]["real_time_factor"] > 1
     counts = topic_counts(serial_run / "log.mcap")
-    assert counts["/evolve/generation"] == 2
+    assert counts["/evolve/generation"] == 4
     assert {"/scene", "/tf", "/organism/o1/pose", "/organism/o1/joints"} <= set(counts)
     gens = [m.data for m in read_messages(serial_run / "log.mcap", ["/evolve/generation"])]
-    assert [g["generation"] for g in gens] == [1, 2]  # 0 is the starting genome
+    assert [g["generation"] for g in gens] == [1, 2, 3, 4]  # 0 is the starting genome
+    assert [g["phase"] for g in gens] == [0, 0, 1, 1]
     assert all(g["best"] >= g["mean"] >= g["worst"] for g in gens)
 
 
 def test_the_evolved_genome_replays_in_manoeuvre(selfrep, serial_run: Path, tmp_path):
     genome = load_genome(serial_run / "genome.json")
-    assert genome.training["evolved"]["generations"] == 2
+    assert genome.training["evolved"]["generations"] == 4
     assert genome.signal == load_genome(serial_run / "start_genome.json").signal
     code, _, err = selfrep(
         "manoeuvre",
@@ -156,17 +172,31 @@ def _selfrep_process(*args: str) -> subprocess.Popen:
     )
 
 
+def _phase(checkpoint: Path) -> int | None:
+    import json
+
+    import numpy as np
+
+    try:
+        with np.load(checkpoint, allow_pickle=False) as saved:
+            return json.loads(str(saved["meta"]))["phase"]
+    except (OSError, ValueError, KeyError):
+        return None
+
+
 def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
-    args = [*TINY, "--generations", "12", "evolve.backend=serial"]
+    """Killed while refining (the second strategy, built from the first's best), resumed
+    from the data checkpoint: the same genome, byte for byte."""
+    args = [*TINY, "--generations", "3", "evolve.refine_generations=12", "evolve.backend=serial"]
     whole = tmp_path / "whole"
     assert selfrep("evolve", "--out", str(whole), *args)[0] == 0
 
     cut = tmp_path / "cut"
     proc = _selfrep_process("evolve", "--out", str(cut), *args)
     deadline = time.monotonic() + 120
-    while not (cut / "checkpoint.npz").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.3)
+    while _phase(cut / "checkpoint.npz") != 1 and time.monotonic() < deadline:
+        time.sleep(0.02)
+    time.sleep(0.2)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert not (cut / "summary.json").exists(), "the run ended before it was killed"
@@ -179,7 +209,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
     assert resumed["timing"]["evaluations"] == uninterrupted["timing"]["evaluations"]
     # The killed run's log is kept; the new one holds every generation.
     assert (cut / "log.interrupted-1.mcap").is_file()
-    assert topic_counts(cut / "log.mcap")["/evolve/generation"] == 12
+    assert topic_counts(cut / "log.mcap")["/evolve/generation"] == 15
 
 
 @pytest.mark.parametrize(
@@ -267,7 +297,7 @@ def task(serial_run: Path):
         iterations=20,
     )
     genome = load_genome(serial_run / "start_genome.json")
-    return EvaluationTask(spec, genome, Fitness.for_behaviour("auto", "forward"))
+    return EvaluationTask(spec, genome, (Fitness.for_behaviour("auto", "forward"),))
 
 
 def test_a_reset_world_scores_like_a_new_one(task):

@@ -1,6 +1,6 @@
 # @package _global_
 # Makes `selfrep evolve` tiny, for tests: a briefly trained start, short rollouts, two
-# generations of four.
+# generations of four exploring and two refining.
 train:
   epochs: 20
 freerun:
@@ -10,3 +10,4 @@ iterations: 20
 evolve:
   population: 4
   generations: 2
+  refine_generations: 2

@@ -10,6 +10,7 @@ from typing import Any
 import pandas as pd
 
 from selfrep_cli.analysis.figures import plot_fitness_curve, plot_free_run, plot_paths
+from selfrep_cli.evolution.goals import UNITS
 from selfrep_cli.signals import wave_from_dict
 from selfrep_cli.terminal import console
 
@@ -25,9 +26,9 @@ def evolve_figures(
     behaviour, fitness = summary["behaviour"], summary["fitness"]
     plot_fitness_curve(
         table,
-        summary["start"]["fitness"],
-        fitness["units"],
-        f"CMA-ES, {behaviour}: fitness {fitness['formula'].split(',')[0]}",
+        summary["start"]["explore_fitness"],
+        [UNITS[p["kind"]] for p in fitness["phases"]],
+        f"CMA-ES, {behaviour}",
         figures / "fitness.png",
     )
     plot_paths(

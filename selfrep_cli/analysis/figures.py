@@ -294,12 +294,28 @@ def plot_vision_samples(seen: list, path: Path) -> Path:
 
 
 def plot_fitness_curve(
-    generations: pd.DataFrame, start_fitness: float, units: str, title: str, path: Path
+    generations: pd.DataFrame,
+    start_fitness: float,
+    units: Sequence[str],
+    title: str,
+    path: Path,
+    phases: Sequence[str] = ("exploring", "refining"),
 ) -> Path:
     """Best, mean and range of each generation's fitness, the best so far, and the
-    starting genome's fitness as a reference line."""
-    g = generations
-    fig, ax = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    starting genome's fitness as a reference line; a panel per phase of the evolution,
+    each in its own fitness (`units` per phase)."""
+    present = sorted(generations["phase"].unique()) if "phase" in generations else [0]
+    fig, axes = plt.subplots(
+        1, len(present), figsize=(7.0 * len(present), 4.2), constrained_layout=True, squeeze=False
+    )
+    for ax, phase in zip(axes[0], present, strict=True):
+        g = generations[generations["phase"] == phase] if "phase" in generations else generations
+        _fitness_panel(ax, g, start_fitness if phase == 0 else None, units[phase])
+        ax.set_title(f"{title}: {phases[phase]}" if len(present) > 1 else title)
+    return _save(fig, path)
+
+
+def _fitness_panel(ax, g: pd.DataFrame, start_fitness: float | None, units: str) -> None:
     ax.fill_between(
         g["generation"],
         g["worst"],
@@ -313,13 +329,12 @@ def plot_fitness_curve(
     ax.plot(
         g["generation"], g["best_so_far"], color="tab:red", lw=1.4, ls="--", label="best so far"
     )
-    ax.axhline(start_fitness, color="0.3", lw=1.0, ls=":", label="starting genome")
+    if start_fitness is not None:
+        ax.axhline(start_fitness, color="0.3", lw=1.0, ls=":", label="starting genome")
     ax.set_xlabel("generation")
     ax.set_ylabel(f"fitness ({units})")
-    ax.set_title(title)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small", loc="best")
-    return _save(fig, path)
 
 
 def plot_paths(paths: Sequence[tuple[str, np.ndarray, np.ndarray]], title: str, path: Path) -> Path:

@@ -48,26 +48,38 @@ BACKENDS = tuple(b.value for b in Backend)
 
 
 @dataclass(frozen=True)
-class EvaluationTask:
-    """What every worker needs once: the rollout, the genome whose weights vary, the
-    fitness."""
-
-    spec: RolloutSpec
-    base: Genome
-    fitness: Fitness
-
-
-@dataclass(frozen=True)
 class Evaluation:
     fitness: float
     metrics: dict[str, float]
 
 
-def evaluate_candidate(task: EvaluationTask, world: World, weights: np.ndarray) -> Evaluation:
-    """One rollout of the base genome with `weights`, in `world` (reset first)."""
-    genome = task.base.with_flat_weights(weights, task.base.training)
-    result = rollout(task.spec, genome, world=world)
-    return Evaluation(task.fitness.score(result.metrics), result.metrics)
+class Task(Protocol):
+    """What every worker needs once: how to score a candidate's weights in a world."""
+
+    @property
+    def spec(self) -> RolloutSpec: ...  # the world the worker builds
+
+    def evaluate(self, world: World, weights: np.ndarray, phase: int) -> Evaluation: ...
+
+
+@dataclass(frozen=True)
+class EvaluationTask:
+    """One genome's weights varied, each candidate scored by one rollout, under the
+    fitness of the evolution's phase (exploring, then refining)."""
+
+    spec: RolloutSpec
+    base: Genome
+    fitnesses: tuple[Fitness, ...]
+
+    def evaluate(self, world: World, weights: np.ndarray, phase: int = 0) -> Evaluation:
+        """One rollout of the base genome with `weights`, in `world` (reset first)."""
+        genome = self.base.with_flat_weights(weights, self.base.training)
+        result = rollout(self.spec, genome, world=world)
+        return Evaluation(self.fitnesses[phase].score(result.metrics), result.metrics)
+
+
+def evaluate_candidate(task: Task, world: World, weights: np.ndarray, phase: int = 0) -> Evaluation:
+    return task.evaluate(world, weights, phase)
 
 
 # One task and one world per worker process, set by the pool's initializer.
@@ -85,7 +97,7 @@ def _exit_with(parent: int) -> None:
             os._exit(1)
 
 
-def _init_worker(task: EvaluationTask, parent: int | None = None) -> None:
+def _init_worker(task: Task, parent: int | None = None) -> None:
     # Ctrl-C is the parent's to handle: it stops the run, shuts the pool and keeps the
     # checkpoint; a worker would only print its own traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -95,33 +107,34 @@ def _init_worker(task: EvaluationTask, parent: int | None = None) -> None:
     _worker["world"] = World(task.spec.physics, task.spec.friction)
 
 
-def _evaluate_in_worker(weights: np.ndarray) -> Evaluation:
-    return evaluate_candidate(_worker["task"], _worker["world"], weights)
+def _evaluate_in_worker(item: tuple[np.ndarray, int]) -> Evaluation:
+    weights, phase = item
+    return evaluate_candidate(_worker["task"], _worker["world"], weights, phase)
 
 
 class Evaluator(Protocol):
     workers: int
 
-    def evaluate(self, candidates: list[np.ndarray]) -> list[Evaluation]: ...
+    def evaluate(self, candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]: ...
 
     def close(self) -> None: ...
 
 
 class SerialEvaluator:
-    def __init__(self, task: EvaluationTask) -> None:
+    def __init__(self, task: Task) -> None:
         self.task = task
         self.world = World(task.spec.physics, task.spec.friction)
         self.workers = 1
 
-    def evaluate(self, candidates: list[np.ndarray]) -> list[Evaluation]:
-        return [evaluate_candidate(self.task, self.world, c) for c in candidates]
+    def evaluate(self, candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]:
+        return [evaluate_candidate(self.task, self.world, c, phase) for c in candidates]
 
     def close(self) -> None:
         self.world.close()
 
 
 class LocalPoolEvaluator:
-    def __init__(self, task: EvaluationTask, workers: int) -> None:
+    def __init__(self, task: Task, workers: int) -> None:
         # forkserver: workers fork from a clean server process, not from this one, which
         # holds an MCAP writer's threads; they import the package once, at start-up.
         context = multiprocessing.get_context("forkserver")
@@ -134,9 +147,9 @@ class LocalPoolEvaluator:
             initargs=(task, os.getpid()),
         )
 
-    def evaluate(self, candidates: list[np.ndarray]) -> list[Evaluation]:
+    def evaluate(self, candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]:
         try:
-            return list(self.pool.map(_evaluate_in_worker, candidates))
+            return list(self.pool.map(_evaluate_in_worker, [(c, phase) for c in candidates]))
         except BrokenProcessPool:
             raise RunFailed(
                 "an evaluation worker process died (killed, or out of memory); the run "
@@ -173,7 +186,7 @@ def require_ray(address: str | None) -> None:
 
 
 class RayPoolEvaluator:
-    def __init__(self, task: EvaluationTask, workers: int, address: str | None) -> None:
+    def __init__(self, task: Task, workers: int, address: str | None) -> None:
         require_ray(address)
         import ray
         from ray.util.multiprocessing import Pool
@@ -191,8 +204,9 @@ class RayPoolEvaluator:
         self.workers = workers
         self.pool = Pool(processes=workers, initializer=_init_worker, initargs=(task,))
 
-    def evaluate(self, candidates: list[np.ndarray]) -> list[Evaluation]:
-        return list(self.pool.map(_evaluate_in_worker, candidates, chunksize=1))
+    def evaluate(self, candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]:
+        items = [(c, phase) for c in candidates]
+        return list(self.pool.map(_evaluate_in_worker, items, chunksize=1))
 
     def close(self) -> None:
         self.pool.terminate()
@@ -205,7 +219,7 @@ def default_workers() -> int:
 
 
 def make_evaluator(
-    backend: str, task: EvaluationTask, workers: int, ray_address: str | None = None
+    backend: str, task: Task, workers: int, ray_address: str | None = None
 ) -> Evaluator:
     if backend == "serial":
         return SerialEvaluator(task)

@@ -42,7 +42,8 @@ class Best:
 
 @dataclass
 class EvolutionState:
-    """Where an evolution stands after `strategy.generation` generations."""
+    """Where an evolution stands: `generation` generations done, of which the present
+    strategy ran `strategy.generation` (the refining phase starts a strategy of its own)."""
 
     config_yaml: str  # the resolved config it runs under (without `resume`)
     start: Genome
@@ -53,10 +54,14 @@ class EvolutionState:
     history: list[dict[str, Any]] = field(default_factory=list)
     evaluations: int = 0
     wall_s: dict[str, float] = field(default_factory=dict)  # phases, summed over resumes
+    phase: int = 0  # 0 exploring, 1 refining
+    earlier_generations: int = 0  # done by the strategies before this one
+    # The best of each phase, each under its own fitness (the last is `best`).
+    phase_best: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def generation(self) -> int:
-        return self.strategy.generation
+        return self.earlier_generations + self.strategy.generation
 
 
 def _best(best: Best, key: str, arrays: dict[str, np.ndarray]) -> dict[str, Any]:
@@ -69,7 +74,7 @@ def _best_from(doc: dict[str, Any], key: str, arrays: dict[str, np.ndarray]) -> 
 
 
 def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
-    arrays: dict[str, np.ndarray] = {}
+    arrays: dict[str, np.ndarray] = {"strategy_x0": state.strategy.x0}
     meta = {
         "format": FORMAT,
         "version": VERSION,
@@ -81,11 +86,15 @@ def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
         "history": state.history,
         "evaluations": state.evaluations,
         "wall_s": state.wall_s,
+        "phase": state.phase,
+        "earlier_generations": state.earlier_generations,
+        "phase_best": state.phase_best,
         "strategy": {
             "population": state.strategy.settings.population,
             "sigma0": state.strategy.settings.sigma0,
             "generations": state.strategy.settings.generations,
             "seed": state.strategy.seed,
+            "x0": "strategy_x0",
             "state": state.strategy.state(arrays),
         },
     }
@@ -114,7 +123,7 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
         s = meta["strategy"]
         settings = StrategySettings(s["population"], s["sigma0"], s["generations"])
         strategy = CmaStrategy.rebuilt(
-            start.flat_weights(), settings, int(s["seed"]), s["state"], arrays
+            arrays[s["x0"]], settings, int(s["seed"]), s["state"], arrays
         )
         return EvolutionState(
             meta["config_yaml"],
@@ -126,6 +135,9 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
             meta["history"],
             int(meta["evaluations"]),
             dict(meta["wall_s"]),
+            int(meta["phase"]),
+            int(meta["earlier_generations"]),
+            list(meta["phase_best"]),
         )
     except (OSError, EOFError, ValueError, KeyError, TypeError, AttributeError) as exc:
         raise UserError(f"checkpoint {path} is unreadable: {exc}") from None

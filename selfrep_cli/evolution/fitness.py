@@ -13,8 +13,14 @@
   5 mm): any β that makes travel matter makes not moving the easiest gain. Under `spin`
   standing still scores 0, below the start, so it keeps turning (26° and 298° on two seeds).
 
-`auto` picks `signed` or `spin` from the behaviour. Every fitness is in the units of its
-formula (m² or rad), larger is better.
+- `pivot` (turns): θ in the behaviour's sense, kept while the centre of mass stays within
+  about β metres and fading beyond: α·θ·β²/(β² + c²) (β = 0.03: 3 cm keeps half, 5 cm a
+  quarter, a walk of 25 cm 1 %), for a turn on the spot rather than a walk round a circle.
+- `stride` (walks): progress p in the behaviour's direction, kept while the lateral drift
+  stays within about β of the distance: α·p·exp(−(|d|/(β·p))²), p itself when p ≤ 0.
+
+`auto` picks `stride` or `pivot` from the behaviour (docs/evolution.md says why). Every
+fitness is in the units of its formula (m², m or rad), larger is better.
 """
 
 from __future__ import annotations
@@ -34,12 +40,22 @@ class FitnessKind(StrEnum):
     signed = "signed"
     turn = "turn"
     spin = "spin"
+    pivot = "pivot"
+    stride = "stride"
 
 
 KINDS = tuple(k.value for k in FitnessKind)
+TURNS = ("turn", "spin", "pivot")
 # β when the config leaves it unset: drift costs ten times progress, squared (a 5 % drift
 # then costs 2.5 % of the score); for turns, 1 cm of travel costs 0.1 rad (5.7°).
-DEFAULT_BETA = {"thesis": 1.0, "signed": 10.0, "turn": 10.0, "spin": 20.0}
+DEFAULT_BETA = {
+    "thesis": 1.0,
+    "signed": 10.0,
+    "turn": 0.5,
+    "spin": 20.0,
+    "pivot": 0.03,
+    "stride": 0.03,
+}
 
 
 @dataclass(frozen=True)
@@ -49,6 +65,10 @@ class FitnessSettings:
     kind: FitnessKind = FitnessKind.auto
     alpha: float = 1.0
     beta: float | None = None
+    # The fitness of the refining CMA-ES (evolve.refine_generations); auto: the
+    # behaviour's `stride` or `pivot`.
+    refine_kind: FitnessKind = FitnessKind.auto
+    refine_beta: float | None = None
 
 
 @dataclass(frozen=True)
@@ -60,17 +80,23 @@ class Fitness:
 
     @classmethod
     def for_behaviour(
-        cls, kind: str, behaviour: str, alpha: float = 1.0, beta: float | None = None
+        cls,
+        kind: str,
+        behaviour: str,
+        alpha: float = 1.0,
+        beta: float | None = None,
+        refining: bool = False,
     ) -> Fitness:
-        """Resolve `auto` and a missing β for `behaviour`; UserError for bad values."""
+        """Resolve `auto` (for the exploring or the refining phase) and a missing β for
+        `behaviour`; UserError for bad values."""
         if kind not in KINDS:
             raise UserError(f"fitness.kind must be one of {', '.join(KINDS)}, got {kind!r}")
         turning = behaviour in ("clockwise", "anticlockwise")
-        if kind == "auto":
-            kind = "spin" if turning else "signed"
-        if kind in ("turn", "spin") and not turning:
+        if kind == "auto":  # turns: find a sharp turn first, then keep it on the spot
+            kind = ("pivot" if refining else "turn") if turning else "stride"
+        if kind in TURNS and not turning:
             raise UserError(f"fitness.kind={kind} scores turns; behaviour {behaviour} walks")
-        if kind == "signed" and turning:
+        if kind in ("signed", "stride") and turning:
             raise UserError(f"fitness.kind=signed scores walks; behaviour {behaviour} turns")
         beta = DEFAULT_BETA[kind] if beta is None else beta
         if not math.isfinite(alpha) or alpha <= 0:
@@ -87,6 +113,8 @@ class Fitness:
             "signed": "α·p·|p| − β·d², p progress along the start heading, d drift across",
             "turn": "α·θ − β·c, θ heading change (rad) in the turn's sense, c com travel (m)",
             "spin": "α·θ / (1 + β·c), θ heading change (rad) in the turn's sense, c com travel (m)",
+            "pivot": "α·θ·β²/(β² + c²), θ heading change (rad) in the turn's sense, c com travel",
+            "stride": "α·p·exp(−(|d|/(β·p))²), p progress along the start heading, d drift across",
         }[self.kind]
 
     def score(self, metrics: dict[str, float]) -> float:
@@ -100,7 +128,14 @@ class Fitness:
             p = self.direction * metrics["progress_along_heading_m"]
             d = metrics["lateral_drift_m"]
             return a * p * abs(p) - b * d * d
+        if self.kind == "stride":
+            p = self.direction * metrics["progress_along_heading_m"]
+            if p <= 0:
+                return a * p
+            return a * p * math.exp(-((metrics["lateral_drift_m"] / (b * p)) ** 2))
         theta = self.direction * math.radians(metrics["heading_change_deg"])
         if self.kind == "spin":
             return a * theta / (1.0 + b * metrics["displacement_m"])
+        if self.kind == "pivot":
+            return a * theta * b * b / (b * b + metrics["displacement_m"] ** 2)
         return a * theta - b * metrics["displacement_m"]

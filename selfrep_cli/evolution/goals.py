@@ -19,7 +19,14 @@ METRICS = (
     "displacement_m",
     "straightness",
 )
-UNITS = {"thesis": "m²", "signed": "m²", "turn": "rad", "spin": "rad"}
+UNITS = {
+    "thesis": "m²",
+    "signed": "m²",
+    "turn": "rad",
+    "spin": "rad",
+    "pivot": "rad",
+    "stride": "m",
+}
 
 
 def metrics_row(metrics: dict[str, float]) -> dict[str, float]:
@@ -52,7 +59,7 @@ def evolved_genome(
 
 def goal(fitness: Fitness, start: dict[str, float], best: dict[str, float]) -> dict[str, Any]:
     """The behaviour's goal, judged on the replayed rollouts."""
-    if fitness.kind in ("turn", "spin"):
+    if fitness.kind in ("turn", "spin", "pivot"):
         turn = fitness.direction * best["heading_change_per_100_iterations_deg"]
         travel = best["displacement_per_100_iterations_m"]
         return {

@@ -15,6 +15,7 @@ import numpy as np
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
 from selfrep_cli.evolution.settings import EvolveSettings
+from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.terminal import progress_bar
 
 
@@ -49,22 +50,26 @@ def generation_record(
 def run_generations(
     state: EvolutionState,
     evaluator: Evaluator,
-    generations: int,
+    settings: EvolveSettings,
     after_each: Callable[[dict[str, Any] | None], None],
 ) -> None:
-    """Evolve `state` up to `generations`; `after_each(record)` runs after the start is
-    scored (record None) and after every generation, once `state` holds it (the moment to
-    checkpoint). Resumes where `state` stands."""
+    """Evolve `state` up to the settings' generations, then refine; `after_each(record)`
+    runs after the start is scored (record None), at the switch to refining (None), and
+    after every generation, once `state` holds it (the moment to checkpoint). Resumes
+    where `state` stands."""
     if state.evaluations == 0:  # the starting genome, scored once
         [first] = evaluator.evaluate([state.start_evaluation.weights])
         state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
         state.best = state.start_evaluation
         state.evaluations += 1
         after_each(None)
-    while state.generation < generations:
+    while state.generation < settings.total_generations:
+        if state.phase == 0 and state.generation >= settings.generations:
+            _start_refining(state, evaluator, settings)
+            after_each(None)
         began = time.perf_counter()
         candidates = state.strategy.ask()
-        evaluations = evaluator.evaluate(candidates)
+        evaluations = evaluator.evaluate(candidates, state.phase)
         state.strategy.tell(candidates, [e.fitness for e in evaluations])
         state.evaluations += len(evaluations)
         for x, e in zip(candidates, evaluations, strict=True):
@@ -77,8 +82,22 @@ def run_generations(
             state.strategy.sigma,
             time.perf_counter() - began,
         )
+        record["phase"] = state.phase
         state.history.append(record)
         after_each(record)
+
+
+def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
+    """A second CMA-ES from the best so far, scored by the refining fitness: the best is
+    scored again under it, so that refining keeps only what beats it."""
+    state.phase_best.append({"fitness": state.best.fitness, "generation": state.best.generation})
+    [again] = evaluator.evaluate([state.best.weights], phase=1)
+    state.evaluations += 1
+    state.best = Best(state.best.weights, again.fitness, again.metrics, state.generation)
+    state.earlier_generations = state.generation
+    seed = state.strategy.seed + 1
+    state.strategy = CmaStrategy(state.best.weights, settings.refine(), seed)
+    state.phase = 1
 
 
 def evolve(
@@ -95,7 +114,7 @@ def evolve(
     )
     clock, spent = time.perf_counter(), state.wall_s.get("evolution_s", 0.0)
     try:
-        with progress_bar("evolve (generations)", settings.generations) as advance:
+        with progress_bar("evolve (generations)", settings.total_generations) as advance:
             advance(state.generation)
 
             def after_each(record: dict[str, Any] | None) -> None:
@@ -105,7 +124,7 @@ def evolve(
                 state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
                 save_checkpoint(state, run_dir)
 
-            run_generations(state, evaluator, settings.generations, after_each)
+            run_generations(state, evaluator, settings, after_each)
     finally:
         evaluator.close()
         state.wall_s["evolution_s"] = spent + time.perf_counter() - clock

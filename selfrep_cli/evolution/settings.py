@@ -17,9 +17,9 @@ class StrategySettings:
     initial step size σ0, in weight units (small: "bounded stochasticity" around a
     trained genome; from scratch a larger σ0 makes sense)."""
 
-    population: int = 12
-    sigma0: float = 0.01
-    generations: int = 60
+    population: int = 10
+    sigma0: float = 0.1
+    generations: int = 30
 
     def validate(self) -> None:
         if self.population < 2:
@@ -39,12 +39,23 @@ class Start(StrEnum):
 
 @dataclass(frozen=True)
 class EvolveSettings(StrategySettings):
+    # A second CMA-ES, from the best of the first, under the refining fitness
+    # (`fitness.refine_kind`) with its own step size; 0 generations: none.
+    refine_generations: int = 30
+    refine_sigma0: float = 0.05
     start: Start = Start.trained
     backend: Backend = Backend.local
     # Worker processes (local) or Ray workers; null = the cores this process may use.
     workers: int | None = None
     # A running Ray cluster to join (host:port or ray://host:port); null = start Ray here.
     ray_address: str | None = None
+
+    @property
+    def total_generations(self) -> int:
+        return self.generations + self.refine_generations
+
+    def refine(self) -> StrategySettings:
+        return StrategySettings(self.population, self.refine_sigma0, self.refine_generations)
 
     @property
     def worker_count(self) -> int:
@@ -54,6 +65,14 @@ class EvolveSettings(StrategySettings):
 
     def validate(self) -> None:
         super().validate()
+        if not 0 <= self.refine_generations <= 100_000:
+            raise UserError(
+                f"evolve.refine_generations must be 0 to 100000, got {self.refine_generations}"
+            )
+        if not (math.isfinite(self.refine_sigma0) and self.refine_sigma0 > 0):
+            raise UserError(
+                f"evolve.refine_sigma0 must be a positive number, got {self.refine_sigma0}"
+            )
         if not 1 <= self.worker_count <= 1024:
             raise UserError(f"evolve.workers must be 1 to 1024, got {self.workers}")
         if self.ray_address is not None and self.backend != Backend.ray:

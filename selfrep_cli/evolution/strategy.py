@@ -33,6 +33,7 @@ class CmaStrategy:
 
     def __init__(self, x0: np.ndarray, settings: StrategySettings, seed: int) -> None:
         self.settings, self.seed = settings, seed
+        self.x0 = np.asarray(x0, float)
         self.randn = SeededRandn(seed)
         options = {
             "popsize": settings.population,

@@ -47,27 +47,34 @@ from selfrep_cli.record.organism import sample_logger
 from selfrep_cli.record.training import loss_logger
 
 COMMAND = "evolve"
+THESIS_FITNESS = Fitness.for_behaviour("thesis", "forward")
 __all__ = ["main", "parse_evolve", "resume_overrides"]
 
 
 @dataclass(frozen=True)
 class EvolveParts:
     rollout: RolloutParts
-    fitness: Fitness
+    fitnesses: tuple[Fitness, Fitness]  # exploring, refining
     settings: EvolveSettings
     resume: bool
+
+    @property
+    def fitness(self) -> Fitness:
+        """The fitness the evolved genome is finally scored by."""
+        return self.fitnesses[1] if self.settings.refine_generations else self.fitnesses[0]
 
 
 def parse_evolve(cfg: DictConfig) -> EvolveParts:
     """Validate everything before any work; UserError names the bad value."""
     parts = parse_rollout(cfg)
     f = from_config(FitnessSettings, cfg.fitness)
-    fitness = Fitness.for_behaviour(f.kind, cfg.behaviour, f.alpha, f.beta)
+    explore = Fitness.for_behaviour(f.kind, cfg.behaviour, f.alpha, f.beta)
+    refine = Fitness.for_behaviour(f.refine_kind, cfg.behaviour, f.alpha, f.refine_beta, True)
     settings = from_config(EvolveSettings, cfg.evolve)
     settings.validate()
     if settings.start == Start.scratch and cfg.genome is not None:
         raise UserError("evolve.start=scratch starts from initial weights; drop --genome")
-    return EvolveParts(parts, fitness, settings, cfg.resume is not None)
+    return EvolveParts(parts, (explore, refine), settings, cfg.resume is not None)
 
 
 def _start(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionState:
@@ -110,7 +117,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             state = _start(parts, cfg, log)
             state.start.save(run_dir / "start_genome.json")
             state.wall_s["training_s"] = time.perf_counter() - clock
-        task = EvaluationTask(parts.rollout.spec, state.start, parts.fitness)
+        task = EvaluationTask(parts.rollout.spec, state.start, parts.fitnesses)
         evolve(
             state,
             task,
@@ -181,11 +188,20 @@ def _summary(
             "units": UNITS[fitness.kind],
             "alpha": fitness.alpha,
             "beta": fitness.beta,
+            "phases": [
+                {"phase": p, "kind": f.kind, "formula": f.formula, "beta": f.beta}
+                for p, f in zip(("explore", "refine"), parts.fitnesses, strict=True)
+            ][: 2 if settings.refine_generations else 1],
+            # eq. 4.1 beside, on the same replays (the thesis's fitness, reported only).
+            "thesis_start": THESIS_FITNESS.score(start_replay.metrics),
+            "thesis_evolved": THESIS_FITNESS.score(best_replay.metrics),
         },
         "strategy": {
             "name": "CMA-ES (pycma)",
             "population": settings.population,
             "sigma0": settings.sigma0,
+            "refine_generations": settings.refine_generations,
+            "refine_sigma0": settings.refine_sigma0,
             "generations": state.generation,
             "start": str(settings.start),
             "weights": int(state.start.flat_weights().size),
@@ -197,7 +213,8 @@ def _summary(
             "ray_address": settings.ray_address,
         },
         "start": {
-            "fitness": state.start_evaluation.fitness,
+            "fitness": fitness.score(start_replay.metrics),
+            "explore_fitness": state.start_evaluation.fitness,
             "file": "start_genome.json",
             "attempts": state.start_attempts,
             **start_metrics,

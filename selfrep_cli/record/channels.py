@@ -118,6 +118,7 @@ class EvolveGeneration:
     best_progress_m: float | None = None
     best_heading_change_deg: float | None = None
     best_displacement_m: float | None = None
+    phase: int = 0  # 0 exploring, 1 refining
 
 
 @dataclass(frozen=True)
