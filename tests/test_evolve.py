@@ -359,3 +359,36 @@ def test_a_checkpoint_is_data_and_names_no_code_but_pycmas(selfrep, serial_run, 
     np.savez(forged / "checkpoint.npz", **arrays)
     code, _, err = selfrep("evolve", "--resume", str(forged))
     assert code == 2 and "may not ask for a os:system" in err, err
+
+
+def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_path):
+    out = tmp_path / "library"
+    code, _, err = selfrep("evolve", "--library", "debug=evolve_library", "--out", str(out))
+    assert code == 0, err
+    s = summary(out)
+    assert [row["modules"] for row in s["stages"]] == [3, 4, 5, 6]
+    for row in s["stages"]:
+        for library in ("trained", "evolved"):
+            assert {
+                "forward_per_100_iterations_m",
+                "turn_per_100_iterations_deg",
+                "scan_360_s",
+            } <= (set(row[library]))
+    names = {"forward-2", "forward-3", "anticlockwise-2", "anticlockwise-3"}
+    assert {p.stem for p in (out / "library").glob("*.json")} == names
+    counts = topic_counts(out / "log.mcap")
+    assert all(counts[f"/evolve/{n}/generation"] == 2 for n in names)  # 1 exploring, 1 refining
+    # replicate reads it as its genome library.
+    code, _, err = selfrep(
+        "replicate",
+        "--stages",
+        "1",
+        "sensing=oracle",
+        "--genomes",
+        str(out / "library"),
+        "replication.stage_budget_s=5",
+        "--out",
+        str(tmp_path / "r"),
+    )
+    assert code in (0, 1), err
+    assert "scan_360_s" in summary(tmp_path / "r")["stage_rollouts"][0]

@@ -153,6 +153,14 @@ def print_replication_report(summary: dict[str, Any]) -> None:
             + ", ".join(f"stage {k} {v:g}" for k, v in thesis.items())
             + ")"
         )
+        console.print(
+            f"a full scan (360°) by stage ({growth}): "
+            + ", ".join(
+                f"{r['stage']}: "
+                + ("no turn" if r.get("scan_360_s") is None else f"{r['scan_360_s']:.0f} s")
+                for r in rows
+            )
+        )
     t = summary["timing"]
     console.print(
         f"{t['simulated_s']:.0f} s simulated in {t['simulation_s']:.1f} s "

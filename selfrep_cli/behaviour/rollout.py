@@ -199,8 +199,12 @@ def stage_walks(
                     row["distance_per_100_iterations_m"] = m["progress_per_100_iterations_m"]
                     row["forward_lateral_drift_m"] = m["lateral_drift_m"]
                 else:
-                    row["turn_per_100_iterations_deg"] = m["heading_change_per_100_iterations_deg"]
+                    degrees = m["heading_change_per_100_iterations_deg"]
+                    row["turn_per_100_iterations_deg"] = degrees
                     row["turn_com_travel_m"] = m["displacement_m"]
+                    # A full scan (360°) at this turn, simulated seconds.
+                    seconds = 100 * tick_steps * physics.dt
+                    row["scan_360_s"] = 360.0 / degrees * seconds if degrees > 0 else None
             row["composition"] = {b: [p.name for p in brain.parts] for b, brain in brains.items()}
             rows.append(row)
     return rows

@@ -62,6 +62,8 @@ class Command:
     # Turns the given options and extra words into overrides, for a command whose
     # options do more than set a key (evolve --resume, evaluate's run directories).
     prepare: Callable[[dict[str, Any], list[str]], list[str]] | None = None
+    # A flag that runs another job of the same command: flag → (config, job, validator).
+    variants: dict[str, tuple[str, str, str]] | None = None
 
 
 SEED = Option("seed", "--seed", int, "Random seed of the run.")
@@ -152,7 +154,8 @@ COMMANDS = (
                 "generations",
                 "--generations",
                 int,
-                "CMA-ES generations (default 60; sets evolve.generations).",
+                "Exploring CMA-ES generations (default 30, then 30 refining: "
+                "evolve.refine_generations).",
                 "evolve.generations",
             ),
             SEED,
@@ -162,8 +165,24 @@ COMMANDS = (
                 Path,
                 "Continue a stopped evolve run in its own directory, with its own config.",
             ),
+            Option(
+                "library",
+                "--library",
+                bool,
+                "Evolve replication's sub-networks instead, each on the stage bodies it drives; "
+                "writes library/ for replicate --genomes.",
+            ),
+            Option(
+                "genomes",
+                "--genomes",
+                Path,
+                "With --library: the starting sub-networks (forward-2.json, …); missing ones are "
+                "trained.",
+                "genomes",
+            ),
         ),
         prepare=_evolve_prepare,
+        variants={"library": ("evolve_library", "evolve_library", "parse_library")},
     ),
     Command(
         "replicate",
@@ -289,10 +308,14 @@ def _run(command: Command, ctx: typer.Context, values: dict[str, Any]) -> None:
                     f"--seed and {command.seed_key}= both set the seed; give one of them"
                 )
             overrides.append(f"{command.seed_key}={seed}")
-    job = importlib.import_module(f"selfrep_cli.jobs.{command.job}")
-    validate = getattr(job, command.validator)
+    config, job_name, validator = command.config, command.job, command.validator
+    for flag, variant in (command.variants or {}).items():
+        if values.get(flag):
+            config, job_name, validator = variant
+    job = importlib.import_module(f"selfrep_cli.jobs.{job_name}")
+    validate = getattr(job, validator)
     try:
-        run_hydra(command.name, command.config, job.main, overrides, multirun, cfg, validate)
+        run_hydra(command.name, config, job.main, overrides, multirun, cfg, validate)
     except KeyboardInterrupt:
         raise Interrupted from None
     except UserError:

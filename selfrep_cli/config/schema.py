@@ -175,6 +175,20 @@ class EvolveConfig(RolloutConfig):
 
 
 @dataclass
+class EvolveLibraryConfig(PhysicsConfig):
+    """The sub-networks a replication composes, each evolved on its stage bodies: the
+    body, world and controller they drive, how the starting ones are trained (or
+    `genomes`: a directory of them), the rollout length, the strategy and the fitness."""
+
+    genomes: str | None = None
+    iterations: int = 100
+    turn: TurnConfig = field(default_factory=TurnConfig)
+    brain: BrainConfig = field(default_factory=BrainConfig)
+    evolve: EvolveStrategyConfig = field(default_factory=EvolveStrategyConfig)
+    fitness: FitnessConfig = field(default_factory=FitnessConfig)
+
+
+@dataclass
 class ReplicateBrainConfig(BrainConfig):
     growth: Growth = Growth.compose
 
@@ -262,6 +276,7 @@ SCHEMAS = {
     "train_cpg_schema": TrainCpgConfig,
     "manoeuvre_schema": ManoeuvreConfig,
     "evolve_schema": EvolveConfig,
+    "evolve_library_schema": EvolveLibraryConfig,
     "replicate_schema": ReplicateConfig,
     "evaluate_schema": EvaluateConfig,
     "compare_schema": CompareConfig,

@@ -196,6 +196,7 @@ class StageRollout:
     forward_lateral_drift_m: float | None = None
     turn_per_100_iterations_deg: float | None = None
     turn_com_travel_m: float | None = None
+    scan_360_s: float | None = None  # a full scan at this turn (simulated s; None: no turn)
     composition: dict[str, list[str]] = field(default_factory=dict)
 
 

@@ -1,0 +1,13 @@
+# @package _global_
+# Makes `selfrep evolve --library` tiny, for tests: brief training, short rollouts, one
+# generation of four exploring and one refining per sub-network.
+train:
+  epochs: 20
+freerun:
+  periods: 6
+genome_attempts: 1
+iterations: 10
+evolve:
+  population: 4
+  generations: 1
+  refine_generations: 1

@@ -1,0 +1,228 @@
+"""`selfrep evolve --library`: replication's sub-networks, each evolved on the stage bodies
+eq. 4.2 composes it into (evolution/library.py), written as one directory that
+`selfrep replicate --genomes DIR` reads.
+
+It trains the starting sub-networks as replicate trains them (or takes `--genomes DIR`),
+measures every stage body (3 to 6 modules) walking and turning with them, evolves the four
+sub-networks in turn, each candidate scored on its bodies by its worst, and measures every
+stage body again with the evolved library.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig
+
+from selfrep_cli.behaviour import rollout
+from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
+from selfrep_cli.brain.compose import Growth
+from selfrep_cli.brain.library import TurnSettings, plan_library
+from selfrep_cli.config.parse import (
+    chain_genotype,
+    made_for,
+    parse_controller,
+    parse_recipe,
+    parse_world,
+    refuse_what_the_behaviour_sets,
+)
+from selfrep_cli.config.values import from_config, require_valid_numbers
+from selfrep_cli.errors import UserError
+from selfrep_cli.evolution.checkpoint import fresh_state
+from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
+from selfrep_cli.evolution.library import BODIES, SubnetTask, Trial, trial_spec
+from selfrep_cli.evolution.loop import evolve
+from selfrep_cli.evolution.settings import EvolveSettings
+from selfrep_cli.evolution.strategy import CmaStrategy
+from selfrep_cli.jobs.run import start_run
+from selfrep_cli.record import RunLog
+from selfrep_cli.record.channels import EvolveGeneration
+from selfrep_cli.record.files import write_summary
+from selfrep_cli.record.metadata import run_metadata
+from selfrep_cli.world import World
+
+COMMAND = "evolve-library"
+STAGE_BODIES = (3, 4, 5, 6)
+
+
+@dataclass(frozen=True)
+class LibraryParts:
+    cfg: DictConfig
+    given: dict[str, Genome]
+    recipes: dict[str, GenomeRecipe]
+    settings: EvolveSettings
+    fitness: FitnessSettings
+    tick_steps: int
+
+
+def parse_library(cfg: DictConfig) -> LibraryParts:
+    """Validate everything before any work; UserError names the bad value."""
+    require_valid_numbers(cfg)
+    refuse_what_the_behaviour_sets(cfg.signal)
+    start = chain_genotype(cfg, 3)
+    physics, _ = parse_world(cfg)
+    controller, tick_steps = parse_controller(cfg, physics)
+    if not 10 <= cfg.iterations <= 10_000:
+        raise UserError(f"iterations must be 10 to 10000, got {cfg.iterations}")
+    if not 1 <= cfg.genome_attempts <= 50:
+        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    settings = from_config(EvolveSettings, cfg.evolve)
+    settings.validate()
+    fitness = from_config(FitnessSettings, cfg.fitness)
+    for behaviour in ("forward", "anticlockwise"):  # refuses a kind that cannot score one
+        Fitness.for_behaviour(fitness.kind, behaviour, fitness.alpha, fitness.beta)
+    turn = from_config(TurnSettings, cfg.turn)
+    turn.validate(start.edges[0].servo.upper)
+    base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
+    given, recipes = plan_library(base, turn, Growth.compose, 4, cfg.genomes, cfg.brain.delays)
+    return LibraryParts(cfg, given, recipes, settings, fitness, tick_steps)
+
+
+def _trial(parts: LibraryParts, modules: int, behaviour: str, baseline: float) -> Trial:
+    cfg = parts.cfg
+    physics, friction = parse_world(cfg)
+    spec = trial_spec(
+        lambda n: chain_genotype(cfg, n),
+        modules,
+        physics,
+        friction,
+        cfg.controller.lag_periods,
+        parts.tick_steps,
+        cfg.iterations,
+    )
+    return Trial(modules, behaviour, spec, max(baseline, 1e-6))
+
+
+def measure_stages(parts: LibraryParts, library: GenomeLibrary) -> list[dict[str, Any]]:
+    """Every stage body walking and turning with `library`: distance, drift, turn, travel,
+    and how long a full scan (360°) takes at that turn."""
+    rows = []
+    physics, friction = parse_world(parts.cfg)
+    with World(physics, friction) as world:
+        for modules in STAGE_BODIES:
+            brains = library.brains(modules - 1)
+            walk, turn = (
+                rollout(_trial(parts, modules, b, 1.0).spec, brains[b], world=world).metrics
+                for b in ("forward", "anticlockwise")
+            )
+            degrees = turn["heading_change_per_100_iterations_deg"]
+            rows.append(
+                {
+                    "modules": modules,
+                    "forward_per_100_iterations_m": walk["progress_per_100_iterations_m"],
+                    "forward_drift_m": walk["lateral_drift_m"],
+                    "turn_per_100_iterations_deg": degrees,
+                    "turn_com_travel_per_100_iterations_m": turn[
+                        "displacement_per_100_iterations_m"
+                    ],
+                    "scan_360_s": 360.0 / degrees * 100 * parts.tick_steps * physics.dt
+                    if degrees > 0
+                    else None,
+                }
+            )
+    return rows
+
+
+def _evolve_one(
+    parts: LibraryParts, name: str, library: GenomeLibrary, before: list[dict], run_dir: Path, log
+) -> Genome:
+    cfg, f = parts.cfg, parts.fitness
+    behaviour = "forward" if name.startswith("forward") else "anticlockwise"
+    fitnesses = (
+        Fitness.for_behaviour(f.kind, behaviour, f.alpha, f.beta),
+        Fitness.for_behaviour(f.refine_kind, behaviour, f.alpha, f.refine_beta, True),
+    )
+    baseline = {r["modules"]: r["forward_per_100_iterations_m"] for r in before}
+    trials = tuple(
+        _trial(parts, m, behaviour, baseline[m] if behaviour == "forward" else 1.0)
+        for m in BODIES[name]
+    )
+    task = SubnetTask(name, library, trials, fitnesses)
+    start = task.start
+    state = fresh_state(cfg, start, [], CmaStrategy(start.flat_weights(), parts.settings, cfg.seed))
+    folder = run_dir / name
+    folder.mkdir(exist_ok=True)
+    topic = f"/evolve/{name}/generation"
+    log.json_channel(topic, EvolveGeneration)
+    evolve(state, task, parts.settings, folder, lambda r: log.log(topic, EvolveGeneration(**r), 0))
+    training = {
+        **start.training,
+        "evolved_on_bodies": list(BODIES[name]),
+        "fitness": state.best.fitness,
+    }
+    return start.with_flat_weights(state.best.weights, training)
+
+
+def main(cfg: DictConfig) -> dict[str, Any]:
+    """The Hydra task of `selfrep evolve --library`."""
+    from selfrep_cli.brain import train_subnets  # torch: only to train the starting ones
+
+    run_dir, parts = start_run(parse_library, cfg)
+    clock, timing = time.perf_counter(), {}
+    with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log:
+        trained, attempts = train_subnets(parts.recipes, cfg.genome_attempts)
+        start = GenomeLibrary(Growth.compose, {**parts.given, **trained})
+        timing["training_s"] = time.perf_counter() - clock
+        clock = time.perf_counter()
+        before = measure_stages(parts, start)
+        library = start
+        for name in BODIES:
+            evolved = _evolve_one(parts, name, library, before, run_dir, log)
+            library = GenomeLibrary(Growth.compose, {**library.genomes, name: evolved})
+        after = measure_stages(parts, library)
+        timing["evolution_s"] = time.perf_counter() - clock
+    folder = run_dir / "library"
+    folder.mkdir()
+    for name, genome in sorted(library.genomes.items()):
+        genome.save(folder / f"{name}.json")
+    stages = [
+        {"modules": b["modules"], "trained": b, "evolved": a}
+        for b, a in zip(before, after, strict=True)
+    ]
+    goal = {
+        "goal": "every stage body turns 360° in ≤ 60 s simulated with its centre of mass moving "
+        "< 5 cm per 100 iterations, and walks at least as far as with the trained library",
+        "met": all(
+            s["evolved"]["scan_360_s"] is not None
+            and s["evolved"]["scan_360_s"] <= 60
+            and s["evolved"]["turn_com_travel_per_100_iterations_m"] < 0.05
+            and s["evolved"]["forward_per_100_iterations_m"]
+            >= s["trained"]["forward_per_100_iterations_m"]
+            for s in stages
+        ),
+    }
+    summary = {
+        "command": COMMAND,
+        "library": str(folder),
+        "stages": stages,
+        "goal": goal,
+        "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
+        "timing": timing,
+        "run_directory": str(run_dir),
+    }
+    write_summary(run_dir, summary)
+    _report(summary)
+    return summary
+
+
+def _report(summary: dict[str, Any]) -> None:
+    from selfrep_cli.terminal import console
+
+    for s in summary["stages"]:
+        t, e = s["trained"], s["evolved"]
+        console.print(
+            f"{s['modules']} modules: forward {t['forward_per_100_iterations_m']:.3f} → "
+            f"{e['forward_per_100_iterations_m']:.3f} m, turn "
+            f"{t['turn_per_100_iterations_deg']:.0f} → {e['turn_per_100_iterations_deg']:.0f}° "
+            "per 100 iterations "
+            f"(travel {e['turn_com_travel_per_100_iterations_m']:.3f} m)"
+        )
+    console.print(
+        f"goal: {summary['goal']['goal']}: {'met' if summary['goal']['met'] else 'not met'}"
+    )
+    console.print(
+        f"library: {summary['library']} (selfrep replicate --genomes {summary['library']})"
+    )
