@@ -63,3 +63,12 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         module = item.module.__name__.rsplit(".", 1)[-1]
         if module in SLOW_MODULES or item.originalname in SLOW_TESTS:
             item.add_marker(pytest.mark.slow)
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _own_artefact_cache(tmp_path_factory: pytest.TempPathFactory):
+    """The tests keep trained artefacts in a cache of their own, not the repo's runs/."""
+    import os
+
+    os.environ["SELFREP_CACHE"] = str(tmp_path_factory.mktemp("cache"))
+    yield

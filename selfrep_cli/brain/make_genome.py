@@ -7,17 +7,20 @@ the genome any other would train from the same recipe and seed.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import torch
 
+from selfrep_cli.artefacts import cached
 from selfrep_cli.brain.ftdnn import FtdnnTopology
 from selfrep_cli.brain.ftdnn_torch import FocusedTDNN
-from selfrep_cli.brain.genome import Genome
+from selfrep_cli.brain.genome import Genome, load_genome
 from selfrep_cli.brain.judge import JUDGE_PERIODS, judge_free_run
 from selfrep_cli.brain.lrn import LrnTopology
 from selfrep_cli.brain.lrn_torch import LayeredRecurrent
@@ -158,16 +161,39 @@ def select_genome(
     return genome, tried
 
 
+def selected_genome(
+    recipe: GenomeRecipe, attempts: int, cache: Path | None
+) -> tuple[Genome, list[dict[str, Any]], dict[str, str]]:
+    """`select_genome`, or the genome selected before from the same recipe and attempts
+    (artefacts.py); also where it came from."""
+
+    def save(made: tuple[Genome, list[dict[str, Any]]], folder: Path) -> None:
+        made[0].save(folder / "genome.json")
+        (folder / "attempts.json").write_text(json.dumps(made[1]))
+
+    def load(folder: Path) -> tuple[Genome, list[dict[str, Any]]]:
+        return load_genome(folder / "genome.json"), json.loads(
+            (folder / "attempts.json").read_text()
+        )
+
+    inputs = {"recipe": recipe, "attempts": attempts}
+    made, source = cached(
+        cache, "genome", inputs, lambda: select_genome(recipe, attempts), save, load, ("torch",)
+    )
+    return made[0], made[1], source
+
+
 def train_subnets(
-    recipes: dict[str, GenomeRecipe], attempts: int
-) -> tuple[dict[str, Genome], dict[str, list[dict[str, Any]]]]:
+    recipes: dict[str, GenomeRecipe], attempts: int, cache: Path | None = None
+) -> tuple[dict[str, Genome], dict[str, list[dict[str, Any]]], dict[str, dict[str, str]]]:
     """Every sub-network of `recipes`, each trained until it holds its wave closed loop
-    (as manoeuvre's genomes are); also every attempt's report, by name."""
+    (as manoeuvre's genomes are), or kept from before; also every attempt's report and
+    where each came from, by name."""
     from selfrep_cli.terminal import progress_bar
 
-    genomes, tried = {}, {}
+    genomes, tried, sources = {}, {}, {}
     with progress_bar("train the sub-networks", len(recipes)) as advance:
         for name, recipe in recipes.items():
-            genomes[name], tried[name] = select_genome(recipe, attempts)
+            genomes[name], tried[name], sources[name] = selected_genome(recipe, attempts, cache)
             advance(1)
-    return genomes, tried
+    return genomes, tried, sources

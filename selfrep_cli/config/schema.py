@@ -136,6 +136,8 @@ class PhysicsConfig(TrainCpgConfig, DrivenConfig):
     # Genomes trained (seeds seed, seed+1, …) until one holds its trained wave closed loop.
     genome_attempts: int = 10
     record: RecordConfig = field(default_factory=RecordConfig)
+    # Where trained artefacts are kept, per configuration (record/cache.py); null: none.
+    cache_dir: str | None = "${oc.env:SELFREP_CACHE,runs/cache}"
 
 
 @dataclass

@@ -163,7 +163,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     run_dir, parts = start_run(parse_library, cfg)
     clock, timing = time.perf_counter(), {}
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log:
-        trained, attempts = train_subnets(parts.recipes, cfg.genome_attempts)
+        cache = Path(cfg.cache_dir) if cfg.cache_dir else None
+        trained, attempts, sources = train_subnets(parts.recipes, cfg.genome_attempts, cache)
         start = GenomeLibrary(Growth.compose, {**parts.given, **trained})
         timing["training_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
@@ -200,6 +201,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "stages": stages,
         "goal": goal,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
+        "artefacts": sources,
         "timing": timing,
         "run_directory": str(run_dir),
     }

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 import pandas as pd
@@ -54,7 +55,7 @@ from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
 from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
-from selfrep_cli.vision.training import VisionTraining, made_with, train_vision
+from selfrep_cli.vision.training import VisionTraining, made_with, trained_eye
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import FactorySettings
 
@@ -176,22 +177,21 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     from selfrep_cli.brain import train_subnets  # torch: only when something is trained
 
     run_dir, parts = start_run(parse_replicate, cfg)
-    timing: dict[str, float] = {}
-    vision_metrics = None
-    metadata = run_metadata(COMMAND, cfg, cfg.seed)
+    timing, vision_metrics = {}, None
     with (
-        RunLog(run_dir / "log.mcap", metadata) as log,
+        RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log,
         live_server(log, cfg.live_host, cfg.live_port, cfg.live, "selfrep replicate"),
     ):
-        clock = time.perf_counter()
-        classifier = parts.classifier
+        clock, cache = time.perf_counter(), Path(cfg.cache_dir) if cfg.cache_dir else None
+        classifier, sources = parts.classifier, {}
         if cfg.sensing == Sensing.camera and classifier is None:
-            trained = train_vision(parts.camera, parts.vision, cfg.seed, parts.start.modules[0])
-            classifier, vision_metrics = trained.model, trained.metrics()
+            eye = (parts.camera, parts.vision, cfg.seed, parts.start.modules[0], cache)
+            classifier, vision_metrics, sources["eye"] = trained_eye(*eye)
             classifier.save(run_dir / "classifier.json")
         timing["vision_training_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
-        trained_nets, attempts = train_subnets(parts.recipes, cfg.genome_attempts)
+        trained_nets, attempts, made = train_subnets(parts.recipes, cfg.genome_attempts, cache)
+        sources.update(made)
         timing["brain_training_s"] = time.perf_counter() - clock
         libraries = genome_libraries(
             {**parts.given, **trained_nets}, Growth(cfg.brain.growth), cfg.stages
@@ -218,14 +218,13 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             log.log("/replicate/stage_rollout", StageRollout(**row), simulated_s)
         timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
-    rules = scene.rules
-    digests = write_genomes(run_dir, scene.everyone)
+    rules, digests = scene.rules, write_genomes(run_dir, scene.everyone)
     pd.DataFrame(rules.finished).to_csv(run_dir / "stages.csv", index=False)
     rollouts = pd.DataFrame(stage_rows)
     rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
     camera = cfg.sensing == Sensing.camera
-    trained_from = parts.vision.min_distance if camera else None
-    outcome = replication_outcome(scene, digests, recorder, str(cfg.sensing), trained_from)
+    nearest = parts.vision.min_distance if camera else None
+    outcome = replication_outcome(scene, digests, recorder, str(cfg.sensing), nearest)
     summary = {
         "command": COMMAND,
         "stages": cfg.stages,
@@ -237,6 +236,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "stage_rollouts": stage_rows,
         "thesis_forward_per_100_iterations_m": reference.FORWARD_BY_STAGE,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
+        "artefacts": sources,  # which it made and which it reused (artefacts.py)
         "run_directory": str(run_dir),
     }
     replication_figures(run_dir / "figures", recorder, summary, rollouts, simulated_s)

@@ -7,18 +7,21 @@ no `--classifier` is given, so the organisms' eye is trained in the world they l
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from selfrep_cli.artefacts import cached
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.errors import UserError
 from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.camera import CameraSpec
-from selfrep_cli.vision.classifier import GaussianBayes
+from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
 from selfrep_cli.vision.features import FEATURE_NAMES
 from selfrep_cli.vision.pipeline import look
 from selfrep_cli.vision.scenes import CLASSES, GROUPS, Scene, SceneMaker
@@ -173,3 +176,31 @@ def train_vision(
     posterior = model.posterior(np.array([s.features for s in test]))
     predicted = [model.classes[k] for k in np.argmax(posterior, axis=1)]
     return TrainedVision(model, seen, test, predicted, posterior)
+
+
+def trained_eye(
+    camera: CameraSpec,
+    settings: VisionTraining,
+    seed: int,
+    module: ModuleGene,
+    cache: Path | None,
+) -> tuple[GaussianBayes, dict[str, Any], dict[str, str]]:
+    """The organisms' classifier, trained in their world, or the one trained before under
+    the same settings (artefacts.py): the model, its held-out metrics, where it came from."""
+
+    def make() -> tuple[GaussianBayes, dict[str, Any]]:
+        trained = train_vision(camera, settings, seed, module)
+        return trained.model, trained.metrics()
+
+    def save(made: tuple[GaussianBayes, dict[str, Any]], folder: Path) -> None:
+        made[0].save(folder / "classifier.json")
+        (folder / "metrics.json").write_text(json.dumps(made[1], default=float))
+
+    def load(folder: Path) -> tuple[GaussianBayes, dict[str, Any]]:
+        metrics = json.loads((folder / "metrics.json").read_text())
+        return load_classifier(folder / "classifier.json"), metrics
+
+    inputs = {"made_with": made_with(camera, settings, module), "training": settings, "seed": seed}
+    makers = ("pybullet", "opencv-python-headless", "numpy")
+    (model, metrics), source = cached(cache, "eye", inputs, make, save, load, makers)
+    return model, metrics, source
