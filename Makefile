@@ -84,13 +84,15 @@ reproduce-figures: setup
 	$(SELFREP) compare-lrn-mlp experiment=fig5_3_networks --out $(REPRO)/runs/compare
 	$(SELFREP) train-vision -m experiment=fig3_4_vision $(PARALLEL) --out $(REPRO)/runs/vision
 	$(SELFREP) evolve -m experiment=evolution --out $(REPRO)/runs/evolve
+	$(SELFREP) evolve --library --out $(REPRO)/runs/library
 	@# A replication that runs out of time exits 1 with its report; it is a result, so the
 	@# reproduction goes on and evaluate counts it.
 	-$(SELFREP) replicate -m experiment=replication --out $(REPRO)/runs/replicate
+	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library --out $(REPRO)/runs/replicate-evolved
 	-$(SELFREP) replicate -m experiment=replication generations=2 --out $(REPRO)/runs/replicate-generations
 	-$(SELFREP) replicate --stages 4 brain.growth=retrain --out $(REPRO)/runs/replicate-retrain
-	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO)
-	@echo "reproduction report: $(REPRO)/REPRODUCTION.md"
+	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) results=docs/results.md
+	@echo "reproduction report: $(REPRO)/REPRODUCTION.md (and docs/results.md)"
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

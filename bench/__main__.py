@@ -6,19 +6,22 @@ import json
 import os
 import platform
 import sys
+from datetime import UTC, datetime
 from pathlib import Path
 
 from bench import brain_bench, evolve_bench, loop_bench, replicate_bench, vision_bench
+from selfrep_cli.record.metadata import environment, git_revision
 
 HERE = Path(__file__).resolve().parent
 
 
 def machine() -> dict[str, str]:
     return {
-        "python": sys.version.split()[0],
-        "platform": platform.platform(),
+        "date": f"{datetime.now(UTC):%Y-%m-%d %H:%M} UTC",
+        "revision": git_revision(),
         "processor": platform.processor() or platform.machine(),
         "cpus": str(os.cpu_count()),
+        **environment(),
     }
 
 
@@ -35,7 +38,7 @@ def main() -> int:
     lines = [
         "# Benchmark results",
         "",
-        "Written by `make bench`. Machine: "
+        "Written by `make bench` (generated: do not edit). Run: "
         + ", ".join(f"{k} {v}" for k, v in doc["machine"].items()),
         "",
         "| benchmark | figures | judged by | ratio |",

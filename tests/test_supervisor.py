@@ -81,3 +81,16 @@ def test_rebuilt_bodies_keep_the_servo_limits_and_motors():
             world.step()
         assert np.max(np.abs(grown.joint_angles())) <= 0.5 + 1e-3
         assert np.allclose(np.abs(grown.joint_angles()), 0.5, atol=0.02)
+
+
+def test_a_presented_module_stays_where_the_dispenser_put_it():
+    from selfrep_cli.body.pybullet_quiet import pb
+    from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
+
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        factory = Factory(world, FactorySettings((DispenserSpec(0.5, 0.2, yaw=0.7),)), ModuleGene())
+        [spare] = factory.restock([])
+        for _ in range(2400):  # 10 s
+            world.step()
+        position, _ = pb.getBasePositionAndOrientation(spare.body_id, physicsClientId=world.client)
+        assert np.allclose(position, spare.position, atol=1e-9)

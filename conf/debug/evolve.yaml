@@ -11,3 +11,4 @@ evolve:
   population: 4
   generations: 2
   refine_generations: 2
+  restarts: 2

@@ -11,3 +11,4 @@ evolve:
   population: 4
   generations: 1
   refine_generations: 1
+  restarts: 1

@@ -1,8 +1,8 @@
 # @package _global_
-# §3.4, §4.2 eq. 4.1: CMA-ES after training, forward and anticlockwise, two seeds.
+# §3.4, §4.2 eq. 4.1, §5.3: CMA-ES after training, every manoeuvre, seeds 0–4.
 # selfrep evolve -m experiment=evolution
 hydra:
   sweeper:
     params:
-      behaviour: forward,anticlockwise
-      seed: 0,1
+      behaviour: forward,backward,clockwise,anticlockwise
+      seed: 0,1,2,3,4

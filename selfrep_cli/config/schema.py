@@ -272,6 +272,8 @@ class EvaluateConfig:
     # Run directories (or folders of them, or log files) to read; empty = the latest
     # reproduction's runs, or else the newest run of each command under runs/.
     runs: list[str] = field(default_factory=list)
+    # Also write the verdicts here (make reproduce-figures: docs/results.md); null: not.
+    results: str | None = None
 
 
 SCHEMAS = {

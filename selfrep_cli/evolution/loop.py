@@ -67,6 +67,9 @@ def run_generations(
         if state.phase == 0 and state.generation >= settings.generations:
             _start_refining(state, evaluator, settings)
             after_each(None)
+        elif state.phase == 0 and _restart_due(state, settings):
+            _restart(state, settings)
+            after_each(None)
         began = time.perf_counter()
         candidates = state.strategy.ask()
         evaluations = evaluator.evaluate(candidates, state.phase)
@@ -85,6 +88,27 @@ def run_generations(
         record["phase"] = state.phase
         state.history.append(record)
         after_each(record)
+
+
+def _restart_due(state: EvolutionState, settings: EvolveSettings) -> bool:
+    """A new exploring strategy is due at each `restart_every` generations, but the last."""
+    done = state.generation
+    return (
+        done > 0
+        and done % settings.restart_every == 0
+        and done // settings.restart_every < settings.restarts
+        and state.strategy.generation > 0
+    )
+
+
+RESTART_SEED_STEP = 7919  # a prime: restarts of nearby seeds draw apart
+
+
+def _restart(state: EvolutionState, settings: EvolveSettings) -> None:
+    """Explore again from the starting genome, with a seed of its own; the best is kept."""
+    state.earlier_generations = state.generation
+    seed = state.strategy.seed + RESTART_SEED_STEP
+    state.strategy = CmaStrategy(state.start.flat_weights(), settings, seed)
 
 
 def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:

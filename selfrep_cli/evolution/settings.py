@@ -39,7 +39,10 @@ class Start(StrEnum):
 
 @dataclass(frozen=True)
 class EvolveSettings(StrategySettings):
-    # A second CMA-ES, from the best of the first, under the refining fitness
+    # The exploring generations are split between this many CMA-ES runs, each from the
+    # starting genome with a seed of its own: the best of them is refined.
+    restarts: int = 3
+    # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
     refine_sigma0: float = 0.05
@@ -63,8 +66,18 @@ class EvolveSettings(StrategySettings):
             return 1
         return default_workers() if self.workers is None else self.workers
 
+    @property
+    def restart_every(self) -> int:
+        """Exploring generations per restart (the last takes what is left over)."""
+        return max(1, self.generations // self.restarts)
+
     def validate(self) -> None:
         super().validate()
+        if not 1 <= self.restarts <= self.generations:
+            raise UserError(
+                f"evolve.restarts must be 1 to evolve.generations ({self.generations}), "
+                f"got {self.restarts}"
+            )
         if not 0 <= self.refine_generations <= 100_000:
             raise UserError(
                 f"evolve.refine_generations must be 0 to 100000, got {self.refine_generations}"

@@ -17,7 +17,7 @@ from typing import Any
 import pandas as pd
 from omegaconf import DictConfig
 
-from selfrep_cli.analysis.claims import CLAIMS, MISSING, NUMBER_TOLERANCE, judge_claims
+from selfrep_cli.analysis.claims import CLAIMS, MISSING, judge_claims
 from selfrep_cli.analysis.evaluation import EXTRACTORS, run_command
 from selfrep_cli.analysis.figures import (
     plot_report_evolution,
@@ -26,6 +26,7 @@ from selfrep_cli.analysis.figures import (
     plot_report_mse,
     plot_report_networks,
 )
+from selfrep_cli.analysis.report import write_report, write_results
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.run import discard_unstarted_run, start_run
 from selfrep_cli.record import read_log
@@ -104,37 +105,6 @@ def read_runs(logs: list[Path]) -> tuple[dict[str, pd.DataFrame], list[str], lis
     return tables, skipped, warnings
 
 
-def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> None:
-    counts = Counter(claims["verdict"])
-    lines = [
-        "# Reproduction of Dutta (2007), *Reconfigurable Self-Replicating Robotics*",
-        "",
-        "Every number below was recomputed by `selfrep evaluate` from the runs' logs",
-        "(`log.mcap`), not copied from their summaries or from the thesis. Each claim lists the",
-        "runs it came from; `tables/` holds the numbers per run.",
-        "",
-        f"Verdicts: {', '.join(f'{n} {v}' for v, n in counts.most_common())}. A number the "
-        f"thesis gives is *reproduced* when our median is within ±{NUMBER_TOLERANCE:.0%} of it,",
-        "*partly* within a factor of two; a share of runs at 80 % or more; a claim without runs",
-        "is *not evaluated*.",
-        "",
-        "| claim | section | thesis | ours | verdict | why |",
-        "|---|---|---|---|---|---|",
-    ]
-    for r in claims.itertuples():
-        lines.append(
-            f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
-        )
-    lines += ["", "## Runs behind each claim", ""]
-    for r in claims.itertuples():
-        runs = ", ".join(f"`{run}`" for run in r.runs) if r.runs else "none"
-        lines.append(f"- **{r.claim}** ({r.section}): {runs}")
-    lines += ["", "## Tables", ""]
-    for name, table in tables.items():
-        lines.append(f"- `tables/{name}.csv`: {len(table)} rows")
-    path.write_text("\n".join(lines) + "\n")
-
-
 def _figures(out: Path, tables: dict[str, pd.DataFrame]) -> list[str]:
     figures = out / "figures"
     made = []
@@ -193,6 +163,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     claims = judge_claims(tables)
     claims.to_csv(out / "tables" / "claims.csv", index=False)
     write_report(out / "REPRODUCTION.md", claims, tables)
+    if cfg.results:  # the repository's copy (docs/results.md), from this report
+        write_results(Path(cfg.results), claims, out / "REPRODUCTION.md")
     figures = _figures(out, tables)
     _point_latest(out)
     summary = {

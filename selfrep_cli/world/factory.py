@@ -4,8 +4,8 @@
 A presented module is **held by its dispenser**: a static body (no mass) of the organism's
 own module shape and colour, lying on the floor along the dispenser's yaw, until the
 supervisor docks it. Loose, it would not stay put: a free cylinder lying on Bullet's
-ground plane starts to roll by itself within seconds (0.33 m/s after 10 s, untouched;
-tests/test_factory.py shows a held one does not move). A dispenser presents its next
+ground plane starts to roll by itself within seconds; tests/test_supervisor.py shows a
+held one does not move). A dispenser presents its next
 module once the taken one's spot is clear of every organism (`clearance`), while its stock
 lasts.
 

@@ -1,0 +1,67 @@
+"""The reproduction's reports: REPRODUCTION.md beside its runs, and docs/results.md, the
+repository's copy of the verdicts, with where and when they were measured."""
+
+from __future__ import annotations
+
+from collections import Counter
+from datetime import UTC, datetime
+from pathlib import Path
+
+import pandas as pd
+
+from selfrep_cli.analysis.claims import NUMBER_TOLERANCE
+from selfrep_cli.record.metadata import environment, git_revision
+
+
+def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> None:
+    counts = Counter(claims["verdict"])
+    lines = [
+        "# Reproduction of Dutta (2007), *Reconfigurable Self-Replicating Robotics*",
+        "",
+        "Every number below was recomputed by `selfrep evaluate` from the runs' logs",
+        "(`log.mcap`), not copied from their summaries or from the thesis. Each claim lists the",
+        "runs it came from; `tables/` holds the numbers per run.",
+        "",
+        f"Verdicts: {', '.join(f'{n} {v}' for v, n in counts.most_common())}. A number the "
+        f"thesis gives is *reproduced* when our median is within ±{NUMBER_TOLERANCE:.0%} of it,",
+        "*partly* within a factor of two; a share of runs at 80 % or more; a claim without runs",
+        "is *not evaluated*.",
+        "",
+        "| claim | section | thesis | ours | verdict | why |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in claims.itertuples():
+        lines.append(
+            f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
+        )
+    lines += ["", "## Runs behind each claim", ""]
+    for r in claims.itertuples():
+        runs = ", ".join(f"`{run}`" for run in r.runs) if r.runs else "none"
+        lines.append(f"- **{r.claim}** ({r.section}): {runs}")
+    lines += ["", "## Tables", ""]
+    for name, table in tables.items():
+        lines.append(f"- `tables/{name}.csv`: {len(table)} rows")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def write_results(path: Path, claims: pd.DataFrame, report: Path) -> None:
+    """docs/results.md: the claims table of `report`, with the date, revision and
+    versions it was measured under (the README and docs/ quote numbers only from here)."""
+    env = environment()
+    lines = [
+        "# Results (generated: do not edit)",
+        "",
+        f"Written by `selfrep evaluate` on {datetime.now(UTC):%Y-%m-%d %H:%M} UTC from "
+        f"`{report}`, revision {git_revision()}; "
+        + ", ".join(f"{k} {v}" for k, v in env.items())
+        + ". `make reproduce-figures` rewrites it.",
+        "",
+        "| claim | section | thesis | ours | verdict | why |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in claims.itertuples():
+        lines.append(
+            f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
+        )
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n")
