@@ -22,3 +22,10 @@ signal:
   name: subnet
   lag: 0
   noise: 0.02
+
+# Each of the four sub-networks is scored on two or three stage bodies per candidate, so
+# the budget per sub-network is smaller than a single evolve's (docs/evolution.md).
+evolve:
+  generations: 10
+  restarts: 2
+  refine_generations: 10

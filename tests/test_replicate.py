@@ -319,6 +319,16 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
     assert s["organisms"]["identical_genomes"]
     assert s["factory"]["modules_taken"] == 9
     assert (out / "figures" / "population.png").is_file()
+    assert (out / "figures" / "lineage.png").is_file()
+    assert set(s["lineage"]["o1"]["children"]) == {"o1.1", "o1.2"}
+    # The colony from above, drawn from the log: two frames per simulated second.
+    import cv2
+
+    video = cv2.VideoCapture(str(out / "figures" / "colony.mp4"))
+    assert video.isOpened()
+    frames = int(video.get(cv2.CAP_PROP_FRAME_COUNT))
+    assert frames == s["video_frames"]
+    assert abs(frames - 2 * s["timing"]["simulated_s"]) <= 2
 
 
 @pytest.mark.parametrize(

@@ -452,9 +452,15 @@ def plot_stage_distance(
     return _save(fig, path)
 
 
-def plot_population(times: np.ndarray, counts: np.ndarray, title: str, path: Path) -> Path:
+def plot_population(
+    times: np.ndarray, counts: np.ndarray, generations: int, title: str, path: Path
+) -> Path:
+    """Organisms alive over simulated time, against the 2^g of each generation g."""
     fig, ax = plt.subplots(figsize=(6.4, 3.6), constrained_layout=True)
-    ax.step(times, counts, where="post", color="tab:blue")
+    for g in range(generations + 1):
+        ax.axhline(2**g, color="0.6", lw=0.8, ls=":")
+        ax.annotate(f"2^{g}", (0, 2**g), xytext=(2, 2), textcoords="offset points", fontsize=8)
+    ax.step(times, counts, where="post", color="tab:blue", label="organisms")
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("organisms")
     ax.set_title(title)

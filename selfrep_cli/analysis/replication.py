@@ -173,8 +173,10 @@ def print_replication_report(summary: dict[str, Any]) -> None:
 
 def replication_figures(
     figures: Path, recorder: Any, summary: dict[str, Any], rollouts: pd.DataFrame, end: float
-) -> None:
-    """The timeline, the paths, distance per stage, and with generations the population."""
+) -> dict[str, Any]:
+    """The timeline, the paths, distance per stage, the population against 2^g, the
+    lineage, and the whole run from above as a video drawn from the finished log."""
+    from selfrep_cli.analysis.colony import colony_video, lineage, plot_lineage
     from selfrep_cli.analysis.figures import (
         plot_population,
         plot_replication_paths,
@@ -202,9 +204,14 @@ def replication_figures(
         "forward distance per stage (fig. 5.6 analogue)",
         figures / "stage_distance.png",
     )
-    if summary["generations"] > 1:
-        times, counts = population_series(recorder.events, end)
-        plot_population(times, counts, "population over time", figures / "population.png")
+    times, counts = population_series(recorder.events, end)
+    generations = summary["generations"]
+    title = f"organisms over time ({generations} generation{'s' * (generations > 1)})"
+    plot_population(times, counts, generations, title, figures / "population.png")
+    tree = lineage(recorder.events)
+    plot_lineage(tree, "lineage: who split into whom, and when", figures / "lineage.png")
+    frames = colony_video(Path(summary["run_directory"]) / "log.mcap", figures / "colony.mp4")
+    return {"lineage": tree, "video_frames": frames}
 
 
 def replication_outcome(

@@ -33,6 +33,7 @@ from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 from selfrep_cli.world.factory import DispenserSpec, FactorySettings
+from selfrep_cli.world.layouts import LayoutRule
 
 
 class BrainKind(StrEnum):
@@ -81,7 +82,10 @@ FitnessConfig = schema_of(FitnessSettings, "FitnessConfig")
 TurnConfig = schema_of(TurnSettings, "TurnConfig")
 DispenserConfig = schema_of(DispenserSpec, "DispenserConfig")
 # The layout is a `factory=` group (conf/factory/): no dispenser is written here.
-FactoryConfig = schema_of(FactorySettings, "FactoryConfig", nested={"dispensers": DispenserConfig})
+RuleConfig = schema_of(LayoutRule, "RuleConfig")
+FactoryConfig = schema_of(
+    FactorySettings, "FactoryConfig", nested={"dispensers": DispenserConfig, "rule": RuleConfig}
+)
 ReplicationConfig = schema_of(
     ReplicationSettings, "ReplicationConfig", exclude=("stages", "generations")
 )

@@ -97,6 +97,7 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
     vision.validate(camera)
     factory = from_config(FactorySettings, cfg.factory)
     factory.validate()
+    factory = factory.placed(cfg.seed, cfg.generations)
     if cfg.width_margin is not None and not cfg.width_margin >= 1:
         raise UserError(f"width_margin must be ≥ 1 or null, got {cfg.width_margin}")
     body = made_for(start, cfg.controller.tick)
@@ -239,7 +240,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "artefacts": sources,  # which it made and which it reused (artefacts.py)
         "run_directory": str(run_dir),
     }
-    replication_figures(run_dir / "figures", recorder, summary, rollouts, simulated_s)
+    summary |= replication_figures(run_dir / "figures", recorder, summary, rollouts, simulated_s)
     timing["writing_s"] = time.perf_counter() - clock
     summary["timing"] = {**with_real_time(timing, simulated_s), "camera": camera}
     write_summary(run_dir, summary)

@@ -16,7 +16,7 @@ module, on its front half (the end the camera looks out of).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from selfrep_cli.body import BuiltBody, ModuleGene
 from selfrep_cli.body.kinematics import long_axis
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
+from selfrep_cli.world.layouts import Layout, LayoutRule
 from selfrep_cli.world.world import World
 
 _ALONG_X = pb.getQuaternionFromEuler([0.0, math.pi / 2, 0.0])
@@ -67,20 +68,41 @@ class FactorySettings:
     clearance: float = 0.3
     # Docking: the head's front half this close to a presented module (m).
     touch_tolerance: float = 0.005
+    # How the dispensers are placed: as listed, or by a rule from the seed and the
+    # generations asked (world/layouts.py).
+    rule: LayoutRule = field(default_factory=LayoutRule)
 
     def __post_init__(self) -> None:
         specs = tuple(
             d if isinstance(d, DispenserSpec) else DispenserSpec(**d) for d in self.dispensers
         )
         object.__setattr__(self, "dispensers", specs)
+        if isinstance(self.rule, dict):
+            object.__setattr__(self, "rule", LayoutRule(**self.rule))
+
+    def placed(self, seed: int, generations: int) -> FactorySettings:
+        """The settings with the dispensers a rule places (as they are for a list)."""
+        if self.rule.kind == Layout.list:
+            return self
+        spots = self.rule.place(seed, generations)
+        specs = tuple(DispenserSpec(s.x, s.y, s.yaw, self.rule.stock) for s in spots)
+        return replace(self, dispensers=specs)
 
     def validate(self) -> None:
-        if not self.dispensers:
-            raise UserError("factory.dispensers lists no dispenser")
-        for i, d in enumerate(self.dispensers):
-            d.validate(i)
-        if sum(d.stock for d in self.dispensers) == 0:
-            raise UserError("the factory has no stock: every dispenser's stock is 0")
+        """Check the settings; a rule's dispensers are checked once placed (`placed`)."""
+        self.rule.validate()
+        if self.rule.kind != Layout.list and self.dispensers:
+            raise UserError(
+                f"factory.rule.kind={self.rule.kind} places the dispensers itself; "
+                f"drop factory.dispensers (or use factory.rule.kind=list)"
+            )
+        if self.rule.kind == Layout.list:
+            if not self.dispensers:
+                raise UserError("factory.dispensers lists no dispenser")
+            for i, d in enumerate(self.dispensers):
+                d.validate(i)
+            if sum(d.stock for d in self.dispensers) == 0:
+                raise UserError("the factory has no stock: every dispenser's stock is 0")
         if not 0 < self.touch_tolerance <= 0.05:
             raise UserError(
                 f"factory.touch_tolerance must be in (0, 0.05] m, got {self.touch_tolerance}"
