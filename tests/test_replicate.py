@@ -331,6 +331,27 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
     assert abs(frames - 2 * s["timing"]["simulated_s"]) <= 2
 
 
+def test_a_world_laid_out_by_rule_is_walked_and_docked(selfrep, genomes, tmp_path):
+    """A ring placed from the seed (no coordinate of the thesis's list): stage 1 docks there."""
+    code, _, err, out = run(
+        selfrep,
+        tmp_path,
+        "ring",
+        "--stages",
+        "1",
+        "factory=ring",
+        "sensing=oracle",
+        "--genomes",
+        str(genomes),
+    )
+    assert code == 0, err
+    s = summary(out)
+    placed = s["factory"]["dispensers"]
+    assert len(placed) >= 2 and (placed[0]["x"], placed[0]["y"]) != (0.45, 0.0)
+    assert s["factory"]["modules_taken"] == 1
+    assert s["organisms"]["final"] == {"o1": 4}
+
+
 @pytest.mark.parametrize(
     "obstacle, allowed",
     [((0.6, 0.25), {-1}), ((0.6, -0.25), {1}), ((2.2, 0.8), set()), (None, set())],

@@ -97,12 +97,7 @@ class FactorySettings:
                 f"drop factory.dispensers (or use factory.rule.kind=list)"
             )
         if self.rule.kind == Layout.list:
-            if not self.dispensers:
-                raise UserError("factory.dispensers lists no dispenser")
-            for i, d in enumerate(self.dispensers):
-                d.validate(i)
-            if sum(d.stock for d in self.dispensers) == 0:
-                raise UserError("the factory has no stock: every dispenser's stock is 0")
+            self.validate_dispensers()
         if not 0 < self.touch_tolerance <= 0.05:
             raise UserError(
                 f"factory.touch_tolerance must be in (0, 0.05] m, got {self.touch_tolerance}"
@@ -110,10 +105,19 @@ class FactorySettings:
         if self.clearance < 0:
             raise UserError(f"factory.clearance must be ≥ 0 m, got {self.clearance}")
 
+    def validate_dispensers(self) -> None:
+        """Check the dispensers as listed or as a rule placed them."""
+        if not self.dispensers:
+            raise UserError("factory.dispensers lists no dispenser")
+        for i, d in enumerate(self.dispensers):
+            d.validate(i)
+        if sum(d.stock for d in self.dispensers) == 0:
+            raise UserError("the factory has no stock: every dispenser's stock is 0")
+
 
 class Factory:
     def __init__(self, world: World, settings: FactorySettings, module: ModuleGene) -> None:
-        settings.validate()
+        settings.validate_dispensers()
         dispensers = list(settings.dispensers)
         clearance, tolerance = settings.clearance, settings.touch_tolerance
         self.world = world
