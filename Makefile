@@ -55,7 +55,7 @@ test-fast: setup
 
 # The property-based suite at 100 examples a test (CI runs 12): tens of minutes.
 fuzz: setup
-	HYPOTHESIS_PROFILE=fuzz $(VENV)/bin/pytest -n 2 tests/test_robustness.py
+	HYPOTHESIS_PROFILE=fuzz $(VENV)/bin/pytest -n 2 --hypothesis-show-statistics tests/test_robustness.py
 
 lint: setup
 	$(VENV)/bin/ruff check .
@@ -90,6 +90,7 @@ reproduce-figures: setup
 	-$(SELFREP) replicate -m experiment=replication --out $(REPRO)/runs/replicate
 	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library --out $(REPRO)/runs/replicate-evolved
 	-$(SELFREP) replicate -m experiment=replication generations=2 --out $(REPRO)/runs/replicate-generations
+	-$(SELFREP) replicate -m experiment=colony --out $(REPRO)/runs/colony
 	-$(SELFREP) replicate --stages 4 brain.growth=retrain --out $(REPRO)/runs/replicate-retrain
 	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) results=docs/results.md
 	@echo "reproduction report: $(REPRO)/REPRODUCTION.md (and docs/results.md)"

@@ -215,7 +215,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["evolve.population=1"], "evolve.population must be at least 2"),
+        (["evolve.population=1"], "evolve.population must be 2 to 10000"),
         (["evolve.sigma0=0"], "evolve.sigma0 must be a positive number"),
         (["evolve.sigma0=-0.1"], "evolve.sigma0 must be a positive number"),
         (["evolve.backend=mpi"], "Invalid value 'mpi', expected one of [serial, local, ray]"),

@@ -19,6 +19,8 @@ import numpy as np
 from selfrep_cli.brain.scaling import MinMaxScaling
 from selfrep_cli.errors import UserError
 
+MAX_SERVOS, MAX_DELAYS, MAX_HIDDEN = 64, 1000, 10_000
+
 
 @dataclass(frozen=True)
 class FtdnnTopology:
@@ -27,12 +29,14 @@ class FtdnnTopology:
     hidden: int = 5
 
     def validate(self) -> None:
-        if self.servos < 1:
-            raise UserError(f"brain servos must be at least 1, got {self.servos}")
-        if self.delays < 0:
-            raise UserError(f"brain.delays must be ≥ 0, got {self.delays}")
-        if self.hidden < 1:
-            raise UserError(f"brain.hidden must be at least 1, got {self.hidden}")
+        # The upper bounds keep a typo from asking for gigabytes of weights; the thesis's
+        # network is 2 delays and 5 hidden units per servo.
+        if not 1 <= self.servos <= MAX_SERVOS:
+            raise UserError(f"brain servos must be 1 to {MAX_SERVOS}, got {self.servos}")
+        if not 0 <= self.delays <= MAX_DELAYS:
+            raise UserError(f"brain.delays must be 0 to {MAX_DELAYS}, got {self.delays}")
+        if not 1 <= self.hidden <= MAX_HIDDEN:
+            raise UserError(f"brain.hidden must be 1 to {MAX_HIDDEN}, got {self.hidden}")
 
     @property
     def inputs(self) -> int:

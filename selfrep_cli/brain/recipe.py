@@ -44,8 +44,8 @@ class TrainSettings:
             raise UserError(
                 f"train.method must be one of {', '.join(METHODS)}, got {self.method!r}"
             )
-        if self.epochs < 1:
-            raise UserError(f"train.epochs must be at least 1, got {self.epochs}")
+        if not 1 <= self.epochs <= 1_000_000:
+            raise UserError(f"train.epochs must be 1 to 1000000, got {self.epochs}")
         if self.lr <= 0:
             raise UserError(f"train.lr must be positive, got {self.lr}")
         if not 0 < self.mu_dec < 1 < self.mu_inc:

@@ -22,8 +22,8 @@ class StrategySettings:
     generations: int = 30
 
     def validate(self) -> None:
-        if self.population < 2:
-            raise UserError(f"evolve.population must be at least 2, got {self.population}")
+        if not 2 <= self.population <= 10_000:
+            raise UserError(f"evolve.population must be 2 to 10000, got {self.population}")
         if not (math.isfinite(self.sigma0) and self.sigma0 > 0):
             raise UserError(f"evolve.sigma0 must be a positive number, got {self.sigma0}")
         if not 1 <= self.generations <= 100_000:

@@ -23,6 +23,8 @@ class Shape(StrEnum):
 
 
 SHAPES = tuple(s.value for s in Shape)
+# A wave per servo: more than a body of this many servos is a typo, not a robot.
+MAX_SERVOS = 64
 # eq. 5.1: F = 1/3·sin(2πX/5) + 2/3·cos(2πX/12) repeats every X = lcm(5, 12) = 60.
 _MIXTURE_PERIOD_X = 60.0
 
@@ -65,8 +67,8 @@ class WaveSpec:
 
     def validate(self) -> None:
         """Raise UserError naming the first field that is out of range."""
-        if self.servos < 1:
-            raise UserError(f"signal.servos must be at least 1, got {self.servos}")
+        if not 1 <= self.servos <= MAX_SERVOS:
+            raise UserError(f"signal.servos must be 1 to {MAX_SERVOS}, got {self.servos}")
         if self.shape not in SHAPES:
             raise UserError(f"signal.shape must be one of {', '.join(SHAPES)}, got {self.shape!r}")
         if not 0 < self.servo_limit <= math.pi:
