@@ -329,6 +329,20 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
     frames = int(video.get(cv2.CAP_PROP_FRAME_COUNT))
     assert frames == s["video_frames"]
     assert abs(frames - 2 * s["timing"]["simulated_s"]) <= 2
+    # evaluate reads the colony back from the log: who is left, when it doubled.
+    code, _, err = selfrep("evaluate", str(out), "--out", str(tmp_path / "report"))
+    assert code == 0, err
+    import pandas as pd
+
+    row = pd.read_csv(tmp_path / "report" / "tables" / "replicate.csv").iloc[0]
+    assert row["organisms_at_end"] == 4 and row["identical_genomes"]
+    doublings = [float(t) for t in str(row["doublings_s"]).split(", ")]
+    births = sorted({o["born_s"] for o in s["lineage"].values() if o["parent"]})
+    assert doublings[0] == pytest.approx(births[0], abs=0.5)  # the first fission
+    assert doublings[1] == pytest.approx(births[-1], abs=0.5)  # the fourth organism's birth
+    report = json.loads((tmp_path / "report" / "summary.json").read_text())
+    verdict = next(c for c in report["claims"] if c["claim"] == "generations")["verdict"]
+    assert verdict == "reproduced"
 
 
 def test_a_world_laid_out_by_rule_is_walked_and_docked(selfrep, genomes, tmp_path):
@@ -482,14 +496,18 @@ def test_a_sibling_taken_for_a_module_is_not_agreement_though_a_module_is_in_vie
 
     snaps = [
         VisionSnapshot("o1", seen=True, truth_in_view=True, region_on_module=True),
-        VisionSnapshot("o1", seen=True, truth_in_view=True, region_on_module=False),  # sibling
-        VisionSnapshot("o1", seen=False, truth_in_view=False, region_on_module=None),
+        VisionSnapshot(
+            "o1", seen=True, truth_in_view=True, region_on_module=False, truth_organism_in_view=True
+        ),  # the sibling taken for the module beside it
+        VisionSnapshot("o1", seen=False, truth_in_view=False, truth_organism_in_view=True),
         VisionSnapshot("o1", seen=True, truth_in_view=False, region_on_module=False),
     ]
     report = snapshot_agreement(snaps)
     assert report["accuracy"] == 0.5
     assert report["detected_when_in_view"] == 0.5
     assert report["other_thing_taken_for_module"] == 2
+    assert report["organism_in_view"] == 2
+    assert report["organism_taken_for_module"] == 0.5  # of the two views with a sibling
 
 
 def test_a_classifier_trained_under_other_settings_is_refused_in_one_line(selfrep, tmp_path):

@@ -258,6 +258,31 @@ def _replication(generations: int, organisms: int):
     return judge
 
 
+def _colony(generations: int):
+    """The 2^G claim on rule-placed worlds, with the time each doubling took and how often
+    the eye took a sibling for a module."""
+    base = _replication(generations, 2**generations)
+
+    def judge(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+        verdict = base(tables)
+        if verdict is None:
+            return None
+        rows = _rows(tables, "replicate", stages=4, generations=generations)
+        doublings = " | ".join(str(d) or "none" for d in rows["doublings_s"])
+        siblings = [float(v) for v in rows["organism_taken_for_module"].dropna()]
+        eye = _spread(siblings, "of the views with one", 2) if siblings else "no data"
+        return Judgement(
+            f"{verdict.ours}; 2, 4, 8 organisms first at {doublings} s simulated; "
+            f"a sibling taken for a module in {eye}",
+            verdict.verdict,
+            verdict.reason,
+            verdict.runs,
+            verdict.values,
+        )
+
+    return judge
+
+
 def _straight(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     rows = _rows(
         tables,
@@ -485,6 +510,13 @@ CLAIMS: list[Claim] = [
         "the copies replicate again: 1 → 2 → 4",
         "described",
         _replication(2, 4),
+    ),
+    Claim(
+        "colony",
+        "abstract",
+        "self-replication leads to exponential growth: 1 → 2 → 4 → 8 in a world laid out by rule",
+        "described",
+        _colony(3),
     ),
 ]
 

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from selfrep_cli.analysis.replication import is_right
+from selfrep_cli.analysis.replication import snapshot_agreement
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.record import LogContents
 from selfrep_cli.record.channels import (
@@ -228,6 +228,8 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
         elif e.event == "split":
             alive.pop(e.organism, None)
     snapshots = log.read("/vision/snapshot", VisionSnapshot)
+    agreement = snapshot_agreement(snapshots)
+    doublings = ", ".join(f"{t:.0f}" for t in doubling_times(events))
     digests = {
         p.parent.name: p.read_bytes()
         for p in (run_dir / "organisms").glob("*/genome.json")
@@ -247,11 +249,24 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "splits": sum(e.event == "split" for e in events),
             "failed": any(e.event == "budget exhausted" for e in events),
             "simulated_s": max((e.time_s for e in events), default=0.0),
-            "snapshot_agreement": float(np.mean([is_right(s) for s in snapshots]))
-            if snapshots
-            else None,
+            "snapshot_agreement": agreement.get("accuracy"),
+            "organism_taken_for_module": agreement.get("organism_taken_for_module"),
+            "factory": OmegaConf.select(cfg, "factory.rule.kind"),
+            "doublings_s": doublings,
         }
     ]
+
+
+def doubling_times(events: list[ReplicationEvent]) -> list[float]:
+    """When the colony first held 2, 4, 8 … organisms (simulated s)."""
+    alive, target, times = 1, 2, []
+    for e in events:
+        if e.event == "split":
+            alive += 1
+            if alive == target:
+                times.append(e.time_s)
+                target *= 2
+    return times
 
 
 def stage_rollout_rows(log: LogContents, run_dir: Path) -> list[Row]:

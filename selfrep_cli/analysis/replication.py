@@ -54,12 +54,19 @@ def _agreement(snapshots: list[VisionSnapshot]) -> dict[str, Any]:
     truth = np.array([s.truth_in_view for s in snapshots], dtype=bool)
     on_module = np.array([bool(s.region_on_module) for s in snapshots], dtype=bool)
     right = np.array([is_right(s) for s in snapshots], dtype=bool)
+    sibling = np.array([s.truth_organism_in_view for s in snapshots], dtype=bool)
     return {
         "count": len(snapshots),
         "accuracy": float(np.mean(right)),
         "module_in_view": int(truth.sum()),
         "detected_when_in_view": float((seen & on_module)[truth].mean()) if truth.any() else None,
         "other_thing_taken_for_module": int((seen & ~on_module).sum()),
+        "organism_in_view": int(sibling.sum()),
+        # Of the views with another organism in them, the share where the eye's "module" lay
+        # on something that was not one (the sibling, mostly).
+        "organism_taken_for_module": float((seen & ~on_module)[sibling].mean())
+        if sibling.any()
+        else None,
         "false_detections_when_none_in_view": float(seen[~truth].mean())
         if (~truth).any()
         else None,
@@ -136,6 +143,11 @@ def print_replication_report(summary: dict[str, Any]) -> None:
             f"{summary['detections']['by']}); something else taken for a module in "
             f"{s['other_thing_taken_for_module']}"
         )
+        if s.get("organism_taken_for_module") is not None:
+            console.print(
+                f"  another organism in view in {s['organism_in_view']} snapshots: taken for "
+                f"a module in {s['organism_taken_for_module']:.1%} of them"
+            )
         near, rest = s.get("nearer_than_trained", {}), s.get("in_trained_range", {})
         if near.get("count") and rest.get("count"):
             console.print(

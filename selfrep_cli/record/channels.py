@@ -182,6 +182,8 @@ class VisionSnapshot:
     truth_other_m: float | None = None
     truth_pixels: int = 0
     truth_distance_m: float | None = None
+    # Another organism covered at least a few pixels of the image (camera sensing only).
+    truth_organism_in_view: bool = False
 
 
 @dataclass(frozen=True)

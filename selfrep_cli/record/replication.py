@@ -80,8 +80,11 @@ def observe(
             None if frame.region is None else bool(spares[frame.region.astype(bool)].mean() >= 0.5)
         )
         distance = _nearest_spare(factory, frame.lens)
+        others = [o.body.body_id for o in scene.organisms if o is not organism]
+        organism_in_view = int(np.isin(frame.mask, others).sum()) >= MIN_TRUE_PIXELS
     else:  # the oracle: what it sees is the truth
         pixels, in_view, on_module, distance = 0, truth is not None, view.seen or None, None
+        organism_in_view = False
     return {
         "truth_in_view": bool(in_view),
         "truth_bearing_deg": None if truth is None else float(np.degrees(truth[0])),
@@ -89,6 +92,7 @@ def observe(
         "truth_other_m": _nearest_other(scene, organism),
         "truth_pixels": pixels,
         "truth_distance_m": distance,
+        "truth_organism_in_view": organism_in_view,
     }
 
 
@@ -157,6 +161,7 @@ class ReplicationRecorder:
                 truth["truth_other_m"],
                 truth["truth_pixels"],
                 truth["truth_distance_m"],
+                truth["truth_organism_in_view"],
             )
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
