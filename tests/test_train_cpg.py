@@ -148,7 +148,7 @@ def test_sigint_during_training_leaves_a_readable_log(tmp_path: Path):
             "--out",
             str(out),
             "train=adam",
-            "train.epochs=10000000",
+            "train.epochs=1000000",
         ],
         cwd=tmp_path,
         stdout=subprocess.PIPE,

@@ -9,7 +9,7 @@ from selfrep_cli.behaviour.manoeuvres import (
     check_genome_fits,
     manoeuvre_plan,
 )
-from selfrep_cli.behaviour.rollout import Rollout, RolloutSpec, Sample, rollout
+from selfrep_cli.behaviour.rollout import Rollout, RolloutSpec, Sample, rollout, stage_spec
 from selfrep_cli.behaviour.scene import Scene, Watcher
 
 __all__ = [
@@ -27,4 +27,5 @@ __all__ = [
     "check_genome_fits",
     "manoeuvre_plan",
     "rollout",
+    "stage_spec",
 ]

@@ -9,7 +9,7 @@ the genome another job replays, with the same numbers.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -163,6 +163,30 @@ def rollout(
     return Rollout(trace, metrics, period_ticks, spec.lag_periods * period_ticks)
 
 
+def stage_spec(
+    chain: Callable[[int], BodyGenotype],
+    modules: int,
+    physics: PhysicsSettings,
+    friction: FrictionModel,
+    lag_periods: float | None,
+    tick_steps: int,
+    iterations: int,
+) -> RolloutSpec:
+    """A stage body's rollout, dispatched as replication dispatches: the forward order
+    for every gait (a turn's bend is in its head sub-network)."""
+    servos = modules - 1
+    return RolloutSpec(
+        chain(modules),
+        physics,
+        friction,
+        manoeuvre_plan("forward", servos),
+        mirror_lag_periods(servos, lag_periods),
+        tick_steps,
+        iterations,
+        sample_every=tick_steps,
+    )
+
+
 def stage_walks(
     libraries: dict[str, GenomeLibrary],
     stages: int,
@@ -183,17 +207,11 @@ def stage_walks(
             servos = stage + 1
             brains = library.brains(servos)
             row: dict = {"growth": growth, "stage": stage, "modules": servos + 1}
+            spec = stage_spec(
+                chain, servos + 1, physics, friction, lag_periods, tick_steps, iterations
+            )
+            spec = replace(spec, sample_every=sample_every)
             for behaviour in ("forward", "anticlockwise"):
-                spec = RolloutSpec(
-                    chain(servos + 1),
-                    physics,
-                    friction,
-                    manoeuvre_plan("forward", servos),
-                    mirror_lag_periods(servos, lag_periods),
-                    tick_steps,
-                    iterations,
-                    sample_every=sample_every,
-                )
                 m = rollout(spec, brains[behaviour]).metrics
                 if behaviour == "forward":
                     row["distance_per_100_iterations_m"] = m["progress_per_100_iterations_m"]

@@ -19,18 +19,15 @@ They are evolved in that order, so the turns are scored with the evolved walks b
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from selfrep_cli.behaviour import RolloutSpec, manoeuvre_plan, rollout
-from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
-from selfrep_cli.body import BodyGenotype
+from selfrep_cli.behaviour import RolloutSpec, rollout
 from selfrep_cli.brain import Genome, GenomeLibrary
 from selfrep_cli.evolution.backends import Evaluation
 from selfrep_cli.evolution.fitness import Fitness
-from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+from selfrep_cli.world import World
 
 # The order of evolution, and the stage bodies (modules) each sub-network is scored on.
 BODIES = {
@@ -49,30 +46,6 @@ class Trial:
     behaviour: str  # forward | anticlockwise
     spec: RolloutSpec
     baseline: float  # a walk's score with the trained library (a turn's: 1)
-
-
-def trial_spec(
-    chain: Callable[[int], BodyGenotype],
-    modules: int,
-    physics: PhysicsSettings,
-    friction: FrictionModel,
-    lag_periods: float | None,
-    tick_steps: int,
-    iterations: int,
-) -> RolloutSpec:
-    """A stage body's rollout, dispatched as replication dispatches (the forward order;
-    a turn's bend is in its head sub-network)."""
-    servos = modules - 1
-    return RolloutSpec(
-        chain(modules),
-        physics,
-        friction,
-        manoeuvre_plan("forward", servos),
-        mirror_lag_periods(servos, lag_periods),
-        tick_steps,
-        iterations,
-        sample_every=tick_steps,
-    )
 
 
 @dataclass(frozen=True)

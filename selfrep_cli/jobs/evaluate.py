@@ -94,10 +94,17 @@ def read_runs(logs: list[Path]) -> tuple[dict[str, pd.DataFrame], list[str], lis
             if command != COMMAND:
                 skipped.append(f"{path}: a {command or 'unknown'} run has nothing to evaluate")
             continue
+        try:  # messages are decoded as the extractors read them
+            extracted = {
+                t: extract(contents, path.parent) for t, extract in EXTRACTORS[command].items()
+            }
+        except UserError as exc:
+            skipped.append(f"{path}: {exc}")
+            continue
         if not contents.complete:
             warnings.append(f"{path}: {contents.problem}; evaluated from what it holds")
-        for table, extract in EXTRACTORS[command].items():
-            rows.setdefault(table, []).extend(extract(contents, path.parent))
+        for table, found in extracted.items():
+            rows.setdefault(table, []).extend(found)
     tables = {name: pd.DataFrame(r) for name, r in rows.items() if r}
     for name, table in tables.items():
         if "config" in table:  # the same experiment run twice counts once

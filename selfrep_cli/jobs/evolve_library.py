@@ -17,7 +17,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from selfrep_cli.behaviour import rollout
+from selfrep_cli.behaviour import rollout, stage_spec
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, plan_library
@@ -33,7 +33,7 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.checkpoint import fresh_state
 from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
-from selfrep_cli.evolution.library import BODIES, SubnetTask, Trial, trial_spec
+from selfrep_cli.evolution.library import BODIES, SubnetTask, Trial
 from selfrep_cli.evolution.loop import evolve
 from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.evolution.strategy import CmaStrategy
@@ -84,7 +84,7 @@ def parse_library(cfg: DictConfig) -> LibraryParts:
 def _trial(parts: LibraryParts, modules: int, behaviour: str, baseline: float) -> Trial:
     cfg = parts.cfg
     physics, friction = parse_world(cfg)
-    spec = trial_spec(
+    spec = stage_spec(
         lambda n: chain_genotype(cfg, n),
         modules,
         physics,

@@ -9,13 +9,15 @@ import json
 from collections import Counter
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any, TypeVar
 
+from google.protobuf.message import DecodeError
 from mcap.decoder import DecoderFactory as McapDecoderFactory
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
-from mcap.records import Schema
+from mcap.records import Channel, Message, Schema
 from mcap_protobuf.decoder import DecoderFactory as ProtobufDecoderFactory
 
 from selfrep_cli.errors import UserError
@@ -31,12 +33,43 @@ class JsonDecoderFactory(McapDecoderFactory):
         return json.loads if message_encoding == "json" else None
 
 
+_FACTORIES = (JsonDecoderFactory(), ProtobufDecoderFactory())
+
+
+def _decoder(channel: Channel, schema: Schema | None) -> Callable[[bytes], Any]:
+    for factory in _FACTORIES:
+        decoder = factory.decoder_for(channel.message_encoding, schema)
+        if decoder is not None:
+            return decoder
+    return bytes
+
+
 @dataclass(frozen=True)
 class LogMessage:
+    """One message; decoded when first read (a report reads a few topics of a log whose
+    bulk is 3D scenes and images)."""
+
     topic: str
     schema: str
     log_time_ns: int
-    data: Any
+    raw: bytes
+    decode: Callable[[bytes], Any]
+
+    @cached_property
+    def data(self) -> Any:
+        try:
+            return self.decode(self.raw)
+        except (ValueError, DecodeError) as exc:
+            raise UserError(f"a message on {self.topic} cannot be decoded: {exc}") from None
+
+
+def _message(
+    channel: Channel, schema: Schema | None, message: Message, decoders: dict[int, Callable]
+) -> LogMessage:
+    if channel.id not in decoders:
+        decoders[channel.id] = _decoder(channel, schema)
+    name = schema.name if schema else ""
+    return LogMessage(channel.topic, name, message.log_time, message.data, decoders[channel.id])
 
 
 def _open(path: Path):
@@ -50,16 +83,18 @@ def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator
     """Yield every message (optionally of some topics) in log-time order, decoded."""
     path = Path(path)
     with _open(path) as f:
-        reader = make_reader(f, decoder_factories=[JsonDecoderFactory(), ProtobufDecoderFactory()])
+        reader = make_reader(f)
+        decoders: dict[int, Callable[[bytes], Any]] = {}
         try:
-            for schema, channel, message, decoded in reader.iter_decoded_messages(
-                topics=topics, log_time_order=True
-            ):
-                yield LogMessage(
-                    channel.topic, schema.name if schema else "", message.log_time, decoded
-                )
+            # In file order, sorted here: the reader's own log-time merge costs more than
+            # the rest of reading a replication's log.
+            messages = []
+            for schema, channel, message in reader.iter_messages(topics, log_time_order=False):
+                messages.append(_message(channel, schema, message, decoders))
         except (McapError, ValueError, EOFError) as exc:
             raise UserError(f"log {path} is corrupt or truncated: {exc}") from None
+    messages.sort(key=lambda m: m.log_time_ns)
+    yield from messages
 
 
 def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
@@ -112,10 +147,9 @@ class LogContents:
 def _stream(path: Path) -> LogContents:
     """Read record by record, as MCAP's recover tool does: a log cut off by a crash (no
     footer, a last chunk half written) still yields every complete chunk."""
-    from mcap.records import Channel, Message, Metadata, Schema
+    from mcap.records import Metadata
     from mcap.stream_reader import StreamReader
 
-    factories = [JsonDecoderFactory(), ProtobufDecoderFactory()]
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     decoders: dict[int, Callable[[bytes], Any]] = {}
@@ -131,23 +165,8 @@ def _stream(path: Path) -> LogContents:
                     metadata[record.name] = dict(record.metadata)
                 elif isinstance(record, Message) and record.channel_id in channels:
                     channel = channels[record.channel_id]
-                    if record.channel_id not in decoders:
-                        schema = schemas.get(channel.schema_id)
-                        decoder = None
-                        for factory in factories:
-                            decoder = factory.decoder_for(channel.message_encoding, schema)
-                            if decoder is not None:
-                                break
-                        decoders[record.channel_id] = decoder or (lambda b: b)
                     schema = schemas.get(channel.schema_id)
-                    messages.append(
-                        LogMessage(
-                            channel.topic,
-                            schema.name if schema else "",
-                            record.log_time,
-                            decoders[record.channel_id](record.data),
-                        )
-                    )
+                    messages.append(_message(channel, schema, record, decoders))
         except Exception as exc:  # whatever a torn record raises, what came before stands
             problem = f"cut off after {len(messages)} messages ({type(exc).__name__})"
     messages.sort(key=lambda m: m.log_time_ns)
