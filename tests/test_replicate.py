@@ -9,7 +9,6 @@ import signal
 import socket
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -232,7 +231,9 @@ def test_ctrl_c_leaves_a_readable_log(genomes, tmp_path):
         "replication.stage_budget_s=1000",
         "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
-    time.sleep(8)
+    from processes import wait_for_cpu
+
+    wait_for_cpu(proc, 8.0)  # past start-up, walking
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     # 130 from `main`; CPython may instead end the process by SIGINT itself once `main`

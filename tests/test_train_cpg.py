@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -137,12 +136,6 @@ def test_cfg_job_prints_the_config_without_running(selfrep, tmp_path, monkeypatc
     assert not (tmp_path / "runs").exists()
 
 
-def _cpu_seconds(pid: int) -> float:
-    """User + system CPU time of a running process (Linux /proc)."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-
 def test_sigint_during_training_leaves_a_readable_log(tmp_path: Path):
     out = tmp_path / "interrupted"
     proc = subprocess.Popen(
@@ -162,14 +155,10 @@ def test_sigint_during_training_leaves_a_readable_log(tmp_path: Path):
         text=True,
         env={**os.environ, "CI": "1"},
     )
+    from processes import wait_for_cpu
+
     log = out / "log.mcap"
-    deadline = time.monotonic() + 60
-    while not (log.exists() and log.stat().st_size > 0) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    # Past torch's import and well into training: counted in the process's own CPU
-    # seconds, so a loaded machine waits longer instead of interrupting too early.
-    while _cpu_seconds(proc.pid) < 8.0 and time.monotonic() < deadline + 120:
-        time.sleep(0.2)
+    wait_for_cpu(proc, 8.0)  # past torch's import, well into training
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     # 130 from `main`; with stdout on a pipe CPython may instead end the process by
