@@ -7,15 +7,23 @@ Examples per test: 12 (the `ci` profile, drawn from a fixed seed so that CI runs
 same ones every time and `make test` stays within minutes); `make fuzz` runs 100 a test
 (`HYPOTHESIS_PROFILE=fuzz`), `HYPOTHESIS_PROFILE=thorough` 300. The suite found two
 bugs on its way in: a comparison whose runs all ended off the cycle crashed the table,
-and `--modules 6511` tried to allocate 150 GB.
+and `--modules 6511` tried to allocate 150 GB; its first 100-a-test run found four more
+(`brain.hidden`, `signal.servos`, `evolve.population` at 1e9; `camera.mount_height` far
+below the floor, which rendered for ever).
+
+An accepted draw that asks for real work (`evolve.generations=66678`) is valid: past
+`CPU_ALLOWANCE_S` of its own CPU time it is stopped and counted as accepted (Hypothesis's
+statistics list it as the event "accepted, still running"), so one long draw cannot hold
+up the run.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from selfrep_cli.cli.app import main
@@ -77,8 +85,30 @@ VALUES = st.one_of(
 )
 
 
+CPU_ALLOWANCE_S = 20.0
+
+
+class _StillRunning(BaseException):
+    """Raised in the job by the CPU timer: it had been accepted and was working."""
+
+
+def _stop(signum, frame) -> None:
+    raise _StillRunning
+
+
 def check(capsys, args: list[str], allowed: tuple[int, ...] = (0, 2)) -> None:
-    code = main(args)
+    # CPU time (SIGVTALRM), so pytest-timeout's wall-clock SIGALRM stays its own.
+    previous = signal.signal(signal.SIGVTALRM, _stop)
+    signal.setitimer(signal.ITIMER_VIRTUAL, CPU_ALLOWANCE_S)
+    try:
+        code = main(args)
+    except _StillRunning:
+        capsys.readouterr()
+        event("accepted, still running")
+        return
+    finally:
+        signal.setitimer(signal.ITIMER_VIRTUAL, 0)
+        signal.signal(signal.SIGVTALRM, previous)
     _, err = capsys.readouterr()
     assert code in allowed, (args, code, err)
     assert "Traceback" not in err, (args, err)

@@ -82,6 +82,8 @@ def test_train_vision_beats_chance_by_a_wide_margin(selfrep, tmp_path: Path):
         (["camera.width=0"], "resolution"),
         (["camera.fov_deg=200"], "fov"),
         (["camera.fov_deg=0"], "fov"),
+        (["camera.mount_height=-1.4e16"], "mount_height"),
+        (["camera.far=1e9"], "far ≤ 100 m"),
     ],
 )
 def test_bad_camera_values_are_one_line_and_exit_2(selfrep, tmp_path, monkeypatch, args, words):

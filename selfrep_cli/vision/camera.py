@@ -31,9 +31,15 @@ class CameraSpec:
             )
         if not 0 < self.fov_deg < 180:
             raise UserError(f"camera fov must be in (0, 180) degrees, got {self.fov_deg}")
-        if not 0 < self.near < self.far:
+        if not 0 < self.near < self.far <= 100:
             raise UserError(
-                f"camera planes must satisfy 0 < near < far, got {self.near}, {self.far}"
+                f"camera planes must satisfy 0 < near < far ≤ 100 m, got {self.near}, {self.far}"
+            )
+        # The lens sits on the head module, above the floor: the eye measures a region's
+        # width from where it meets the floor below the horizon (vision/pipeline.py).
+        if not 0 < self.mount_height <= 1:
+            raise UserError(
+                f"camera.mount_height must be in (0, 1] m above the ground, got {self.mount_height}"
             )
 
     def bearing_of_column(self, column: float) -> float:
