@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from processes import SINGLE_THREADED, wait_for_cpu
 
 from selfrep_cli.record import read_messages, topic_counts
 
@@ -214,7 +215,7 @@ def _replicate_process(*args: str) -> subprocess.Popen:
         [sys.executable, "-m", "selfrep_cli.cli.app", "replicate", *args],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
-        env={**os.environ, "CI": "1"},
+        env={**os.environ, "CI": "1", **SINGLE_THREADED},
     )
 
 
@@ -231,8 +232,6 @@ def test_ctrl_c_leaves_a_readable_log(genomes, tmp_path):
         "replication.stage_budget_s=1000",
         "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
-    from processes import wait_for_cpu
-
     wait_for_cpu(proc, 8.0)  # past start-up, walking
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)

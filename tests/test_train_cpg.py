@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from processes import SINGLE_THREADED, wait_for_cpu
 
 from selfrep_cli.brain import load_genome
 from selfrep_cli.record import read_messages, read_metadata, topic_counts
@@ -153,9 +154,8 @@ def test_sigint_during_training_leaves_a_readable_log(tmp_path: Path):
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env={**os.environ, "CI": "1"},
+        env={**os.environ, "CI": "1", **SINGLE_THREADED},
     )
-    from processes import wait_for_cpu
 
     log = out / "log.mcap"
     wait_for_cpu(proc, 8.0)  # past torch's import, well into training
