@@ -171,3 +171,16 @@ def test_the_report_reads_the_real_runs_of_other_commands(tiny_run):
     assert judge_claims({"train_cpg": pd.DataFrame(rows)}).set_index("claim").loc[
         "mse", "verdict"
     ] in ("reproduced", "not reproduced")
+
+
+def test_the_results_file_holds_the_reports_claims_table(selfrep, tmp_path):
+    run = manoeuvre_log(tmp_path / "fwd", "forward", dx=0.1, turn_deg=0.0)
+    results = tmp_path / "docs" / "results.md"
+    code, _, err = selfrep("evaluate", str(run), "--out", str(tmp_path / "r"), f"results={results}")
+    assert code == 0, err
+
+    def rows(path: Path) -> list[str]:
+        return [line for line in path.read_text().splitlines() if line.startswith("| ")]
+
+    assert rows(results) == rows(tmp_path / "r" / "REPRODUCTION.md")
+    assert "revision" in results.read_text()

@@ -27,13 +27,8 @@ def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFram
         "*partly* within a factor of two; a share of runs at 80 % or more; a claim without runs",
         "is *not evaluated*.",
         "",
-        "| claim | section | thesis | ours | verdict | why |",
-        "|---|---|---|---|---|---|",
+        *_claims_table(claims),
     ]
-    for r in claims.itertuples():
-        lines.append(
-            f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
-        )
     lines += ["", "## Runs behind each claim", ""]
     for r in claims.itertuples():
         runs = ", ".join(f"`{run}`" for run in r.runs) if r.runs else "none"
@@ -42,6 +37,18 @@ def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFram
     for name, table in tables.items():
         lines.append(f"- `tables/{name}.csv`: {len(table)} rows")
     path.write_text("\n".join(lines) + "\n")
+
+
+def _claims_table(claims: pd.DataFrame) -> list[str]:
+    rows = [
+        f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
+        for r in claims.itertuples()
+    ]
+    return [
+        "| claim | section | thesis | ours | verdict | why |",
+        "|---|---|---|---|---|---|",
+        *rows,
+    ]
 
 
 def write_results(path: Path, claims: pd.DataFrame, report: Path) -> None:
@@ -56,12 +63,7 @@ def write_results(path: Path, claims: pd.DataFrame, report: Path) -> None:
         + ", ".join(f"{k} {v}" for k, v in env.items())
         + ". `make reproduce-figures` rewrites it.",
         "",
-        "| claim | section | thesis | ours | verdict | why |",
-        "|---|---|---|---|---|---|",
+        *_claims_table(claims),
     ]
-    for r in claims.itertuples():
-        lines.append(
-            f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
-        )
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n")
