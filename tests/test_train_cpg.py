@@ -98,6 +98,7 @@ def test_same_seed_gives_the_same_numbers(selfrep, tmp_path: Path):
     "args, words",
     [
         (["brain.hidden=-1"], "brain.hidden"),
+        (["brain.hidden=1149"], "at most 2000 (or train=adam)"),
         (["signal=nosuch"], "signal/nosuch"),
         (["train.epochs=abc"], "train.epochs"),
         (["train.method=sgd"], "train.method"),

@@ -42,6 +42,11 @@ class FtdnnTopology:
     def inputs(self) -> int:
         return self.servos * (self.delays + 1)
 
+    @property
+    def weight_count(self) -> int:
+        """W1, b1, W2, b2: what Levenberg–Marquardt's weights × weights matrix is built on."""
+        return self.hidden * (self.inputs + 1) + self.servos * (self.hidden + 1)
+
     def as_dict(self) -> dict[str, int]:
         return asdict(self)
 

@@ -22,6 +22,7 @@ from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
 from selfrep_cli.brain.genome import check_made_for
+from selfrep_cli.brain.recipe import TrainMethod
 from selfrep_cli.config.schema import RolloutConfig, SignalConfig
 from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
@@ -33,6 +34,8 @@ MAX_PERIOD_STEPS = 10_000
 MAX_TRAIN_STEPS = 2_000_000
 MAX_ITERATIONS = 100_000
 MAX_PHYSICS_STEPS = 20_000_000
+# Levenberg–Marquardt's JᵀJ at this size is 32 MB; the thesis's network has 68 weights.
+MAX_LM_WEIGHTS = 2000
 MAX_MODULES = 12  # a network per servo: beyond a dozen, training alone would take minutes
 
 
@@ -46,6 +49,12 @@ def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
     topology.validate()
     settings = from_config(TrainSettings, t)
     settings.validate()
+    if settings.method == TrainMethod.lm and topology.weight_count > MAX_LM_WEIGHTS:
+        raise UserError(
+            f"train=lm builds a weights × weights matrix: brain.hidden {topology.hidden} with "
+            f"{topology.inputs} inputs gives {topology.weight_count} weights, at most "
+            f"{MAX_LM_WEIGHTS} (or train=adam)"
+        )
     if not 0 <= t.val_fraction <= 1:
         raise UserError(f"train.val_fraction must be in [0, 1], got {t.val_fraction}")
     period = fundamental_period(wave)
