@@ -20,7 +20,9 @@ up the run.
 
 from __future__ import annotations
 
+import functools
 import os
+import resource
 import signal
 
 import pytest
@@ -87,6 +89,12 @@ VALUES = st.one_of(
 
 
 CPU_ALLOWANCE_S = 20.0
+MEMORY_ALLOWANCE_BYTES = 6 * 2**30  # address space a draw may add: past it, MemoryError
+
+
+def _address_space() -> int:
+    with open("/proc/self/statm") as statm:
+        return int(statm.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
 
 
 class _StillRunning(BaseException):
@@ -101,6 +109,10 @@ def check(capsys, args: list[str], allowed: tuple[int, ...] = (0, 2)) -> None:
     # CPU time (SIGVTALRM), so pytest-timeout's wall-clock SIGALRM stays its own.
     previous = signal.signal(signal.SIGVTALRM, _stop)
     signal.setitimer(signal.ITIMER_VIRTUAL, CPU_ALLOWANCE_S)
+    # A draw that asks for tens of GB would have the kernel kill the whole worker, and
+    # the draw with it; under a ceiling it fails here, as a falsifying example.
+    limits = resource.getrlimit(resource.RLIMIT_AS)
+    resource.setrlimit(resource.RLIMIT_AS, (_address_space() + MEMORY_ALLOWANCE_BYTES, limits[1]))
     try:
         code = main(args)
     except _StillRunning:
@@ -108,6 +120,7 @@ def check(capsys, args: list[str], allowed: tuple[int, ...] = (0, 2)) -> None:
         event("accepted, still running")
         return
     finally:
+        resource.setrlimit(resource.RLIMIT_AS, limits)
         signal.setitimer(signal.ITIMER_VIRTUAL, 0)
         signal.signal(signal.SIGVTALRM, previous)
     _, err = capsys.readouterr()
@@ -144,21 +157,20 @@ TINY = {
 }
 
 
-def _draw_key(name: str):
-    keys = leaf_keys(TINY[name][0])
-    return st.one_of(st.sampled_from(keys), st.sampled_from(["nokey", "brain.nokey", "+x"]))
+@functools.cache
+def _keys(name: str) -> tuple[str, ...]:
+    return (*leaf_keys(TINY[name][0]), "nokey", "brain.nokey", "+x")
 
 
+# @given sits on the test itself (under parametrize), so that --hypothesis-show-statistics
+# reports every command's draws and events.
 @pytest.mark.parametrize("command", sorted(TINY))
-def test_random_overrides_never_raise(command, capsys, tmp_path_factory):
-    keys = _draw_key(command)
-
-    @given(key=keys, value=VALUES)
-    def run(key: str, value: str) -> None:
-        out = tmp_path_factory.mktemp("h") / "run"
-        check(capsys, [command, "--out", str(out), *TINY[command][1], f"{key}={value}"])
-
-    run()
+@given(data=st.data())
+def test_random_overrides_never_raise(command, capsys, tmp_path_factory, data):
+    key = data.draw(st.sampled_from(_keys(command)), label="key")
+    value = data.draw(VALUES, label="value")
+    out = tmp_path_factory.mktemp("h") / "run"
+    check(capsys, [command, "--out", str(out), *TINY[command][1], f"{key}={value}"])
 
 
 OPTIONS = {
@@ -170,16 +182,15 @@ OPTIONS = {
 
 
 @pytest.mark.parametrize("command", sorted(OPTIONS))
-def test_random_option_values_never_raise(command, capsys, tmp_path_factory):
-    @given(option=st.sampled_from(OPTIONS[command]), value=VALUES)
-    def run(option: str, value: str) -> None:
-        out = tmp_path_factory.mktemp("h") / "run"
-        tiny = TINY.get(command, ("", []))[1]
-        if command == "replicate":  # an accepted draw must not start a whole replication
-            tiny = ["sensing=oracle", "replication.stage_budget_s=0.5", "genomes=/nonexistent"]
-        check(capsys, [command, "--out", str(out), option, value, *tiny], (0, 1, 2))
-
-    run()
+@given(data=st.data())
+def test_random_option_values_never_raise(command, capsys, tmp_path_factory, data):
+    option = data.draw(st.sampled_from(OPTIONS[command]), label="option")
+    value = data.draw(VALUES, label="value")
+    out = tmp_path_factory.mktemp("h") / "run"
+    tiny = TINY.get(command, ("", []))[1]
+    if command == "replicate":  # an accepted draw must not start a whole replication
+        tiny = ["sensing=oracle", "replication.stage_budget_s=0.5", "genomes=/nonexistent"]
+    check(capsys, [command, "--out", str(out), option, value, *tiny], (0, 1, 2))
 
 
 @given(content=st.one_of(st.binary(max_size=200), st.text(max_size=200)))

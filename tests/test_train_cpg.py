@@ -105,6 +105,7 @@ def test_same_seed_gives_the_same_numbers(selfrep, tmp_path: Path):
         (["no.such.key=1"], "Key 'no' not in"),
         (["train.mu=0"], "train.mu"),
         (["signal.lag=nan"], "signal.lag must be a finite number"),
+        (["signal.dt=129008145.0"], "signal.dt must be in (0, 10] seconds"),
         (["signal=3"], "Config group override"),
         (["--cfg", "nonsense"], "--cfg"),
         (["--seed", "1", "train.seed=2"], "--seed"),

@@ -36,6 +36,7 @@ MAX_ITERATIONS = 100_000
 MAX_PHYSICS_STEPS = 20_000_000
 # Levenberg–Marquardt's JᵀJ at this size is 32 MB; the thesis's network has 68 weights.
 MAX_LM_WEIGHTS = 2000
+MAX_SIGNAL_DT_S = 10.0  # the thesis samples at 0.1 s; a slower wave is a longer period
 MAX_MODULES = 12  # a network per servo: beyond a dozen, training alone would take minutes
 
 
@@ -75,8 +76,8 @@ def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
             f"freerun.periods must be at least 2 (and cover {topology.delays + 2} steps) "
             f"and give at most {MAX_TRAIN_STEPS} steps, got {cfg.freerun.periods}"
         )
-    if s.dt <= 0:
-        raise UserError(f"signal.dt must be positive seconds, got {s.dt}")
+    if not 0 < s.dt <= MAX_SIGNAL_DT_S:  # the wave's sample step, its logs' time base
+        raise UserError(f"signal.dt must be in (0, {MAX_SIGNAL_DT_S:g}] seconds, got {s.dt}")
     return GenomeRecipe(
         wave,
         topology,
