@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import click
 import typer
 
 from selfrep_cli import __version__
@@ -426,7 +425,7 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except typer.Exit as exc:
         return exc.exit_code
-    except (typer.TyperException, click.ClickException) as exc:
+    except typer.TyperException as exc:  # Typer vendors Click: its errors are these too
         print(f"selfrep: error: {exc.format_message()}", file=sys.stderr)
         return 2
     except (Interrupted, KeyboardInterrupt, typer.Abort):
