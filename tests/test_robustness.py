@@ -10,7 +10,10 @@ bugs on its way in: a comparison whose runs all ended off the cycle crashed the 
 and `--modules 6511` tried to allocate 150 GB; its first 100-a-test run found four more
 (`brain.hidden`, `signal.servos`, `evolve.population` at 1e9; `camera.mount_height` far
 below the floor, which rendered for ever; `brain.hidden=1149` under Levenberg–Marquardt,
-whose weights × weights matrix took 23 GB before the kernel killed the worker).
+whose weights × weights matrix took 23 GB before the kernel killed the worker). Later runs
+found `signal.train_periods` near its bound under Levenberg–Marquardt (its residuals ×
+weights Jacobian; another worker killed, found again under the memory ceiling below) and
+`signal.dt=1.3e8` (a log time past 64 bits).
 
 An accepted draw that asks for real work (`evolve.generations=66678`) is valid: past
 `CPU_ALLOWANCE_S` of its own CPU time it is stopped and counted as accepted (Hypothesis's

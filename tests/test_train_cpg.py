@@ -99,6 +99,8 @@ def test_same_seed_gives_the_same_numbers(selfrep, tmp_path: Path):
     [
         (["brain.hidden=-1"], "brain.hidden"),
         (["brain.hidden=1149"], "at most 2000 (or train=adam)"),
+        (["train.method=br", "brain.hidden=1149"], "train=br builds a weights × weights matrix"),
+        (["signal.train_periods=40000"], "residuals × weights Jacobian"),
         (["signal=nosuch"], "signal/nosuch"),
         (["train.epochs=abc"], "train.epochs"),
         (["train.method=sgd"], "train.method"),

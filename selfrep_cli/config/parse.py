@@ -36,6 +36,8 @@ MAX_ITERATIONS = 100_000
 MAX_PHYSICS_STEPS = 20_000_000
 # Levenberg–Marquardt's JᵀJ at this size is 32 MB; the thesis's network has 68 weights.
 MAX_LM_WEIGHTS = 2000
+# Its Jacobian, residuals × weights: 160 MB of float64 (the thesis's wave needs 50 000).
+MAX_LM_JACOBIAN = 20_000_000
 MAX_SIGNAL_DT_S = 10.0  # the thesis samples at 0.1 s; a slower wave is a longer period
 MAX_MODULES = 12  # a network per servo: beyond a dozen, training alone would take minutes
 
@@ -50,11 +52,12 @@ def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
     topology.validate()
     settings = from_config(TrainSettings, t)
     settings.validate()
-    if settings.method == TrainMethod.lm and topology.weight_count > MAX_LM_WEIGHTS:
+    levenberg_marquardt = settings.method in (TrainMethod.lm, TrainMethod.br)
+    if levenberg_marquardt and topology.weight_count > MAX_LM_WEIGHTS:
         raise UserError(
-            f"train=lm builds a weights × weights matrix: brain.hidden {topology.hidden} with "
-            f"{topology.inputs} inputs gives {topology.weight_count} weights, at most "
-            f"{MAX_LM_WEIGHTS} (or train=adam)"
+            f"train={settings.method} builds a weights × weights matrix: brain.hidden "
+            f"{topology.hidden} with {topology.inputs} inputs gives {topology.weight_count} "
+            f"weights, at most {MAX_LM_WEIGHTS} (or train=adam)"
         )
     if not 0 <= t.val_fraction <= 1:
         raise UserError(f"train.val_fraction must be in [0, 1], got {t.val_fraction}")
@@ -66,6 +69,14 @@ def parse_recipe(cfg: DictConfig) -> GenomeRecipe:
         raise UserError(
             f"signal.train_periods × period must give {topology.delays + 3} to "
             f"{MAX_TRAIN_STEPS} training steps, got {train_steps:g}"
+        )
+    jacobian = train_steps * topology.servos * topology.weight_count
+    if levenberg_marquardt and jacobian > MAX_LM_JACOBIAN:
+        raise UserError(
+            f"train={settings.method} holds a residuals × weights Jacobian: "
+            f"signal.train_periods {s.train_periods:g} × period {period:g} steps × "
+            f"{topology.servos} servos × {topology.weight_count} weights is {jacobian:.3g}, "
+            f"at most {MAX_LM_JACOBIAN:.0e} (or train=adam)"
         )
     horizon = cfg.freerun.periods * period
     if (
