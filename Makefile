@@ -85,8 +85,8 @@ reproduce-figures: setup
 	$(SELFREP) train-vision -m experiment=fig3_4_vision $(PARALLEL) --out $(REPRO)/runs/vision
 	$(SELFREP) evolve -m experiment=evolution --out $(REPRO)/runs/evolve
 	$(SELFREP) evolve --library --out $(REPRO)/runs/library
-	@# A replication that runs out of time exits 1 with its report; it is a result, so the
-	@# reproduction goes on and evaluate counts it.
+	@# A replication that runs out of time exits 1 with its report; it is a result, so its
+	@# sweep runs the other seeds, the reproduction goes on, and evaluate counts it.
 	-$(SELFREP) replicate -m experiment=replication --out $(REPRO)/runs/replicate
 	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library --out $(REPRO)/runs/replicate-evolved
 	-$(SELFREP) replicate -m experiment=replication generations=2 --out $(REPRO)/runs/replicate-generations

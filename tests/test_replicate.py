@@ -169,6 +169,27 @@ def test_running_out_of_time_is_exit_1_with_a_report(selfrep, genomes, tmp_path)
     ]
 
 
+def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tmp_path):
+    """A replication out of time is a result: the sweep's other jobs still run."""
+    code, _, err, out = run(
+        selfrep,
+        tmp_path,
+        "sweep",
+        "-m",
+        "--stages",
+        "1",
+        "sensing=oracle",
+        "--genomes",
+        str(genomes),
+        "replication.stage_budget_s=3,1000",
+    )
+    assert code == 1
+    assert "1 of the sweep's jobs failed (the others ran)" in err, err
+    assert "ran out of its stage budget" in err and len(err.strip().splitlines()) == 1
+    assert summary(out / "0")["outcome"] == "failed"
+    assert summary(out / "1")["outcome"] == "completed"
+
+
 @pytest.mark.parametrize(
     "args, message",
     [

@@ -13,6 +13,9 @@ import itertools
 import os
 import re
 import sys
+import tempfile
+import time
+import uuid
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -25,7 +28,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from selfrep_cli.config import schema
-from selfrep_cli.errors import UserError, missing_extra
+from selfrep_cli.errors import RunFailed, UserError, missing_extra
 
 Task = Callable[[DictConfig], Any]
 Validator = Callable[[DictConfig], Any]
@@ -118,6 +121,25 @@ def validate_sweep(config_name: str, overrides: list[str], validate: Validator) 
                 number += 1
 
 
+# A sweep's job that fails (a replication out of time: exit 1 with its report) is a
+# result; the sweep goes on to its other jobs and the command exits 1 at the end. Jobs
+# may run in a launcher's worker processes, so each failure is a file in a directory the
+# command made.
+_FAILURES = "SELFREP_SWEEP_FAILURES"
+
+
+def _record_failure(exc: RunFailed) -> None:
+    folder = Path(os.environ[_FAILURES])
+    (folder / f"{time.time_ns()}-{uuid.uuid4().hex}.txt").write_text(str(exc))
+
+
+def _raise_recorded_failures(folder: Path) -> None:
+    messages = [path.read_text() for path in sorted(folder.glob("*.txt"))]
+    if messages:
+        count = f"{len(messages)} of the sweep's jobs failed (the others ran)"
+        raise _Escape(RunFailed(f"{count}; the first: {messages[0]}"))
+
+
 def run_hydra(
     job_name: str,
     config_name: str,
@@ -148,6 +170,10 @@ def run_hydra(
     def _entry(cfg: DictConfig) -> Any:
         try:
             return task(cfg)
+        except RunFailed as exc:
+            if not multirun:
+                raise _Escape(exc) from exc
+            _record_failure(exc)
         except Exception as exc:
             raise _Escape(exc) from exc
 
@@ -160,8 +186,11 @@ def run_hydra(
     saved_argv, saved_env = sys.argv, os.environ.get("HYDRA_FULL_ERROR")
     sys.argv = argv
     os.environ["HYDRA_FULL_ERROR"] = "1"
+    failures = tempfile.TemporaryDirectory(prefix="selfrep-sweep-")
+    os.environ[_FAILURES] = failures.name  # the launcher's worker processes inherit it
     try:
         _entry()
+        _raise_recorded_failures(Path(failures.name))
     except _Escape as escaped:
         raise escaped.error from None
     except (HydraException, OmegaConfBaseException, ValueError) as exc:
@@ -169,6 +198,8 @@ def run_hydra(
         # (a ValueError, e.g., for `signal=3`: a group option that is not a name).
         raise UserError(describe_config_error(exc)) from None
     finally:
+        failures.cleanup()
+        os.environ.pop(_FAILURES, None)
         sys.argv = saved_argv
         if saved_env is None:
             os.environ.pop("HYDRA_FULL_ERROR", None)
