@@ -38,7 +38,7 @@ from selfrep_cli.brain import (
 )
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.organism import sample_logger
-from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples
+from selfrep_cli.signals import WaveSpec, generate, tapped_delay_samples, wave_to_dict
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 STEPS = 4800  # 20 s simulated
@@ -51,7 +51,8 @@ def _genome(servos: int) -> tuple[Genome, np.ndarray]:
     """A genome trained as manoeuvre trains one (in phase, 200 LM epochs), so the body
     swings as in a real run: an untrained network barely moves it, which flatters physics."""
     torch.manual_seed(0)
-    wave = generate(WaveSpec(servos=servos, lag=0, noise=0.02), 243)
+    spec = WaveSpec(servos=servos, lag=0, noise=0.02)
+    wave = generate(spec, 243)
     scaling = MinMaxScaling.fit(wave)
     taps, targets = tapped_delay_samples(wave, 2)
     model = FocusedTDNN(FtdnnTopology(servos=servos)).double()
@@ -60,7 +61,8 @@ def _genome(servos: int) -> tuple[Genome, np.ndarray]:
         torch.as_tensor(scaling.scale(targets)),
     )
     train_network(model, data, None, TrainSettings(method="lm", epochs=200))
-    return Genome.from_model(model, scaling, 0.5, {}, {}), wave[:3]
+    # The signal is the genome's: a controller seeds its delay line from it.
+    return Genome.from_model(model, scaling, 0.5, wave_to_dict(spec), {}), wave[:3]
 
 
 FRICTION = {
