@@ -40,6 +40,10 @@ class Claim:
     judge: Callable[[dict[str, pd.DataFrame]], Judgement | None]
 
 
+def _runs(n: int) -> str:
+    return "1 run" if n == 1 else f"{n} runs"
+
+
 def _spread(values: list[float], unit: str, digits: int = 3) -> str:
     v = np.asarray(values, dtype=float)
     if len(v) == 1:
@@ -97,7 +101,7 @@ def _share_claim(table: str, column: str, what: str, **where: object):
         share = float(flags.mean())
         verdict, reason = judge_share(share, what)
         return Judgement(
-            f"{share:.0%} of {len(rows)} runs", verdict, reason, sorted(set(rows["run"])), [share]
+            f"{share:.0%} of {_runs(len(rows))}", verdict, reason, sorted(set(rows["run"])), [share]
         )
 
     return judge
@@ -148,7 +152,7 @@ def _lrn_settles(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     verdict, reason = judge_share(float(settles.mean()), "settle (fixed point or decaying)")
     sustained = float((rows["verdict"] == "sustained").mean())
     return Judgement(
-        f"{settles.mean():.0%} settle, {sustained:.0%} keep oscillating, of {len(rows)} runs",
+        f"{settles.mean():.0%} settle, {sustained:.0%} keep oscillating, of {_runs(len(rows))}",
         verdict,
         reason,
         sorted(set(rows["run"])),
@@ -248,7 +252,7 @@ def _replication(generations: int, organisms: int):
         )
         counts = ", ".join(str(int(n)) for n in rows["organisms_at_end"])
         return Judgement(
-            f"organisms at the end: {counts} ({len(rows)} runs)",
+            f"organisms at the end: {counts} ({_runs(len(rows))})",
             verdict,
             reason,
             sorted(rows["run"]),
