@@ -9,7 +9,7 @@ import sys
 from datetime import UTC, datetime
 from pathlib import Path
 
-from bench import brain_bench, evolve_bench, loop_bench, replicate_bench, vision_bench
+from bench import brain_bench, colony_bench, evolve_bench, loop_bench, replicate_bench, vision_bench
 from selfrep_cli.record.metadata import environment, git_revision
 
 HERE = Path(__file__).resolve().parent
@@ -31,6 +31,7 @@ def main() -> int:
         + loop_bench.run()
         + evolve_bench.run()
         + replicate_bench.run()
+        + colony_bench.run()
         + vision_bench.run()
     )
     doc = {"machine": machine(), "benchmarks": results}

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from selfrep_cli.brain.compose import GenomeLibrary
 from selfrep_cli.brain.ftdnn import FtdnnTopology
 
 
@@ -63,3 +64,15 @@ class IdealCpg:
         """The mirror image (the clockwise turn of an anticlockwise one)."""
         held = {s: -v for s, v in self.held.items()}
         return IdealCpg(self.servos, self.period, self.amplitude, -self.offset, held, self.taps)
+
+
+def ideal_library() -> GenomeLibrary:
+    """Ideal-CPG sub-networks for eq. 4.2's composition: replication without a network
+    trained first (the PettingZoo colony, the colony benchmark)."""
+    genomes = {
+        "forward-2": IdealCpg(2),
+        "forward-3": IdealCpg(3),
+        "anticlockwise-2": IdealCpg(2, offset=-0.08),
+        "anticlockwise-3": IdealCpg(3, held={0: -0.3}),
+    }
+    return GenomeLibrary("compose", genomes)  # type: ignore[arg-type]

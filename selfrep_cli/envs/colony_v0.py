@@ -33,6 +33,7 @@ from selfrep_cli.behaviour.policy import ReplicationSettings, State
 from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import GenomeLibrary
+from selfrep_cli.brain.ideal import ideal_library
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 from selfrep_cli.world.factory import DispenserSpec, FactorySettings
 
@@ -54,19 +55,6 @@ def lineage(generations: int) -> list[str]:
 
 def parallel_env(**kwargs: Any) -> ColonyEnv:
     return ColonyEnv(**kwargs)
-
-
-def _default_library() -> GenomeLibrary:
-    """Ideal-CPG sub-networks: a colony runs without training a network first."""
-    from selfrep_cli.brain.ideal import IdealCpg
-
-    genomes = {
-        "forward-2": IdealCpg(2),
-        "forward-3": IdealCpg(3),
-        "anticlockwise-2": IdealCpg(2, offset=-0.08),
-        "anticlockwise-3": IdealCpg(3, held={0: -0.3}),
-    }
-    return GenomeLibrary("compose", genomes)  # type: ignore[arg-type]
 
 
 class ColonyEnv(ParallelEnv):
@@ -95,7 +83,7 @@ class ColonyEnv(ParallelEnv):
             FactorySettings(spares),
             module,
             BodyGenotype.chain(start_modules, module, servo),
-            library or _default_library(),
+            library or ideal_library(),
             settings,
             lambda factory: OracleEye(factory),
             autonomous=False,

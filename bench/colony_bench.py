@@ -1,0 +1,105 @@
+"""What a colony costs as it grows: 1, 4 and 16 three-module organisms in one world.
+
+Each organism stands in a cell of its own (a square grid, `CELL_M` apart) facing a
+dispenser `AHEAD_M` ahead, so every organism has the same work at every colony size: it
+scans with its own camera, homes and docks, as in `selfrep replicate`. Whatever grows
+faster than the colony comes from sharing the world: every camera renders a scene holding
+every other organism (N²), the factory checks every body against every dispenser. The
+ratio is the wall time per simulated organism-second at 16 over that at 1 (the colony's
+goal: at most 2). The eye's classifier is trained once (or read from the artefact cache);
+the sub-networks are the ideal CPG's, so no network training enters the figure.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+from selfrep_cli.behaviour import Scene
+from selfrep_cli.behaviour.eyes import CameraEye
+from selfrep_cli.behaviour.organism import Organism, repertoire
+from selfrep_cli.behaviour.policy import ReplicationSettings
+from selfrep_cli.behaviour.replication import Replication
+from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.brain.ideal import ideal_library
+from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.pipeline import Detector
+from selfrep_cli.vision.training import VisionTraining, trained_eye
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
+
+SIZES = (1, 4, 16)
+SIMULATED_S = 20.0  # all still scanning or homing: the first docks at about 21 s
+REPEATS = 3  # the fastest of these counts (the others met other load on the machine)
+CELL_M = 2.5
+AHEAD_M = 0.6
+TICK_STEPS = 24
+
+
+def _cells(n: int) -> list[tuple[float, float]]:
+    side = math.ceil(math.sqrt(n))
+    return [(CELL_M * (k % side), CELL_M * (k // side)) for k in range(n)]
+
+
+def _colony(world: World, n: int, eye: CameraEye) -> Scene:
+    """`n` organisms, each facing its own dispenser, under the replication rules."""
+    module, start = ModuleGene(), BodyGenotype.chain(3, ModuleGene(), ServoGene())
+    cells = _cells(n)
+    dispensers = tuple(DispenserSpec(x + AHEAD_M, y, math.pi / 2, 1) for x, y in cells)
+    factory = Factory(world, FactorySettings(dispensers), module)
+    rules = Replication(factory, ReplicationSettings(stages=1, generations=1))
+    scene = Scene(world, TICK_STEPS, eye=eye, rules=rules)
+    library = ideal_library()
+    for k, (x, y) in enumerate(cells):
+        body = world.add_body(start, (x, y), 0.0)
+        moves = repertoire(library, body.genotype.servo_count, None)
+        rules.start(scene, Organism(f"o{k + 1}", body, moves, TICK_STEPS, library=library))
+    return scene
+
+
+def _wall_per_organism_second(n: int, eye: CameraEye) -> dict[str, float]:
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        scene = _colony(world, n, eye)
+        end = scene.steps(SIMULATED_S)
+        began = time.perf_counter()
+        scene.run(end)
+        wall = time.perf_counter() - began
+        ledger = scene.rules.stages.values()
+        looks = sum(entry.counters["snapshots"] for entry in ledger)
+    return {"wall_s": wall, "per_organism_s": wall / (n * SIMULATED_S), "looks": looks}
+
+
+def _wall(measured: dict[str, float]) -> float:
+    return measured["wall_s"]
+
+
+def run() -> list[dict[str, Any]]:
+    camera, vision = CameraSpec(), VisionTraining()
+    cache = Path(os.environ.get("SELFREP_CACHE", "runs/cache"))
+    classifier, _, _ = trained_eye(camera, vision, 0, ModuleGene(), cache)
+    eye = CameraEye(Detector.for_module(classifier, camera, ModuleGene(), None))
+    measured = {
+        n: min((_wall_per_organism_second(n, eye) for _ in range(REPEATS)), key=_wall)
+        for n in SIZES
+    }
+    figures = {f"wall_s_per_organism_s_{n}": m["per_organism_s"] for n, m in measured.items()}
+    figures |= {f"wall_s_{n}": m["wall_s"] for n, m in measured.items()}
+    figures |= {f"snapshots_per_organism_{n}": m["looks"] / n for n, m in measured.items()}
+    return [
+        {
+            "name": "colony_1_4_16_organisms_camera_on",
+            "figures": figures,
+            "ratio_name": (
+                "wall s per simulated organism-second, 16 organisms / 1 (colony goal ≤ 2)"
+            ),
+            "ratio": measured[16]["per_organism_s"] / measured[1]["per_organism_s"],
+        }
+    ]
+
+
+if __name__ == "__main__":
+    for result in run():
+        print(result)
