@@ -70,9 +70,44 @@ def test_a_far_module_showing_behind_the_near_one_does_not_steal_the_target():
     d = POLICY.decide(near, seen(-20.0, size=0.005), t=11.0)
     assert d.memory.manoeuvre == "anticlockwise"  # still steering by the near one
     assert d.memory.target_off_deg == pytest.approx(25.0)
-    # Without the rule it turns to whatever it sees.
-    rule_off = ReplicationPolicy(ReplicationSettings(farther_share=0.0))
+    # Without the rules (this one and the jump) it turns to whatever it sees.
+    rule_off = ReplicationPolicy(ReplicationSettings(farther_share=0.0, jump_deg=0.0))
     assert rule_off.decide(near, seen(-20.0, size=0.005), t=11.0).memory.manoeuvre == "clockwise"
+
+
+def test_a_module_far_off_the_targets_bearing_is_another_thing_and_does_not_steal_it():
+    target = POLICY.decide(Memory(), seen(25.0), t=10.0).memory
+    assert target.manoeuvre == "anticlockwise"
+    # A second later a thing as large shows 50° to the other side: no body turns that fast.
+    d = POLICY.decide(target, seen(-25.0), t=11.0)
+    assert d.memory.manoeuvre == "anticlockwise"
+    assert d.memory.target_off_deg == pytest.approx(25.0)
+    # Within the jump it is the target, moved: steer by it.
+    d = POLICY.decide(target, seen(5.0), t=11.0)
+    assert d.memory.target_off_deg == pytest.approx(5.0)
+    # Long after the target was last seen, whatever is seen is the target.
+    assert POLICY.decide(target, seen(-25.0), t=20.0).memory.manoeuvre == "clockwise"
+    rule_off = ReplicationPolicy(ReplicationSettings(jump_deg=0.0))
+    assert rule_off.decide(target, seen(-25.0), t=11.0).memory.manoeuvre == "clockwise"
+
+
+def test_homing_that_never_docks_gives_up_turns_the_other_way_and_ignores_what_it_sees():
+    give_up = POLICY.settings.home_give_up_s
+    homing = POLICY.decide(Memory(), seen(20.0), t=10.0).memory
+    assert homing.state == State.home and homing.last_side == "anticlockwise"
+    still = POLICY.decide(homing, seen(20.0), t=10.0 + give_up - 1).memory
+    assert still.state == State.home
+    d = POLICY.decide(still, seen(20.0), t=10.0 + give_up + 1)
+    assert "gave up homing" in [kind for kind, _ in d.events]
+    assert d.memory.state == State.scan and d.memory.manoeuvre == "clockwise"
+    # While it turns away, the same thing in view is not homed on again; later it is.
+    t = 10.0 + give_up + 1
+    assert POLICY.decide(d.memory, seen(20.0), t=t + 2).memory.state == State.scan
+    assert POLICY.decide(
+        d.memory, seen(20.0), t=t + POLICY.settings.give_up_s + 1
+    ).memory.state == (State.home)
+    never = ReplicationPolicy(ReplicationSettings(home_give_up_s=0.0))
+    assert never.decide(still, seen(20.0), t=1e6).memory.state == State.home
 
 
 def test_nothing_in_view_scans_in_discrete_turns_and_rests_when_stock_is_gone():

@@ -55,6 +55,9 @@ def test_four_stages_end_in_two_three_module_copies_with_identical_genomes(oracl
         4: ["forward-3", "forward-2"],
     }
     assert s["timing"]["real_time_factor"] > 1 and s["timing"]["simulated_s"] > 0
+    homing = s["homing_to_dock"]  # every dock here follows a homing
+    assert homing["count"] == s["factory"]["modules_taken"]
+    assert 0 < homing["median_s"] <= homing["longest_s"] < s["timing"]["simulated_s"]
     for fig in ("timeline", "paths", "stage_distance"):
         assert (oracle_run / "figures" / f"{fig}.png").is_file()
 

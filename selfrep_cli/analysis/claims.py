@@ -275,9 +275,16 @@ def _colony(generations: int):
         doublings = " | ".join(str(d) or "none" for d in rows["doublings_s"])
         siblings = [float(v) for v in rows["organism_taken_for_module"].dropna()]
         eye = _spread(siblings, "of the views with one", 2) if siblings else "no data"
+        longest = rows["homing_longest_s"].dropna()
+        homing = (
+            f"; the longest homing that docked {longest.max():.0f} s, "
+            f"{int(rows['homing_gave_up'].sum())} given up"
+            if len(longest)
+            else ""
+        )
         return Judgement(
             f"{verdict.ours}; 2, 4, 8 organisms first at {doublings} s simulated; "
-            f"a sibling taken for a module in {eye}",
+            f"a sibling taken for a module in {eye}{homing}",
             verdict.verdict,
             verdict.reason,
             verdict.runs,

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from selfrep_cli.analysis.replication import snapshot_agreement
+from selfrep_cli.analysis.replication import homing_times, snapshot_agreement
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.record import LogContents
 from selfrep_cli.record.channels import (
@@ -230,6 +230,7 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
     snapshots = log.read("/vision/snapshot", VisionSnapshot)
     agreement = snapshot_agreement(snapshots)
     doublings = ", ".join(f"{t:.0f}" for t in doubling_times(events))
+    homing = homing_times(events)
     digests = {
         p.parent.name: p.read_bytes()
         for p in (run_dir / "organisms").glob("*/genome.json")
@@ -253,6 +254,8 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "organism_taken_for_module": agreement.get("organism_taken_for_module"),
             "factory": OmegaConf.select(cfg, "factory.rule.kind"),
             "doublings_s": doublings,
+            "homing_longest_s": homing["longest_s"],
+            "homing_gave_up": homing["gave_up"],
         }
     ]
 

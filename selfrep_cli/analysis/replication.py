@@ -155,6 +155,12 @@ def print_replication_report(summary: dict[str, Any]) -> None:
                 f"{near['from_m']:g} m (the classifier's nearest training view), "
                 f"{near['accuracy']:.0%} of the {near['count']} just before a dock"
             )
+    h = summary.get("homing_to_dock")
+    if h and h["count"]:
+        console.print(
+            f"homing → dock: {h['count']} docks, median {h['median_s']:.0f} s, longest "
+            f"{h['longest_s']:.0f} s; gave up on a target {h['gave_up']} times"
+        )
     for growth in dict.fromkeys(r["growth"] for r in summary["stage_rollouts"]):
         rows = [r for r in summary["stage_rollouts"] if r["growth"] == growth]
         thesis = summary["thesis_forward_per_100_iterations_m"]
@@ -226,6 +232,27 @@ def replication_figures(
     return {"lineage": tree, "video_frames": frames}
 
 
+def homing_times(events: list[Any]) -> dict[str, Any]:
+    """How long each homing that ended in a dock took, from its "homing" event (a scan or
+    a lost target in between starts it again): the margin `replication.home_give_up_s`
+    keeps above the homings that succeed."""
+    began: dict[str, float] = {}
+    took = []
+    for e in events:
+        if e.event == "homing":
+            began.setdefault(e.organism, e.time_s)
+        elif e.event in ("scan started", "lost", "gave up homing"):
+            began.pop(e.organism, None)
+        elif e.event == "docked" and e.organism in began:
+            took.append(e.time_s - began.pop(e.organism))
+    return {
+        "count": len(took),
+        "median_s": float(np.median(took)) if took else None,
+        "longest_s": max(took) if took else None,
+        "gave_up": sum(e.event == "gave up homing" for e in events),
+    }
+
+
 def replication_outcome(
     scene: Any, digests: dict[str, str], recorder: Any, sensing: str, trained_from_m: float | None
 ) -> dict[str, Any]:
@@ -250,6 +277,7 @@ def replication_outcome(
             "left": rules.factory.remaining,
         },
         "detections": {"by": sensing, "count": sum(e.event == "detected" for e in events)},
+        "homing_to_dock": homing_times(events),
         "snapshots": snapshot_agreement(recorder.snapshots, trained_from_m),
         "stages_table": rules.finished,
     }

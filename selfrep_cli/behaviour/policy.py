@@ -66,6 +66,18 @@ class ReplicationSettings:
     # eye's: area share for the camera (0.5: about 1.4 times as far), 1 / distance for the
     # oracle (0.5: twice as far). 0: off (docs/physics.md, "Homing").
     farther_share: float = 0.5
+    # A target cannot jump: a module seen more than this many degrees (from the body's
+    # heading) off where the target was a moment ago (within `blind_s`) is another thing,
+    # and homing keeps to the target. More than any body turns between two looks; with a
+    # sibling and a module either side it stops the organism swinging between them for
+    # the rest of its stage budget (docs/physics.md, "Homing"). 0: off.
+    jump_deg: float = 30.0
+    # Homing that has not docked after this long (longer than any homing that docked in
+    # the colony runs: docs/physics.md, "Homing") is on something it cannot dock, a
+    # sibling taken for a module mostly: it gives up, turns the other way and takes
+    # nothing for a module for `give_up_s` while it turns. 0: it never gives up.
+    home_give_up_s: float = 240.0
+    give_up_s: float = 30.0
     # 4- and 5-module chains turn on arcs of metres: a module near and well to one side
     # is inside the arc, and only backing off brings it ahead. It ends when the module is
     # ahead or lost, with no time limit (docs/physics.md, "Homing").
@@ -98,6 +110,10 @@ class ReplicationSettings:
             )
         if self.blind_s < 0:
             raise UserError(f"replication.blind_s must be ≥ 0, got {self.blind_s}")
+        if self.home_give_up_s < 0 or self.give_up_s < 0:
+            raise UserError("replication.home_give_up_s and give_up_s must be ≥ 0 seconds")
+        if not 0 <= self.jump_deg <= 180:
+            raise UserError(f"replication.jump_deg must be in [0, 180], got {self.jump_deg}")
         if not 0 <= self.farther_share <= 1:
             raise UserError(
                 f"replication.farther_share must be in [0, 1], got {self.farther_share}"
@@ -121,6 +137,8 @@ class Memory:
     target_off_deg: float = 0.0  # its bearing from the body's heading then
     target_near: bool = False
     last_side: str = "anticlockwise"  # where the module was last seen: scan that way
+    home_since_s: float = 0.0  # when this homing began
+    ignore_until_s: float = -1e9  # after giving up on a target: nothing is taken for one
     depart_until_s: float = 0.0
 
 
@@ -146,6 +164,14 @@ class Decision:
         self.memory.manoeuvre = manoeuvre
 
 
+def _off_heading_deg(percept: Percept) -> float:
+    """The seen module's bearing from the body's heading: the camera swings with the head,
+    and the organism knows the head's angle to its body from its own joint angles."""
+    view = percept.view
+    assert view is not None
+    return math.degrees((view.bearing or 0.0) - (percept.body_heading or 0.0))
+
+
 @dataclass(frozen=True)
 class ReplicationPolicy:
     settings: ReplicationSettings
@@ -167,7 +193,7 @@ class ReplicationPolicy:
         if view.near:
             m.last_near_s = t
         if m.state == State.scan:
-            if view.seen:
+            if view.seen and t >= m.ignore_until_s:
                 d.event(
                     "detected",
                     bearing_deg=math.degrees(view.bearing or 0.0),
@@ -182,7 +208,16 @@ class ReplicationPolicy:
                 d.run(m.last_side)
                 d.look_in_s = s.scan_turn_s
             return d
-        if view.seen and self._another_farther(m, view.size, t):
+        if s.home_give_up_s and t - m.home_since_s > s.home_give_up_s:
+            d.event("gave up homing", after_s=t - m.home_since_s)
+            m.last_side = "clockwise" if m.last_side == "anticlockwise" else "anticlockwise"
+            m.ignore_until_s = t + s.give_up_s
+            self._scan(d)
+            return d
+        if view.seen and (
+            self._another_farther(m, view.size, t)
+            or self._elsewhere(m, _off_heading_deg(percept), t)
+        ):
             # Steer by where the target was a moment ago (the body turns a few degrees a
             # second at most).
             self._steer(d, m.target_off_deg, m.target_near)
@@ -240,16 +275,22 @@ class ReplicationPolicy:
             and size < self.settings.farther_share * m.target_size
         )
 
+    def _elsewhere(self, m: Memory, off: float, t: float) -> bool:
+        """A module further off the target's bearing of a moment ago than the body turns."""
+        jump = self.settings.jump_deg
+        return bool(jump) and (
+            t - m.target_seen_s <= self.settings.blind_s and abs(off - m.target_off_deg) > jump
+        )
+
     def _home(self, d: Decision, percept: Percept, t: float) -> None:
         m, view = d.memory, percept.view
         assert view is not None
         if m.state != State.home:
             m.state = State.home
             m.misses = 0
+            m.home_since_s = t
             d.event("homing")
-        # The camera swings with the head; steer by the bearing from the body's heading,
-        # which the organism knows from its own joint angles.
-        off = math.degrees((view.bearing or 0.0) - (percept.body_heading or 0.0))
+        off = _off_heading_deg(percept)
         m.target_size, m.target_seen_s = view.size, t
         m.target_off_deg, m.target_near = off, view.near
         m.last_side = "anticlockwise" if off >= 0 else "clockwise"
