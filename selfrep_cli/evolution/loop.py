@@ -105,10 +105,15 @@ RESTART_SEED_STEP = 7919  # a prime: restarts of nearby seeds draw apart
 
 
 def _restart(state: EvolutionState, settings: EvolveSettings) -> None:
-    """Explore again from the starting genome, with a seed of its own; the best is kept."""
+    """Explore again from the starting genome, with a seed of its own; the best is kept.
+    If nothing has beaten the start yet, every step of that size broke the gait, so the
+    new strategy steps smaller; otherwise it keeps the step that found the best."""
+    sigma0 = state.strategy.settings.sigma0
+    if state.best.generation == 0:
+        sigma0 *= settings.restart_shrink
     state.earlier_generations = state.generation
     seed = state.strategy.seed + RESTART_SEED_STEP
-    state.strategy = CmaStrategy(state.start.flat_weights(), settings, seed)
+    state.strategy = CmaStrategy(state.start.flat_weights(), settings.exploring(sigma0), seed)
 
 
 def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
@@ -120,7 +125,8 @@ def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: Evolv
     state.best = Best(state.best.weights, again.fitness, again.metrics, state.generation)
     state.earlier_generations = state.generation
     seed = state.strategy.seed + 1
-    state.strategy = CmaStrategy(state.best.weights, settings.refine(), seed)
+    explored = state.strategy.settings.sigma0
+    state.strategy = CmaStrategy(state.best.weights, settings.refine(explored), seed)
     state.phase = 1
 
 

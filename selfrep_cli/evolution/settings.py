@@ -42,6 +42,10 @@ class EvolveSettings(StrategySettings):
     # The exploring generations are split between this many CMA-ES runs, each from the
     # starting genome with a seed of its own: the best of them is refined.
     restarts: int = 3
+    # A restart after exploring that never beat the start (every candidate at this step
+    # breaks the gait) explores with the step times this; refining then takes no larger a
+    # step than the last exploring one (docs/evolution.md, "Restarts").
+    restart_shrink: float = 0.1
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
@@ -57,8 +61,14 @@ class EvolveSettings(StrategySettings):
     def total_generations(self) -> int:
         return self.generations + self.refine_generations
 
-    def refine(self) -> StrategySettings:
-        return StrategySettings(self.population, self.refine_sigma0, self.refine_generations)
+    def refine(self, explored_sigma0: float) -> StrategySettings:
+        """The refining strategy, after exploring whose last strategy began at
+        `explored_sigma0`."""
+        sigma0 = min(self.refine_sigma0, explored_sigma0)
+        return StrategySettings(self.population, sigma0, self.refine_generations)
+
+    def exploring(self, sigma0: float) -> StrategySettings:
+        return StrategySettings(self.population, sigma0, self.generations)
 
     @property
     def worker_count(self) -> int:
@@ -78,6 +88,8 @@ class EvolveSettings(StrategySettings):
                 f"evolve.restarts must be 1 to evolve.generations ({self.generations}), "
                 f"got {self.restarts}"
             )
+        if not (math.isfinite(self.restart_shrink) and 0 < self.restart_shrink <= 1):
+            raise UserError(f"evolve.restart_shrink must be in (0, 1], got {self.restart_shrink}")
         if not 0 <= self.refine_generations <= 100_000:
             raise UserError(
                 f"evolve.refine_generations must be 0 to 100000, got {self.refine_generations}"
