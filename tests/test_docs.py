@@ -10,7 +10,12 @@ import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-GENERATED = ["docs/results.md", "bench/RESULTS.md", "bench/EVOLVE_CHOICE.md"]
+GENERATED = [
+    "docs/results.md",
+    "bench/RESULTS.md",
+    "bench/EVOLVE_CHOICE.md",
+    "bench/SIBLING_EYE.md",
+]
 HAND_WRITTEN = ["README.md", *sorted(str(p.relative_to(ROOT)) for p in ROOT.glob("docs/*.md"))]
 UNIT = r"(?:\s?(?:%|×|°|px|Hz|rad|cm|mm|m/s|m\b|s\b|kg|GB|MB))"
 NUMBER = re.compile(rf"(?<![\w.§/=-])(\d+(?:\.\d+)?)(?={UNIT})|(?<![\w.§/=-])(\d+\.\d{{2,}})")
