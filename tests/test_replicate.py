@@ -503,7 +503,10 @@ def test_homing_keeps_to_the_near_module_when_a_far_one_shows_between_looks(geno
     generations, 700 s); keeping to the nearer docks it."""
     spares = [(0.4, 25.0), (2.0, -20.0)]
     assert _docked(_home_in(genomes, spares)) == ["spare-0-1"]
-    assert _docked(_home_in(genomes, spares, farther_share=0.0)) == []
+    # Without it (and without the jump rule, which also keeps to the target here).
+    assert _docked(_home_in(genomes, spares, farther_share=0.0, jump_deg=0.0)) == []
+    # The jump rule alone keeps to it too: the far one is 45° off the target.
+    assert _docked(_home_in(genomes, spares, farther_share=0.0)) == ["spare-0-1"]
 
 
 def test_a_module_near_and_to_the_side_is_reached_by_backing_off(genomes):
