@@ -1,6 +1,6 @@
-"""The evolution loop's restarts, on a made-up fitness: where every step of the first size
-breaks the start (scores below it), the next strategy steps smaller, and refining steps no
-larger than the exploring that found the best."""
+"""The evolution loop on a made-up fitness: where every exploring step breaks the start
+(scores below it), refining searches around the start with a smaller step; where exploring
+finds better, refining keeps its own step."""
 
 from __future__ import annotations
 
@@ -56,36 +56,30 @@ def _evolve(edge: float, settings: EvolveSettings) -> EvolutionState:
     return state
 
 
-def test_a_start_that_every_step_breaks_is_explored_again_with_a_smaller_step():
-    settings = EvolveSettings(
-        population=6,
-        sigma0=0.1,
-        generations=6,
-        restarts=3,
-        refine_generations=2,
-        refine_sigma0=0.05,
-        backend="serial",
-    )
-    # Six weights at σ 0.1: a candidate lies about 0.25 from the start, past the edge.
-    state = _evolve(0.02, settings)
-    assert state.best.generation > 0, "the smaller steps found what beats the start"
-    sigmas = [r["sigma"] for r in state.history]
-    exploring = sigmas[: settings.generations]
-    assert max(exploring[4:]) < 0.2 * min(exploring[:2])
-    assert max(sigmas[settings.generations :]) < settings.refine_sigma0 / 2
+SETTINGS = EvolveSettings(
+    population=6,
+    sigma0=0.1,
+    generations=6,
+    restarts=3,
+    refine_generations=4,
+    refine_sigma0=0.05,
+    backend="serial",
+)
 
 
-def test_a_start_that_the_first_step_improves_keeps_that_step():
-    settings = EvolveSettings(
-        population=6,
-        sigma0=0.1,
-        generations=6,
-        restarts=3,
-        refine_generations=2,
-        refine_sigma0=0.05,
-        backend="serial",
-    )
-    state = _evolve(10.0, settings)  # no edge within reach: the first strategy improves
+def test_a_start_that_every_exploring_step_breaks_is_refined_with_a_smaller_step():
+    # Six weights at σ 0.1: a candidate lies about 0.25 from the start, past the edge;
+    # at σ 0.01, about 0.025, within it.
+    state = _evolve(0.05, SETTINGS)
     sigmas = [r["sigma"] for r in state.history]
-    assert min(sigmas[: settings.generations]) > 0.05
-    assert max(sigmas[settings.generations :]) > 0.03  # refining at its own σ0
+    exploring, refining = sigmas[: SETTINGS.generations], sigmas[SETTINGS.generations :]
+    assert all(r["best_so_far"] == state.start_evaluation.fitness for r in state.history[:6])
+    assert min(exploring) > 0.05, "exploring keeps its step"
+    assert max(refining) < 0.2 * SETTINGS.refine_sigma0
+    assert state.best.generation > SETTINGS.generations, "the smaller step beat the start"
+
+
+def test_a_start_that_exploring_improves_is_refined_at_the_refining_step():
+    state = _evolve(10.0, SETTINGS)  # no edge within reach: exploring improves
+    refining = [r["sigma"] for r in state.history[SETTINGS.generations :]]
+    assert min(refining) > 0.5 * SETTINGS.refine_sigma0

@@ -105,28 +105,23 @@ RESTART_SEED_STEP = 7919  # a prime: restarts of nearby seeds draw apart
 
 
 def _restart(state: EvolutionState, settings: EvolveSettings) -> None:
-    """Explore again from the starting genome, with a seed of its own; the best is kept.
-    If nothing has beaten the start yet, every step of that size broke the gait, so the
-    new strategy steps smaller; otherwise it keeps the step that found the best."""
-    sigma0 = state.strategy.settings.sigma0
-    if state.best.generation == 0:
-        sigma0 *= settings.restart_shrink
+    """Explore again from the starting genome, with a seed of its own; the best is kept."""
     state.earlier_generations = state.generation
     seed = state.strategy.seed + RESTART_SEED_STEP
-    state.strategy = CmaStrategy(state.start.flat_weights(), settings.exploring(sigma0), seed)
+    state.strategy = CmaStrategy(state.start.flat_weights(), settings, seed)
 
 
 def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
     """A second CMA-ES from the best so far, scored by the refining fitness: the best is
     scored again under it, so that refining keeps only what beats it."""
+    stuck = state.best.generation == 0  # every exploring step broke the start's gait
     state.phase_best.append({"fitness": state.best.fitness, "generation": state.best.generation})
     [again] = evaluator.evaluate([state.best.weights], phase=1)
     state.evaluations += 1
     state.best = Best(state.best.weights, again.fitness, again.metrics, state.generation)
     state.earlier_generations = state.generation
     seed = state.strategy.seed + 1
-    explored = state.strategy.settings.sigma0
-    state.strategy = CmaStrategy(state.best.weights, settings.refine(explored), seed)
+    state.strategy = CmaStrategy(state.best.weights, settings.refine(stuck), seed)
     state.phase = 1
 
 

@@ -42,14 +42,14 @@ class EvolveSettings(StrategySettings):
     # The exploring generations are split between this many CMA-ES runs, each from the
     # starting genome with a seed of its own: the best of them is refined.
     restarts: int = 3
-    # A restart after exploring that never beat the start (every candidate at this step
-    # breaks the gait) explores with the step times this; refining then takes no larger a
-    # step than the last exploring one (docs/evolution.md, "Restarts").
-    restart_shrink: float = 0.1
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
     refine_sigma0: float = 0.05
+    # Where no exploring candidate beat the start (every step of σ0 broke its gait),
+    # refining searches around the start with σ0 times this instead (docs/evolution.md,
+    # "A start on a knife edge").
+    stuck_shrink: float = 0.1
     start: Start = Start.trained
     backend: Backend = Backend.local
     # Worker processes (local) or Ray workers; null = the cores this process may use.
@@ -61,14 +61,10 @@ class EvolveSettings(StrategySettings):
     def total_generations(self) -> int:
         return self.generations + self.refine_generations
 
-    def refine(self, explored_sigma0: float) -> StrategySettings:
-        """The refining strategy, after exploring whose last strategy began at
-        `explored_sigma0`."""
-        sigma0 = min(self.refine_sigma0, explored_sigma0)
+    def refine(self, stuck: bool = False) -> StrategySettings:
+        """The refining strategy; `stuck`: exploring never beat the start."""
+        sigma0 = self.sigma0 * self.stuck_shrink if stuck else self.refine_sigma0
         return StrategySettings(self.population, sigma0, self.refine_generations)
-
-    def exploring(self, sigma0: float) -> StrategySettings:
-        return StrategySettings(self.population, sigma0, self.generations)
 
     @property
     def worker_count(self) -> int:
@@ -88,8 +84,8 @@ class EvolveSettings(StrategySettings):
                 f"evolve.restarts must be 1 to evolve.generations ({self.generations}), "
                 f"got {self.restarts}"
             )
-        if not (math.isfinite(self.restart_shrink) and 0 < self.restart_shrink <= 1):
-            raise UserError(f"evolve.restart_shrink must be in (0, 1], got {self.restart_shrink}")
+        if not (math.isfinite(self.stuck_shrink) and 0 < self.stuck_shrink <= 1):
+            raise UserError(f"evolve.stuck_shrink must be in (0, 1], got {self.stuck_shrink}")
         if not 0 <= self.refine_generations <= 100_000:
             raise UserError(
                 f"evolve.refine_generations must be 0 to 100000, got {self.refine_generations}"
