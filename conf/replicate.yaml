@@ -7,8 +7,10 @@ defaults:
   - train: lm
   - body: cylinder
   - world: lateral
-  # where the spare modules are presented: conf/factory/
-  - factory: thesis
+  # where the spare modules are presented: conf/factory/. A ring laid out from the seed
+  # and --generations, with stock for the whole colony; factory=thesis is the thesis's
+  # hand-placed two-generation figure (experiment=replication uses it).
+  - factory: ring
   - _self_
   # one published setting in one file (conf/experiment/), e.g. experiment=fig5_6_length
   - experiment: null

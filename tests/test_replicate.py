@@ -202,7 +202,10 @@ def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tm
         (["--generations", "0"], "--generations must be 1 to 6"),
         (["sensing=lidar"], "sensing: Invalid value 'lidar', expected one of [camera, oracle]"),
         (["brain.growth=graft"], "Invalid value 'graft', expected one of [compose, retrain]"),
-        (["factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"], "the factory has no stock"),
+        (
+            ["factory=thesis", "factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"],
+            "the factory has no stock",
+        ),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(selfrep, tmp_path, args, message):
@@ -254,6 +257,7 @@ def test_ctrl_c_leaves_a_readable_log(genomes, tmp_path):
         "--genomes",
         str(genomes),
         "replication.stage_budget_s=1000",
+        "factory=thesis",
         "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
     wait_for_cpu(proc, 8.0)  # past start-up, walking
@@ -285,6 +289,7 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
         "sensing=oracle",
         "--genomes",
         str(genomes),
+        "factory=thesis",
         "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
 
@@ -324,7 +329,7 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
 
 
 def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
-    """The default world and eye at seed 0 (seeds 0–9 all do, README)."""
+    """The thesis's hand-placed world and the camera at seed 0."""
     code, _, err, out = run(
         selfrep,
         tmp_path,
@@ -333,6 +338,7 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
         "4",
         "--generations",
         "2",
+        "factory=thesis",
         "--genomes",
         str(genomes),
     )
@@ -369,14 +375,18 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
     assert verdict == "reproduced"
 
 
-def test_a_world_laid_out_by_rule_is_walked_and_docked(selfrep, genomes, tmp_path):
-    """A ring placed from the seed (no coordinate of the thesis's list): stage 1 docks there."""
+def test_three_generations_by_true_positions_grow_to_eight_organisms(selfrep, genomes, tmp_path):
+    """A colony on a ring laid out for three generations (from the seed, no coordinate of
+    the thesis's list), seen by true positions: 1 → 2 → 4 → 8, every replication docking
+    three modules, one genome throughout."""
     code, _, err, out = run(
         selfrep,
         tmp_path,
-        "ring",
+        "gen3",
         "--stages",
-        "1",
+        "4",
+        "--generations",
+        "3",
         "factory=ring",
         "sensing=oracle",
         "--genomes",
@@ -384,10 +394,17 @@ def test_a_world_laid_out_by_rule_is_walked_and_docked(selfrep, genomes, tmp_pat
     )
     assert code == 0, err
     s = summary(out)
+    final = s["organisms"]["final"]
+    assert len(final) == 8 and set(final.values()) == {3}
+    assert all(name.count(".") == 3 for name in final)  # o1.a.b.c: three fissions deep
+    assert s["organisms"]["identical_genomes"]
+    assert s["factory"]["modules_taken"] == 21  # 3 · (2^3 − 1)
     placed = s["factory"]["dispensers"]
-    assert len(placed) >= 2 and (placed[0]["x"], placed[0]["y"]) != (0.45, 0.0)
-    assert s["factory"]["modules_taken"] == 1
-    assert s["organisms"]["final"] == {"o1": 4}
+    assert sum(d["stock"] for d in placed) >= 21 and {"x": 0.45, "y": 0.0} not in [
+        {"x": d["x"], "y": d["y"]} for d in placed
+    ]
+    births = sorted(o["born_s"] for o in s["lineage"].values())
+    assert len(births) == 15 and births[0] == 0  # o1, 2 children, 4, 8
 
 
 @pytest.mark.parametrize(

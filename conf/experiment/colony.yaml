@@ -1,8 +1,6 @@
 # @package _global_
 # A colony: three generations (1 → 2 → 4 → 8) in a world laid out by rule, two seeds.
 # selfrep replicate -m experiment=colony
-defaults:
-  - override /factory: ring
 stages: 4
 generations: 3
 hydra:

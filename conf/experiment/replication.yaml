@@ -1,6 +1,9 @@
 # @package _global_
 # §4.2 stages 1–4, fig. 4.8–4.14: replication to fission, two seeds.
 # selfrep replicate -m experiment=replication
+# The thesis's figure has its own hand-placed world (conf/factory/thesis.yaml).
+defaults:
+  - override /factory: thesis
 stages: 4
 hydra:
   sweeper:

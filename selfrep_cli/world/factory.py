@@ -94,7 +94,8 @@ class FactorySettings:
         if self.rule.kind != Layout.list and self.dispensers:
             raise UserError(
                 f"factory.rule.kind={self.rule.kind} places the dispensers itself; "
-                f"drop factory.dispensers (or use factory.rule.kind=list)"
+                "drop factory.dispensers (for a list of your own: factory=thesis, or "
+                "factory.rule.kind=list)"
             )
         if self.rule.kind == Layout.list:
             self.validate_dispensers()

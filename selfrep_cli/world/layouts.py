@@ -72,7 +72,7 @@ class LayoutRule:
         elif self.kind == Layout.scatter:
             spots = self._scatter(rng, n)
         else:
-            raise UserError("factory.layout=list takes factory.dispensers as they are")
+            raise UserError("factory.rule.kind=list takes factory.dispensers as they are")
         return spots
 
     def _yaw(self, rng: np.random.Generator) -> float:
