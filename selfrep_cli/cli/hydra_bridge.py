@@ -159,7 +159,7 @@ def run_hydra(
             raise UserError(
                 f"unknown option {arg}; see --help (other knobs are overrides like key=value)"
             )
-    schema.register()
+    schema.register(config_name)
     if multirun and validate is not None:
         try:
             validate_sweep(config_name, overrides, validate)

@@ -280,20 +280,24 @@ class EvaluateConfig:
     results: str | None = None
 
 
+# conf/<config>.yaml → the schema its defaults list names.
 SCHEMAS = {
-    "train_cpg_schema": TrainCpgConfig,
-    "manoeuvre_schema": ManoeuvreConfig,
-    "evolve_schema": EvolveConfig,
-    "evolve_library_schema": EvolveLibraryConfig,
-    "replicate_schema": ReplicateConfig,
-    "evaluate_schema": EvaluateConfig,
-    "compare_schema": CompareConfig,
-    "train_vision_schema": TrainVisionConfig,
+    "train_cpg": ("train_cpg_schema", TrainCpgConfig),
+    "manoeuvre": ("manoeuvre_schema", ManoeuvreConfig),
+    "evolve": ("evolve_schema", EvolveConfig),
+    "evolve_library": ("evolve_library_schema", EvolveLibraryConfig),
+    "replicate": ("replicate_schema", ReplicateConfig),
+    "evaluate": ("evaluate_schema", EvaluateConfig),
+    "compare_lrn_mlp": ("compare_schema", CompareConfig),
+    "train_vision": ("train_vision_schema", TrainVisionConfig),
 }
 
 
-def register() -> None:
-    """Make the schemas known to Hydra; safe to call more than once."""
+def register(config: str | None = None) -> None:
+    """Make the schema of `conf/<config>.yaml` (None: every one) known to Hydra; safe to
+    call more than once. Storing one costs about as much as composing a config, so a
+    command stores only its own."""
     cs = ConfigStore.instance()
-    for name, node in SCHEMAS.items():
-        cs.store(name=name, node=node)
+    for name, (schema_name, node) in SCHEMAS.items():
+        if config is None or name == config:
+            cs.store(name=schema_name, node=node)
