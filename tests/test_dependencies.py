@@ -37,6 +37,9 @@ def test_every_imported_module_is_a_declared_dependency():
         for module in imported_modules(path):
             if module in sys.stdlib_module_names or module == "selfrep_cli":
                 continue
-            if not {canonical(d) for d in providers.get(module, [])} & declared:
+            # An extra not installed here (ray without `make setup-ray`) provides no
+            # module, so it is known by its distribution's name.
+            given_by = providers.get(module, [module])
+            if not {canonical(d) for d in given_by} & declared:
                 undeclared.append(f"{path.relative_to(PACKAGE.parent)}: {module}")
     assert not undeclared, undeclared
