@@ -87,10 +87,10 @@ reproduce-figures: setup
 	$(SELFREP) evolve --library --out $(REPRO)/runs/library
 	@# A replication that runs out of time exits 1 with its report; it is a result, so its
 	@# sweep runs the other seeds, the reproduction goes on, and evaluate counts it.
-	-$(SELFREP) replicate -m experiment=replication --out $(REPRO)/runs/replicate
-	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library --out $(REPRO)/runs/replicate-evolved
-	-$(SELFREP) replicate -m experiment=replication generations=2 --out $(REPRO)/runs/replicate-generations
-	-$(SELFREP) replicate -m experiment=colony --out $(REPRO)/runs/colony
+	-$(SELFREP) replicate -m experiment=replication $(PARALLEL) --out $(REPRO)/runs/replicate
+	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library $(PARALLEL) --out $(REPRO)/runs/replicate-evolved
+	-$(SELFREP) replicate -m experiment=replication generations=2 $(PARALLEL) --out $(REPRO)/runs/replicate-generations
+	-$(SELFREP) replicate -m experiment=colony $(PARALLEL) --out $(REPRO)/runs/colony
 	-$(SELFREP) replicate --stages 4 brain.growth=retrain --out $(REPRO)/runs/replicate-retrain
 	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) results=docs/results.md
 	@echo "reproduction report: $(REPRO)/REPRODUCTION.md (and docs/results.md)"
