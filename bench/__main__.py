@@ -9,7 +9,15 @@ import sys
 from datetime import UTC, datetime
 from pathlib import Path
 
-from bench import brain_bench, colony_bench, evolve_bench, loop_bench, replicate_bench, vision_bench
+from bench import (
+    brain_bench,
+    colony_bench,
+    evolve_bench,
+    loop_bench,
+    replicate_bench,
+    startup_bench,
+    vision_bench,
+)
 from selfrep_cli.record.metadata import environment, git_revision
 
 HERE = Path(__file__).resolve().parent
@@ -27,7 +35,8 @@ def machine() -> dict[str, str]:
 
 def main() -> int:
     results = (
-        brain_bench.run()
+        startup_bench.run()
+        + brain_bench.run()
         + loop_bench.run()
         + evolve_bench.run()
         + replicate_bench.run()

@@ -22,6 +22,7 @@ from typing import Any
 
 import hydra
 from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.errors import HydraException
 from omegaconf import DictConfig, OmegaConf
@@ -140,6 +141,16 @@ def _raise_recorded_failures(folder: Path) -> None:
         raise _Escape(RunFailed(f"{count}; the first: {messages[0]}"))
 
 
+def _run_once(job_name: str, config_name: str, job: Task, overrides: list[str]) -> None:
+    """One job, as `@hydra.main` runs it (run directory, `.hydra/`, logging), but composed
+    once: `hydra.main` composes the whole config a first time only to read `hydra.mode`,
+    which no selfrep config sets (0.16 s before every run)."""
+    with initialize_config_dir(version_base="1.3", config_dir=str(config_dir()), job_name=job_name):
+        GlobalHydra.instance().hydra.run(  # type: ignore[union-attr]
+            config_name=config_name, task_function=job, overrides=[*overrides, "hydra.mode=RUN"]
+        )
+
+
 def run_hydra(
     job_name: str,
     config_name: str,
@@ -166,8 +177,7 @@ def run_hydra(
         except (HydraException, OmegaConfBaseException, ValueError) as exc:
             raise UserError(describe_config_error(exc)) from None
 
-    @hydra.main(version_base="1.3", config_path=str(config_dir()), config_name=config_name)
-    def _entry(cfg: DictConfig) -> Any:
+    def _job(cfg: DictConfig) -> Any:
         try:
             return task(cfg)
         except RunFailed as exc:
@@ -177,6 +187,12 @@ def run_hydra(
         except Exception as exc:
             raise _Escape(exc) from exc
 
+    if multirun or show_cfg:
+        entry = hydra.main(
+            version_base="1.3", config_path=str(config_dir()), config_name=config_name
+        )(_job)
+    else:
+        entry = lambda: _run_once(job_name, config_name, _job, overrides)  # noqa: E731
     argv = [job_name]
     if multirun:
         argv.append("--multirun")
@@ -189,7 +205,7 @@ def run_hydra(
     failures = tempfile.TemporaryDirectory(prefix="selfrep-sweep-")
     os.environ[_FAILURES] = failures.name  # the launcher's worker processes inherit it
     try:
-        _entry()
+        entry()
         _raise_recorded_failures(Path(failures.name))
     except _Escape as escaped:
         raise escaped.error from None
