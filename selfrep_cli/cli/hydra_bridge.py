@@ -1,10 +1,12 @@
-"""Run a real `@hydra.main` job from inside a Typer command.
+"""Run a real Hydra job from inside a Typer command.
 
-Hydra owns `sys.argv`, so the bridge sets it to the job name, then Hydra's own flags,
-then the overrides (Hydra's parser needs them contiguous), calls the decorated task and
-restores `sys.argv`. That keeps run directories, `.hydra/`, `--cfg job`, `-m` sweeps and
-launchers working. HYDRA_FULL_ERROR makes Hydra raise instead of printing its own
-multi-line report, so that the CLI can turn config errors into one line.
+Sweeps (`-m`) and `--cfg` go through `@hydra.main`: Hydra owns `sys.argv`, so the bridge
+sets it to the job name, then Hydra's own flags, then the overrides (Hydra's parser needs
+them contiguous), calls the decorated task and restores `sys.argv`. A single run goes
+through Hydra's own `run` under `initialize_config_dir`, which writes the same run
+directory and `.hydra/` files but composes the config once (`@hydra.main` composes it a
+first time only to read `hydra.mode`). HYDRA_FULL_ERROR makes Hydra raise instead of
+printing its own multi-line report, so that the CLI can turn config errors into one line.
 """
 
 from __future__ import annotations
