@@ -11,6 +11,7 @@ printing its own multi-line report, so that the CLI can turn config errors into 
 
 from __future__ import annotations
 
+import functools
 import itertools
 import os
 import re
@@ -194,7 +195,7 @@ def run_hydra(
             version_base="1.3", config_path=str(config_dir()), config_name=config_name
         )(_job)
     else:
-        entry = lambda: _run_once(job_name, config_name, _job, overrides)  # noqa: E731
+        entry = functools.partial(_run_once, job_name, config_name, _job, overrides)
     argv = [job_name]
     if multirun:
         argv.append("--multirun")
