@@ -13,6 +13,7 @@ from bench import (
     brain_bench,
     colony_bench,
     evolve_bench,
+    friction_bench,
     loop_bench,
     replicate_bench,
     startup_bench,
@@ -38,6 +39,7 @@ def main() -> int:
         startup_bench.run()
         + brain_bench.run()
         + loop_bench.run()
+        + friction_bench.run()
         + evolve_bench.run()
         + replicate_bench.run()
         + colony_bench.run()

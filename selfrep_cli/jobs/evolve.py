@@ -15,10 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
 from omegaconf import DictConfig
 
-from selfrep_cli.analysis.evolution import evolve_figures, print_evolve_report
 from selfrep_cli.behaviour import Rollout, rollout
 from selfrep_cli.brain import Genome
 from selfrep_cli.brain.judge import free_run_verdict
@@ -78,13 +76,15 @@ def parse_evolve(cfg: DictConfig) -> EvolveParts:
 
 
 def _start(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionState:
-    from selfrep_cli.brain import select_genome, untrained_genome  # torch, only to train
-
     rp = parts.rollout
     genome, attempts = rp.genome, []
     if genome is None and parts.settings.start == Start.scratch:
+        from selfrep_cli.brain import untrained_genome  # torch: only without --genome
+
         genome = untrained_genome(rp.recipe)
     elif genome is None:
+        from selfrep_cli.brain import select_genome
+
         genome, attempts = select_genome(
             rp.recipe, rp.genome_attempts, loss_logger(log, epoch_seconds=0.0)
         )
@@ -141,6 +141,11 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             verdict["in_words"],
         )
         log.log("/evolve/result", result, best_replay.simulated_s)
+    # pandas and matplotlib only now: a bad option or an early error is reported at once
+    import pandas as pd
+
+    from selfrep_cli.analysis.evolution import evolve_figures, print_evolve_report
+
     table = pd.DataFrame(state.history)
     table.to_csv(run_dir / "generations.csv", index=False)
     summary = _summary(parts, state, run_dir, start_replay, best_replay, verdict)

@@ -247,11 +247,33 @@ def json_schema(cls: type) -> JsonSchema:
     return schema
 
 
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
+
+
+def _plain(value: Any) -> Any:
+    """`value` with every dataclass in it turned into a dict. Unlike `dataclasses.asdict`,
+    it copies nothing else: a message is encoded as soon as it is made, and the deep copy
+    of every list of floats cost more per sample than the physics step it logs."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        kind = type(value)
+        names = _FIELD_NAMES.get(kind)
+        if names is None:
+            names = _FIELD_NAMES[kind] = tuple(f.name for f in dataclasses.fields(kind))
+        return {name: _plain(getattr(value, name)) for name in names}
+    if isinstance(value, (list, tuple)):
+        if all(isinstance(v, (int, float, str, bool)) or v is None for v in value):
+            return value
+        return [_plain(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    return value
+
+
 def to_message(record: Any) -> dict[str, Any]:
     """The JSON message of a channel's dataclass instance."""
     if hasattr(record, "to_message"):
         return record.to_message()
-    return dataclasses.asdict(record)
+    return _plain(record)
 
 
 def from_message(cls: type[T], message: dict[str, Any]) -> T:

@@ -44,6 +44,7 @@ class FrictionKind(StrEnum):
 
 FRICTION_MODELS = tuple(k.value for k in FrictionKind)
 GRAVITY = 9.81
+WORLD_FRAME = pb.WORLD_FRAME
 
 
 @dataclass(frozen=True)
@@ -90,29 +91,34 @@ class FrictionModel:
     def apply(self, body: BuiltBody) -> None:
         """Per physics step: the explicit lateral force (the other models need nothing).
 
-        Plain floats, not numpy: this runs every physics step for every module.
+        This runs every physics step for every module, so it is written for the
+        interpreter: plain floats, one batched read of the links' states, PyBullet's
+        functions bound once and called with positional arguments (keywords cost more
+        to parse than the arithmetic around them); bench/friction_bench.py measures it.
         """
         if self.model != "lateral":
             return
         scale = self.lateral_mu * GRAVITY
         inv_v0 = 1.0 / self.v0
-        for link, mass, (pos, (x, y, z, w), vel) in zip(
-            body.links, body._masses, body.module_states(), strict=True
-        ):
+        body_id, client = body.body_id, body.client
+        push, tanh, hypot = pb.applyExternalForce, math.tanh, math.hypot
+        head_pos, head_orn = pb.getBasePositionAndOrientation(body_id, client)
+        head_vel = pb.getBaseVelocity(body_id, client)[0]
+        states = [(head_pos, head_orn, None, None, None, None, head_vel)]
+        if body._links_after_head:
+            states += pb.getLinkStates(body_id, body._links_after_head, 1, 0, client)
+        for link, mass, state in zip(body.links, body._masses, states, strict=True):
+            x, y, z, w = state[1]
             # The module's long axis is its local x; "across" is that axis turned 90° in
             # the ground plane.
             ax = 1 - 2 * (y * y + z * z)
             ay = 2 * (x * y + w * z)
-            norm = math.hypot(ax, ay)
+            norm = hypot(ax, ay)
             if norm < 1e-9:
                 continue
             cx, cy = -ay / norm, ax / norm
-            magnitude = -scale * mass * math.tanh((vel[0] * cx + vel[1] * cy) * inv_v0)
-            pb.applyExternalForce(
-                body.body_id,
-                link,
-                (magnitude * cx, magnitude * cy, 0.0),
-                pos,
-                pb.WORLD_FRAME,
-                physicsClientId=body.client,
+            vel = state[6]
+            magnitude = -scale * mass * tanh((vel[0] * cx + vel[1] * cy) * inv_v0)
+            push(
+                body_id, link, (magnitude * cx, magnitude * cy, 0.0), state[0], WORLD_FRAME, client
             )
