@@ -47,6 +47,29 @@ def test_a_travelling_wave_moves_a_chain_under_lateral_friction_not_isotropic():
     assert isotropic < lateral / 5
 
 
+def test_the_lateral_force_opposes_each_modules_sideways_slip(monkeypatch):
+    """A straight chain slipping sideways at v: every module is pushed back across its
+    long axis by μ·m·g·tanh(v / v0), at its own centre of mass, and not along it."""
+    from selfrep_cli.body.pybullet_quiet import pb
+    from selfrep_cli.world.friction import GRAVITY
+
+    model = FrictionModel()
+    with World(PhysicsSettings(), model) as world:
+        body = world.add_body(chain(5))
+        slip = 0.03
+        pb.resetBaseVelocity(body.body_id, (0.0, slip, 0.0), (0.0, 0.0, 0.0), world.client)
+        pushed = []
+        monkeypatch.setattr(pb, "applyExternalForce", lambda *args: pushed.append(args))
+        model.apply(body)
+        positions, _ = body.module_poses()
+    expected = model.lateral_mu * GRAVITY * np.tanh(slip / model.v0)
+    assert [args[1] for args in pushed] == body.links
+    for (_, _, force, at, _, _), mass, position in zip(pushed, body.masses, positions, strict=True):
+        assert force[0] == pytest.approx(0.0, abs=1e-9)
+        assert force[1] == pytest.approx(-mass * expected, rel=1e-9)
+        assert np.allclose(at, position, atol=1e-9)
+
+
 @pytest.mark.parametrize("n", [3, 6])
 def test_reversing_the_wave_reverses_the_motion(n):
     ahead = drive_wave("lateral", n, direction=1.0)
