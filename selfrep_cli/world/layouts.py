@@ -41,10 +41,14 @@ def modules_needed(generations: int) -> int:
 @dataclass(frozen=True)
 class LayoutRule:
     kind: Layout = Layout.list
-    stock: int = 2  # modules per dispenser
+    # Four modules a dispenser at three times the need: as many dispensers, in the same
+    # places, as two at one and a half times, but the dispenser an organism splits beside
+    # seldom runs dry. Scans walk arcs a metre wide, and an organism born where the
+    # stock was spent scanned its way out of sight of any (docs/physics.md).
+    stock: int = 4  # modules per dispenser
     spacing: float = 1.2  # m between neighbouring dispensers
     clear_radius: float = 0.5  # m around the start with no dispenser
-    spare: float = 1.5  # dispensers' stock, as a multiple of what the colony needs
+    spare: float = 3.0  # dispensers' stock, as a multiple of what the colony needs
 
     def validate(self) -> None:
         if self.stock < 1:
