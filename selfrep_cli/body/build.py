@@ -128,21 +128,6 @@ class BuiltBody:
                 orientations.append(state[1])
         return np.asarray(positions), np.asarray(orientations)
 
-    def module_states(self) -> list[tuple[tuple, tuple, tuple]]:
-        """(position, orientation xyzw, linear velocity) of every module's centre of mass,
-        as PyBullet's tuples: read every physics step by the friction model."""
-        pos, orn = pb.getBasePositionAndOrientation(self.body_id, physicsClientId=self.client)
-        vel, _ = pb.getBaseVelocity(self.body_id, physicsClientId=self.client)
-        states = [(pos, orn, vel)]
-        for state in pb.getLinkStates(
-            self.body_id,
-            self._links_after_head,
-            computeLinkVelocity=1,
-            physicsClientId=self.client,
-        ):
-            states.append((state[0], state[1], state[6]))
-        return states
-
     def centre_of_mass(self) -> np.ndarray:
         positions, _ = self.module_poses()
         return centre_of_mass(self.masses, positions)
