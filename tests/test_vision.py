@@ -168,3 +168,36 @@ def test_the_floor_width_declines_a_region_cut_by_the_image_or_at_the_horizon():
     far = np.zeros_like(region)
     far[62:66, 40:60] = 1  # 2.5 rows below the horizon: too far to tell
     assert floor_width(far, camera, 0.06) is None
+
+
+def test_a_module_seen_against_a_far_organism_is_judged_alone():
+    """A module 0.6 m ahead, side on, with a 6-module chain 2.5 m off behind it: in the
+    picture they touch along the horizon and the thresholded mask holds one region, wider
+    on the floor than a module can be. The eye describes its nearest object: the module's
+    columns, and a width a module can have."""
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.vision.camera import render
+    from selfrep_cli.vision.pipeline import floor_width, look
+    from selfrep_cli.vision.segment import greyscale, largest_region, segment
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+    from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
+
+    module = ModuleGene()
+    camera = CameraSpec()
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        factory = Factory(
+            world, FactorySettings((DispenserSpec(0.6, 0.0, yaw=math.pi / 2),)), module
+        )
+        factory.restock([])
+        world.add_body(BodyGenotype.chain(6, module, ServoGene()), (2.5, 0.45), heading=math.pi / 2)
+        rgb, seg = render(world.client, camera, (0.0, 0.0, 2 * module.radius), 0.0)
+    spare_id = next(iter(factory.presented.values())).body_id
+    widest = 1.4 * math.hypot(module.length, 2 * module.radius)
+    merged = largest_region(segment(greyscale(rgb)))
+    assert (merged.astype(bool) & (seg != spare_id) & (seg >= 0)).sum() > 5  # one region
+    assert floor_width(merged, camera, 2 * module.radius) > widest
+    region = look(rgb, camera, "below_background").region
+    spare_cols = np.flatnonzero((seg == spare_id).any(axis=0))
+    cols = np.flatnonzero(region.any(axis=0))
+    assert abs(cols[0] - spare_cols[0]) <= 1 and abs(cols[-1] - spare_cols[-1]) <= 1
+    assert floor_width(region, camera, 2 * module.radius) <= widest

@@ -1,9 +1,9 @@
 """The whole pipeline on one image, and a detector that decides from it (thesis §3.2).
 
-grey → smoothed histogram → threshold → largest region → features, bearing and apparent
-size → the Gaussian Bayes classifier's posterior. `train-vision` fits the classifier on
-views made by `look`; `replicate`'s organisms see through a `Detector` built on it, so a
-snapshot taken during a run is judged exactly as a training view was.
+grey → smoothed histogram → threshold → largest region → its nearest object → features,
+bearing and apparent size → the Gaussian Bayes classifier's posterior. `train-vision` fits
+the classifier on views made by `look`; `replicate`'s organisms see through a `Detector`
+built on it, so a snapshot taken during a run is judged exactly as a training view was.
 """
 
 from __future__ import annotations
@@ -28,10 +28,50 @@ class View:
     area_share: float  # of the image: an apparent-size cue, larger when nearer
 
 
+# Which region the eye describes, for the classifiers that record what they were made with.
+REGION_RULE = "largest region, its nearest object"
+
+
+def nearest_object(region: np.ndarray, camera: CameraSpec, depth_ratio: float = 2.0) -> np.ndarray:
+    """The columns of a region that belong to its nearest object on the floor.
+
+    Every module and organism is as tall as the lens is high, so all of them reach the
+    horizon, and in a colony a near module and the far organisms behind it touch there or
+    overlap: one region, too wide on the floor for a module and of no module's shape. A
+    column's lowest pixel is where that column's object meets the floor, `k` pixels below
+    the horizon at depth ∝ 1/k (`floor_width`). The nearest object is the run of columns
+    round the lowest one whose depth stays within `depth_ratio` of the nearest; the other
+    columns are farther things."""
+    cols = np.flatnonzero(region.any(axis=0))
+    if len(cols) < 2:
+        return region
+    height = region.shape[0]
+    lowest = height - 1 - np.argmax(region[::-1, :], axis=0)  # per column (empty: unused)
+    below = lowest + 0.5 - camera.height / 2
+    present = region.any(axis=0)
+    nearest = int(cols[np.argmax(below[cols])])
+    if below[nearest] <= 0:
+        return region
+    keep = present & (below >= below[nearest] / depth_ratio)
+    left = nearest
+    while left > 0 and keep[left - 1]:
+        left -= 1
+    right = nearest
+    while right < region.shape[1] - 1 and keep[right + 1]:
+        right += 1
+    if left == cols[0] and right == cols[-1]:
+        return region
+    trimmed = np.zeros_like(region)
+    trimmed[:, left : right + 1] = region[:, left : right + 1]
+    return trimmed
+
+
 def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
-    """Segment one image and describe its largest region."""
+    """Segment one image and describe the nearest object of its largest region."""
     grey = greyscale(rgb)
     region = largest_region(segment(grey, threshold))
+    if region is not None:
+        region = nearest_object(region, camera)
     if region is None:
         return View(EMPTY.copy(), None, None, 0.0)
     feats = region_features(region, grey)

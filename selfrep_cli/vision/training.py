@@ -23,7 +23,7 @@ from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
 from selfrep_cli.vision.features import FEATURE_NAMES
-from selfrep_cli.vision.pipeline import look
+from selfrep_cli.vision.pipeline import REGION_RULE, look
 from selfrep_cli.vision.scenes import CLASSES, GROUPS, Scene, SceneMaker
 from selfrep_cli.vision.segment import THRESHOLDS, Threshold
 
@@ -128,11 +128,12 @@ class TrainedVision:
 def made_with(
     camera: CameraSpec, settings: VisionTraining, module: ModuleGene | None
 ) -> dict[str, Any]:
-    """What a classifier depends on: the image (camera), the segmentation (threshold), the
-    feature vector, and the module it learnt to see."""
+    """What a classifier depends on: the image (camera), the segmentation (threshold and
+    which region is described), the feature vector, and the module it learnt to see."""
     return {
         "camera": {"width": camera.width, "height": camera.height, "fov_deg": camera.fov_deg},
         "threshold": str(settings.threshold),
+        "region": REGION_RULE,
         "features": list(FEATURE_NAMES),
         "module": {
             "radius": (module or ModuleGene()).radius,
