@@ -42,13 +42,12 @@ def nearest_object(region: np.ndarray, camera: CameraSpec, depth_ratio: float = 
     the horizon at depth ∝ 1/k (`floor_width`). The nearest object is the run of columns
     round the lowest one whose depth stays within `depth_ratio` of the nearest; the other
     columns are farther things."""
-    cols = np.flatnonzero(region.any(axis=0))
+    present = region.any(axis=0)
+    cols = np.flatnonzero(present)
     if len(cols) < 2:
         return region
-    height = region.shape[0]
-    lowest = height - 1 - np.argmax(region[::-1, :], axis=0)  # per column (empty: unused)
+    lowest = region.shape[0] - 1 - np.argmax(region[::-1, :], axis=0)  # empty columns: unused
     below = lowest + 0.5 - camera.height / 2
-    present = region.any(axis=0)
     nearest = int(cols[np.argmax(below[cols])])
     if below[nearest] <= 0:
         return region
