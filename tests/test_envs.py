@@ -72,3 +72,18 @@ def test_the_colony_passes_the_parallel_api_test_and_fission_makes_two_agents():
     assert "o1" in ended and {"o1.1", "o1.2"} <= appeared
     assert set(env.possible_agents) >= {"o1", "o1.1", "o1.2", "o1.1.1", "o1.2.2"}
     env.close()
+
+
+def test_colony_agents_that_ended_stay_ended():
+    """Truncated at `max_steps`, the organisms still in the scene are no agents any more: a
+    step after that returns nothing for them (PettingZoo: no agent is given an observation
+    after it ended)."""
+    from selfrep_cli.envs import colony_v0
+
+    env = colony_v0.parallel_env(generations=1, max_steps=2)
+    env.reset(seed=0)
+    for _ in range(2):
+        _, _, _, truncations, _ = env.step({a: 1 for a in env.agents})
+    assert truncations == {"o1": True} and env.agents == []
+    assert env.step({}) == ({}, {}, {}, {}, {})
+    env.close()

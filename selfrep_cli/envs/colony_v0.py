@@ -120,6 +120,7 @@ class ColonyEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None):
         self.scene = replication_scene(self.world, self.setup, 24, seed=seed or 0)
         self.steps = 0
+        self._finished: set[str] = set()  # terminated or truncated: never an agent again
         live = self._live()
         self.agents = list(live)
         self._modules = {n: o.modules for n, o in live.items()}
@@ -138,7 +139,8 @@ class ColonyEnv(ParallelEnv):
         live = self._live()
         everyone = scene.everyone
         rewards, terminations, truncations, observations, infos = {}, {}, {}, {}, {}
-        for name in before | set(live):
+        # Organisms a truncation ended stay unfinished in the scene; they are not agents.
+        for name in before | (set(live) - self._finished):
             organism = everyone[name]
             gained = organism.modules - self._modules.get(name, organism.modules)
             split = name in before and name not in live and organism not in scene.organisms
@@ -154,6 +156,7 @@ class ColonyEnv(ParallelEnv):
         if scene.rules.failure:
             truncations = {n: True for n in observations}
         self.agents = [n for n in observations if not (terminations[n] or truncations[n])]
+        self._finished |= set(observations) - set(self.agents)
         return observations, rewards, terminations, truncations, infos
 
     def close(self) -> None:
