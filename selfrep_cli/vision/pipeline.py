@@ -69,10 +69,9 @@ def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
     """Segment one image and describe the nearest object of its largest region."""
     grey = greyscale(rgb)
     region = largest_region(segment(grey, threshold))
-    if region is not None:
-        region = nearest_object(region, camera)
     if region is None:
         return View(EMPTY.copy(), None, None, 0.0)
+    region = nearest_object(region, camera)
     feats = region_features(region, grey)
     return View(
         feats.vector, region, camera.bearing_of_column(feats.centroid_column), feats.area_share
