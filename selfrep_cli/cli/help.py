@@ -135,8 +135,8 @@ classify.
 
 Renders scenes of a spare module, distractors and nothing from the head camera,
 segments them (grey, smoothed histogram, threshold, largest region, its nearest object),
-describes the region (compactness, central, normalised and Hu moments) and fits a Gaussian Bayes
-classifier. Writes classifier.json, figures/confusion.png, figures/samples.png,
+describes the region (compactness, central, normalised and Hu moments) and fits a
+Gaussian Bayes classifier. Writes classifier.json, figures/confusion.png, figures/samples.png,
 summary.json (held-out accuracy, bearing error) and log.mcap.
 
   selfrep train-vision

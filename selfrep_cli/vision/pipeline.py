@@ -32,6 +32,12 @@ class View:
 REGION_RULE = "largest region, its nearest object"
 
 
+def rows_below_horizon(row, camera: CameraSpec):
+    """How far below a level camera's horizon an image row (or rows) lies, in pixels: the
+    floor seen there is at depth f·h / this (`floor_width`)."""
+    return row + 0.5 - camera.height / 2
+
+
 def nearest_object(region: np.ndarray, camera: CameraSpec, depth_ratio: float = 2.0) -> np.ndarray:
     """The columns of a region that belong to its nearest object on the floor.
 
@@ -47,7 +53,7 @@ def nearest_object(region: np.ndarray, camera: CameraSpec, depth_ratio: float = 
     if len(cols) < 2:
         return region
     lowest = region.shape[0] - 1 - np.argmax(region[::-1, :], axis=0)  # empty columns: unused
-    below = lowest + 0.5 - camera.height / 2
+    below = rows_below_horizon(lowest, camera)
     nearest = int(cols[np.argmax(below[cols])])
     if below[nearest] <= 0:
         return region
@@ -92,7 +98,7 @@ def floor_width(
     cols = np.flatnonzero(region.any(axis=0))
     if rows[-1] >= camera.height - 1 or cols[0] == 0 or cols[-1] >= camera.width - 1:
         return None
-    below = rows[-1] + 0.5 - camera.height / 2
+    below = rows_below_horizon(rows[-1], camera)
     if below < min_rows:
         return None
     return float((cols[-1] - cols[0] + 1) * lens_height / below)

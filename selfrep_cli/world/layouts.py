@@ -41,10 +41,9 @@ def modules_needed(generations: int) -> int:
 @dataclass(frozen=True)
 class LayoutRule:
     kind: Layout = Layout.list
-    # Four modules a dispenser at three times the need: as many dispensers, in the same
-    # places, as two at one and a half times, but the dispenser an organism splits beside
-    # seldom runs dry. Scans walk arcs a metre wide, and an organism born where the
-    # stock was spent scanned its way out of sight of any (docs/physics.md).
+    # Stock enough that the dispenser an organism splits beside seldom runs dry: scans
+    # walk arcs a metre wide, out of sight of the next one (docs/physics.md, "Where the
+    # modules are").
     stock: int = 4  # modules per dispenser
     spacing: float = 1.2  # m between neighbouring dispensers
     clear_radius: float = 0.5  # m around the start with no dispenser
