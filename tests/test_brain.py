@@ -114,6 +114,26 @@ def test_a_composed_brain_is_its_sub_networks_side_by_side():
     )
 
 
+def test_composition_shares_a_sub_network_between_bodies_and_retraining_does_not():
+    from selfrep_cli.brain.compose import Growth
+    from selfrep_cli.brain.library import bodies_using, check_evolved_for
+
+    assert bodies_using(Growth.compose, "anticlockwise-3", 4) == (4, 6)
+    assert bodies_using(Growth.compose, "forward-2", 4) == (3, 5, 6)
+    assert bodies_using(Growth.retrain, "anticlockwise-3", 4) == (4,)
+    assert bodies_using(Growth.retrain, "forward-5", 4) == (6,)
+    assert bodies_using(Growth.compose, "anticlockwise-3", 1) == (4,)  # no 6-module stage
+    # A turn evolved on the 4-module body alone may turn it, but not composition's 6 too.
+    signal = wave_to_dict(WaveSpec(servos=3, lag=0))
+    scaling = MinMaxScaling(lo=-0.4 * np.ones(3), hi=0.4 * np.ones(3))
+    model = FocusedTDNN(FtdnnTopology(servos=3)).double()
+    turn = Genome.from_model(model, scaling, 0.5, signal, {"evolved_on_bodies": [4]})
+    check_evolved_for({"anticlockwise-3": turn}, Growth.retrain, 4)
+    check_evolved_for({"anticlockwise-3": turn}, Growth.compose, 1)
+    with pytest.raises(UserError, match=r"evolved on 4 modules.*drives 4 and 6 modules"):
+        check_evolved_for({"anticlockwise-3": turn}, Growth.compose, 4)
+
+
 def test_the_mirrored_genome_is_the_exact_mirror_image():
     torch.manual_seed(1)
     wave = WaveSpec(servos=3, lag=0, pulse_servos=(0,), pulse_level=-0.3)

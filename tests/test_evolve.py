@@ -392,3 +392,33 @@ def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_pa
     )
     assert code in (0, 1), err
     assert "scan_360_s" in summary(tmp_path / "r")["stage_rollouts"][0]
+
+
+def test_a_retrained_library_evolves_one_network_per_stage_body(selfrep, tmp_path):
+    out = tmp_path / "library"
+    code, _, err = selfrep(
+        "evolve", "--library", "debug=evolve_library", "brain.growth=retrain", "--out", str(out)
+    )
+    assert code == 0, err
+    s = summary(out)
+    assert s["growth"] == "retrain"
+    names = {f"{b}-{n}" for b in ("forward", "anticlockwise") for n in (2, 3, 4, 5)}
+    assert {p.stem for p in (out / "library").glob("*.json")} == names
+    for name in names:
+        genome = load_genome(out / "library" / f"{name}.json")
+        assert genome.training["evolved_on_bodies"] == [int(name.rsplit("-", 1)[1]) + 1]
+    # Composition would turn the 6-module chain with a turn evolved on 4 modules alone.
+    args = ["replicate", "sensing=oracle", "--genomes", str(out / "library")]
+    code, _, err = selfrep(*args, "--out", str(tmp_path / "c"))
+    assert code == 2 and "brain.growth=retrain" in err and "Traceback" not in err, err
+    code, _, err = selfrep(
+        *args,
+        "--stages",
+        "1",
+        "brain.growth=retrain",
+        "replication.stage_budget_s=5",
+        "--out",
+        str(tmp_path / "r"),
+    )
+    assert code in (0, 1), err
+    assert summary(tmp_path / "r")["growth"] == "retrain"

@@ -53,6 +53,37 @@ def subnet_names(growth: Growth, stages: int) -> list[str]:
     return sorted({name for n in servos for name in library.needs(n)})
 
 
+def bodies_using(growth: Growth, name: str, stages: int) -> tuple[int, ...]:
+    """The stage bodies (modules) whose brains run the sub-network `name`: under
+    composition one sub-network drives several (anticlockwise-3 turns 4 and 6 modules),
+    under retraining each body has its own."""
+    library = GenomeLibrary(growth, {})
+    top = min(MAX_SERVOS, 2 + stages)
+    return tuple(n + 1 for n in range(2, top + 1) if name in library.needs(n))
+
+
+def check_evolved_for(genomes: dict[str, Genome], growth: Growth, stages: int) -> None:
+    """Refuse a given sub-network evolved on fewer bodies than this run drives with it: an
+    `evolve --library brain.growth=retrain` turn was scored on one body and would turn
+    others it never met."""
+    for name, genome in genomes.items():
+        evolved_on = genome.training.get("evolved_on_bodies")
+        if evolved_on is None:
+            continue
+        driven = bodies_using(growth, name, stages)
+        if not set(driven) <= set(evolved_on):
+            raise UserError(
+                f"--genomes: {name} was evolved on {_modules(evolved_on)}, but growth="
+                f"{growth.value} drives {_modules(driven)} with it; run with the growth it "
+                f"was evolved for (brain.growth=retrain for a library of one sub-network per "
+                f"stage body)"
+            )
+
+
+def _modules(bodies) -> str:
+    return " and ".join(str(b) for b in bodies) + " modules"
+
+
 def subnet_recipe(base: GenomeRecipe, name: str, turn: TurnSettings) -> GenomeRecipe:
     """The training set-up of one sub-network: the configured wave, for its servos."""
     behaviour, servos = name.rsplit("-", 1)
@@ -128,6 +159,7 @@ def plan_library(
     growths = {growth, Growth.compose}
     names = sorted({n for g in growths for n in subnet_names(g, stages)})
     given = load_subnets(given_dir, names, delays, base.made_for or {}) if given_dir else {}
+    check_evolved_for(given, growth, stages)
     recipes = {n: subnet_recipe(base, n, turn) for n in names if n not in given}
     periods = {fundamental_period(r.wave) for r in recipes.values()}
     periods |= {g.period_ticks() for g in given.values()}

@@ -168,8 +168,8 @@ COMMANDS = (
                 "library",
                 "--library",
                 bool,
-                "Evolve replication's sub-networks instead, each on the stage bodies it drives; "
-                "writes library/ for replicate --genomes.",
+                "Evolve replication's sub-networks instead, each on the stage bodies it drives "
+                "(brain.growth=retrain: one per body); writes library/ for replicate --genomes.",
             ),
             Option(
                 "genomes",

@@ -181,6 +181,14 @@ class EvolveConfig(RolloutConfig):
 
 
 @dataclass
+class ReplicateBrainConfig(BrainConfig):
+    """A replication's brains, and how its bodies get theirs: composed (eq. 4.2) or one
+    network per stage body."""
+
+    growth: Growth = Growth.compose
+
+
+@dataclass
 class EvolveLibraryConfig(PhysicsConfig):
     """The sub-networks a replication composes, each evolved on its stage bodies: the
     body, world and controller they drive, how the starting ones are trained (or
@@ -189,14 +197,9 @@ class EvolveLibraryConfig(PhysicsConfig):
     genomes: str | None = None
     iterations: int = 100
     turn: TurnConfig = field(default_factory=TurnConfig)
-    brain: BrainConfig = field(default_factory=BrainConfig)
+    brain: ReplicateBrainConfig = field(default_factory=ReplicateBrainConfig)
     evolve: EvolveStrategyConfig = field(default_factory=EvolveStrategyConfig)
     fitness: FitnessConfig = field(default_factory=FitnessConfig)
-
-
-@dataclass
-class ReplicateBrainConfig(BrainConfig):
-    growth: Growth = Growth.compose
 
 
 @dataclass

@@ -1,11 +1,12 @@
 """Evolving replication's genome library: each sub-network scored on the stage bodies that
-eq. 4.2 composes it into.
+run it.
 
-The library (brain/library.py) holds forward-2, forward-3, anticlockwise-2 and
-anticlockwise-3; clockwise is the mirror of anticlockwise. A body of N servos runs
-`plan_parts(N)` of them: 3 modules forward-2, 4 forward-3, 5 two forward-2, 6 forward-3
-and forward-2; a turn puts the turning sub-network at the head. So a candidate for one
-sub-network is scored on every stage body it appears in, the others held as they are:
+Under composition (eq. 4.2, brain/library.py) the library holds forward-2, forward-3,
+anticlockwise-2 and anticlockwise-3; clockwise is the mirror of anticlockwise. A body of N
+servos runs `plan_parts(N)` of them: 3 modules forward-2, 4 forward-3, 5 two forward-2, 6
+forward-3 and forward-2; a turn puts the turning sub-network at the head. So a candidate
+for one sub-network is scored on every stage body it appears in, the others held as they
+are:
 
     forward-2        walks of 3, 5 and 6 modules
     forward-3        walks of 4 and 6 modules
@@ -14,7 +15,10 @@ sub-network is scored on every stage body it appears in, the others held as they
 
 and its score is its worst body's: a walk's fitness as a share of the trained library's on
 that body (so a 3-module walk counts as much as a 6-module one), a turn's fitness as it is.
-They are evolved in that order, so the turns are scored with the evolved walks behind them.
+Under retraining (`brain.growth=retrain`) every stage body has its own forward-N and
+anticlockwise-N, each scored on its body alone, so no body's turn is traded for another's.
+The walks are evolved first, so that composed turns are scored with the evolved walks
+behind them.
 """
 
 from __future__ import annotations
@@ -25,17 +29,19 @@ import numpy as np
 
 from selfrep_cli.behaviour import RolloutSpec, rollout
 from selfrep_cli.brain import Genome, GenomeLibrary
+from selfrep_cli.brain.compose import Growth
+from selfrep_cli.brain.library import bodies_using, subnet_names
 from selfrep_cli.evolution.backends import Evaluation
 from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.world import World
 
-# The order of evolution, and the stage bodies (modules) each sub-network is scored on.
-BODIES = {
-    "forward-2": (3, 5, 6),
-    "forward-3": (4, 6),
-    "anticlockwise-2": (3, 5),
-    "anticlockwise-3": (4, 6),
-}
+
+def evolution_order(growth: Growth, stages: int) -> dict[str, tuple[int, ...]]:
+    """The sub-networks in the order they are evolved, walks first, each with the stage
+    bodies (modules) it is scored on."""
+    names = subnet_names(growth, stages)
+    ordered = sorted(names, key=lambda n: (not n.startswith("forward"), n))
+    return {n: bodies_using(growth, n, stages) for n in ordered}
 
 
 @dataclass(frozen=True)

@@ -1,9 +1,10 @@
 """`selfrep evolve --library`: replication's sub-networks, each evolved on the stage bodies
-eq. 4.2 composes it into (evolution/library.py), written as one directory that
-`selfrep replicate --genomes DIR` reads.
+that run it (eq. 4.2's composition, or one network per body with `brain.growth=retrain`:
+evolution/library.py), written as one directory that `selfrep replicate --genomes DIR`
+reads.
 
 It trains the starting sub-networks as replicate trains them (or takes `--genomes DIR`),
-measures every stage body (3 to 6 modules) walking and turning with them, evolves the four
+measures every stage body (3 to 6 modules) walking and turning with them, evolves the
 sub-networks in turn, each candidate scored on its bodies by its worst, and measures every
 stage body again with the evolved library.
 """
@@ -33,7 +34,7 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.checkpoint import fresh_state
 from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
-from selfrep_cli.evolution.library import BODIES, SubnetTask, Trial
+from selfrep_cli.evolution.library import SubnetTask, Trial, evolution_order
 from selfrep_cli.evolution.loop import evolve
 from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.evolution.strategy import CmaStrategy
@@ -45,6 +46,7 @@ from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.world import World
 
 COMMAND = "evolve-library"
+STAGES = 4
 STAGE_BODIES = (3, 4, 5, 6)
 
 
@@ -56,6 +58,8 @@ class LibraryParts:
     settings: EvolveSettings
     fitness: FitnessSettings
     tick_steps: int
+    growth: Growth
+    order: dict[str, tuple[int, ...]]  # sub-network → the stage bodies it is scored on
 
 
 def parse_library(cfg: DictConfig) -> LibraryParts:
@@ -77,8 +81,10 @@ def parse_library(cfg: DictConfig) -> LibraryParts:
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
-    given, recipes = plan_library(base, turn, Growth.compose, 4, cfg.genomes, cfg.brain.delays)
-    return LibraryParts(cfg, given, recipes, settings, fitness, tick_steps)
+    growth = Growth(cfg.brain.growth)
+    given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
+    order = evolution_order(growth, STAGES)
+    return LibraryParts(cfg, given, recipes, settings, fitness, tick_steps, growth, order)
 
 
 def _trial(parts: LibraryParts, modules: int, behaviour: str, baseline: float) -> Trial:
@@ -138,7 +144,7 @@ def _evolve_one(
     baseline = {r["modules"]: r["forward_per_100_iterations_m"] for r in before}
     trials = tuple(
         _trial(parts, m, behaviour, baseline[m] if behaviour == "forward" else 1.0)
-        for m in BODIES[name]
+        for m in parts.order[name]
     )
     task = SubnetTask(name, library, trials, fitnesses)
     start = task.start
@@ -150,7 +156,7 @@ def _evolve_one(
     evolve(state, task, parts.settings, folder, lambda r: log.log(topic, EvolveGeneration(**r), 0))
     training = {
         **start.training,
-        "evolved_on_bodies": list(BODIES[name]),
+        "evolved_on_bodies": list(parts.order[name]),
         "fitness": state.best.fitness,
     }
     return start.with_flat_weights(state.best.weights, training)
@@ -165,14 +171,14 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log:
         cache = Path(cfg.cache_dir) if cfg.cache_dir else None
         trained, attempts, sources = train_subnets(parts.recipes, cfg.genome_attempts, cache)
-        start = GenomeLibrary(Growth.compose, {**parts.given, **trained})
+        start = GenomeLibrary(parts.growth, {**parts.given, **trained})
         timing["training_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
         before = measure_stages(parts, start)
         library = start
-        for name in BODIES:
+        for name in parts.order:
             evolved = _evolve_one(parts, name, library, before, run_dir, log)
-            library = GenomeLibrary(Growth.compose, {**library.genomes, name: evolved})
+            library = GenomeLibrary(parts.growth, {**library.genomes, name: evolved})
         after = measure_stages(parts, library)
         timing["evolution_s"] = time.perf_counter() - clock
     folder = run_dir / "library"
@@ -198,6 +204,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     summary = {
         "command": COMMAND,
         "library": str(folder),
+        "growth": parts.growth.value,
         "stages": stages,
         "goal": goal,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
@@ -225,6 +232,7 @@ def _report(summary: dict[str, Any]) -> None:
     console.print(
         f"goal: {summary['goal']['goal']}: {'met' if summary['goal']['met'] else 'not met'}"
     )
+    growth = "" if summary["growth"] == "compose" else f" brain.growth={summary['growth']}"
     console.print(
-        f"library: {summary['library']} (selfrep replicate --genomes {summary['library']})"
+        f"library: {summary['library']} (selfrep replicate --genomes {summary['library']}{growth})"
     )
