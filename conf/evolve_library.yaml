@@ -23,9 +23,20 @@ signal:
   lag: 0
   noise: 0.02
 
-# Each of the four sub-networks is scored on two or three stage bodies per candidate, so
-# the budget per sub-network is smaller than a single evolve's (docs/evolution.md).
+# One network per stage body (brain.growth=retrain), so no body's turn is traded for
+# another's; brain.growth=compose evolves eq. 4.2's four shared sub-networks instead.
+brain:
+  growth: retrain
+
+# The turns are what replication needs (a scan on the spot); the walks stay as trained
+# unless behaviours lists forward too. A turn is scored θ / (1 + 20·travel) in both phases
+# (fitness kind spin), from σ0 = 0.2; docs/evolution.md says how these were chosen.
+behaviours: [anticlockwise]
+turn_fitness:
+  kind: spin
+  refine_kind: spin
 evolve:
-  generations: 10
-  restarts: 2
-  refine_generations: 10
+  sigma0: 0.2
+  generations: 30
+  restarts: 3
+  refine_generations: 20

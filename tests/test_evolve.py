@@ -363,7 +363,15 @@ def test_a_checkpoint_is_data_and_names_no_code_but_pycmas(selfrep, serial_run, 
 
 def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_path):
     out = tmp_path / "library"
-    code, _, err = selfrep("evolve", "--library", "debug=evolve_library", "--out", str(out))
+    code, _, err = selfrep(
+        "evolve",
+        "--library",
+        "debug=evolve_library",
+        "brain.growth=compose",
+        "behaviours=[forward,anticlockwise]",
+        "--out",
+        str(out),
+    )
     assert code == 0, err
     s = summary(out)
     assert [row["modules"] for row in s["stages"]] == [3, 4, 5, 6]
@@ -386,6 +394,7 @@ def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_pa
         "sensing=oracle",
         "--genomes",
         str(out / "library"),
+        "brain.growth=compose",
         "replication.stage_budget_s=5",
         "--out",
         str(tmp_path / "r"),
@@ -394,11 +403,11 @@ def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_pa
     assert "scan_360_s" in summary(tmp_path / "r")["stage_rollouts"][0]
 
 
-def test_a_retrained_library_evolves_one_network_per_stage_body(selfrep, tmp_path):
+def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
+    """The default library: one network per stage body, the turns evolved, the walks kept
+    as trained."""
     out = tmp_path / "library"
-    code, _, err = selfrep(
-        "evolve", "--library", "debug=evolve_library", "brain.growth=retrain", "--out", str(out)
-    )
+    code, _, err = selfrep("evolve", "--library", "debug=evolve_library", "--out", str(out))
     assert code == 0, err
     s = summary(out)
     assert s["growth"] == "retrain"
@@ -406,10 +415,15 @@ def test_a_retrained_library_evolves_one_network_per_stage_body(selfrep, tmp_pat
     assert {p.stem for p in (out / "library").glob("*.json")} == names
     for name in names:
         genome = load_genome(out / "library" / f"{name}.json")
-        assert genome.training["evolved_on_bodies"] == [int(name.rsplit("-", 1)[1]) + 1]
+        evolved = [int(name.rsplit("-", 1)[1]) + 1] if name.startswith("anti") else None
+        assert genome.training.get("evolved_on_bodies") == evolved, name
+    counts = topic_counts(out / "log.mcap")
+    assert {t for t in counts if t.startswith("/evolve/")} == {
+        f"/evolve/anticlockwise-{n}/generation" for n in (2, 3, 4, 5)
+    }
     # Composition would turn the 6-module chain with a turn evolved on 4 modules alone.
     args = ["replicate", "sensing=oracle", "--genomes", str(out / "library")]
-    code, _, err = selfrep(*args, "--out", str(tmp_path / "c"))
+    code, _, err = selfrep(*args, "brain.growth=compose", "--out", str(tmp_path / "c"))
     assert code == 2 and "brain.growth=retrain" in err and "Traceback" not in err, err
     code, _, err = selfrep(
         *args,
@@ -422,3 +436,15 @@ def test_a_retrained_library_evolves_one_network_per_stage_body(selfrep, tmp_pat
     )
     assert code in (0, 1), err
     assert summary(tmp_path / "r")["growth"] == "retrain"
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["behaviours=[backward]"], "behaviours must list forward and/or anticlockwise"),
+        (["turn_fitness.kind=stride"], "fitness.kind=stride scores walks"),
+    ],
+)
+def test_bad_library_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
+    code, _, err = selfrep("evolve", "--library", *args, "--out", str(tmp_path / "x"))
+    assert code == 2 and message in err and "Traceback" not in err, err

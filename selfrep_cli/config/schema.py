@@ -190,16 +190,19 @@ class ReplicateBrainConfig(BrainConfig):
 
 @dataclass
 class EvolveLibraryConfig(PhysicsConfig):
-    """The sub-networks a replication composes, each evolved on its stage bodies: the
-    body, world and controller they drive, how the starting ones are trained (or
-    `genomes`: a directory of them), the rollout length, the strategy and the fitness."""
+    """The sub-networks a replication runs, each evolved on its stage bodies: the body,
+    world and controller they drive, how the starting ones are trained (or `genomes`: a
+    directory of them), which behaviours are evolved (the rest kept as trained), the
+    rollout length, the strategy, and the fitness of the walks and of the turns."""
 
     genomes: str | None = None
+    behaviours: list[str] = field(default_factory=lambda: ["forward", "anticlockwise"])
     iterations: int = 100
     turn: TurnConfig = field(default_factory=TurnConfig)
     brain: ReplicateBrainConfig = field(default_factory=ReplicateBrainConfig)
     evolve: EvolveStrategyConfig = field(default_factory=EvolveStrategyConfig)
     fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    turn_fitness: FitnessConfig = field(default_factory=FitnessConfig)
 
 
 @dataclass

@@ -97,7 +97,7 @@ class Fitness:
         if kind in TURNS and not turning:
             raise UserError(f"fitness.kind={kind} scores turns; behaviour {behaviour} walks")
         if kind in ("signed", "stride") and turning:
-            raise UserError(f"fitness.kind=signed scores walks; behaviour {behaviour} turns")
+            raise UserError(f"fitness.kind={kind} scores walks; behaviour {behaviour} turns")
         beta = DEFAULT_BETA[kind] if beta is None else beta
         if not math.isfinite(alpha) or alpha <= 0:
             raise UserError(f"fitness.alpha must be a positive number, got {alpha}")

@@ -56,7 +56,8 @@ class LibraryParts:
     given: dict[str, Genome]
     recipes: dict[str, GenomeRecipe]
     settings: EvolveSettings
-    fitness: FitnessSettings
+    fitness: FitnessSettings  # the walks'
+    turn_fitness: FitnessSettings  # the turns'
     tick_steps: int
     growth: Growth
     order: dict[str, tuple[int, ...]]  # sub-network → the stage bodies it is scored on
@@ -76,15 +77,30 @@ def parse_library(cfg: DictConfig) -> LibraryParts:
     settings = from_config(EvolveSettings, cfg.evolve)
     settings.validate()
     fitness = from_config(FitnessSettings, cfg.fitness)
-    for behaviour in ("forward", "anticlockwise"):  # refuses a kind that cannot score one
-        Fitness.for_behaviour(fitness.kind, behaviour, fitness.alpha, fitness.beta)
+    turn_fitness = from_config(FitnessSettings, cfg.turn_fitness)
+    for behaviour, f in (("forward", fitness), ("anticlockwise", turn_fitness)):
+        for refining in (False, True):  # refuses a kind that cannot score the behaviour
+            kind, beta = (f.refine_kind, f.refine_beta) if refining else (f.kind, f.beta)
+            Fitness.for_behaviour(kind, behaviour, f.alpha, beta, refining)
+    behaviours = list(cfg.behaviours)
+    if not behaviours or not set(behaviours) <= {"forward", "anticlockwise"}:
+        raise UserError(
+            f"behaviours must list forward and/or anticlockwise (clockwise is the mirror), "
+            f"got {behaviours}"
+        )
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
     growth = Growth(cfg.brain.growth)
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
-    order = evolution_order(growth, STAGES)
-    return LibraryParts(cfg, given, recipes, settings, fitness, tick_steps, growth, order)
+    order = {
+        name: bodies
+        for name, bodies in evolution_order(growth, STAGES).items()
+        if name.rsplit("-", 1)[0] in behaviours
+    }
+    return LibraryParts(
+        cfg, given, recipes, settings, fitness, turn_fitness, tick_steps, growth, order
+    )
 
 
 def _trial(parts: LibraryParts, modules: int, behaviour: str, baseline: float) -> Trial:
@@ -135,8 +151,9 @@ def measure_stages(parts: LibraryParts, library: GenomeLibrary) -> list[dict[str
 def _evolve_one(
     parts: LibraryParts, name: str, library: GenomeLibrary, before: list[dict], run_dir: Path, log
 ) -> Genome:
-    cfg, f = parts.cfg, parts.fitness
+    cfg = parts.cfg
     behaviour = "forward" if name.startswith("forward") else "anticlockwise"
+    f = parts.fitness if behaviour == "forward" else parts.turn_fitness
     fitnesses = (
         Fitness.for_behaviour(f.kind, behaviour, f.alpha, f.beta),
         Fitness.for_behaviour(f.refine_kind, behaviour, f.alpha, f.refine_beta, True),
