@@ -88,10 +88,10 @@ reproduce-figures: setup
 	@# A replication that runs out of time exits 1 with its report; it is a result, so its
 	@# sweep runs the other seeds, the reproduction goes on, and evaluate counts it.
 	-$(SELFREP) replicate -m experiment=replication $(PARALLEL) --out $(REPRO)/runs/replicate
-	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library $(PARALLEL) --out $(REPRO)/runs/replicate-evolved
+	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library brain.growth=retrain $(PARALLEL) --out $(REPRO)/runs/replicate-evolved
 	-$(SELFREP) replicate -m experiment=replication generations=2 $(PARALLEL) --out $(REPRO)/runs/replicate-generations
-	-$(SELFREP) replicate -m experiment=colony $(PARALLEL) --out $(REPRO)/runs/colony
-	-$(SELFREP) replicate --stages 4 brain.growth=retrain --out $(REPRO)/runs/replicate-retrain
+	-$(SELFREP) replicate -m experiment=colony --genomes $(REPRO)/runs/library/library $(PARALLEL) --out $(REPRO)/runs/colony
+	-$(SELFREP) replicate --stages 4 genomes=null --out $(REPRO)/runs/replicate-retrain
 	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) results=docs/results.md
 	@echo "reproduction report: $(REPRO)/REPRODUCTION.md (and docs/results.md)"
 

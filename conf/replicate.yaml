@@ -25,13 +25,19 @@ stages: 4
 generations: 1
 sensing: camera
 classifier: null
-genomes: null
+# The organism's networks: `evolved` is the library shipped in selfrep_cli/genomes/evolved/
+# (one network per stage body, its turns evolved on the spot by `selfrep evolve --library`),
+# null trains them for this run (cached per configuration), or a directory (--genomes DIR).
+genomes: evolved
 
+# retrain: one network per stage body (the shipped library's); compose: eq. 4.2's 2- and
+# 3-servo sub-networks shared between bodies (experiment=replication, the thesis's figure).
 brain:
-  growth: compose
+  growth: retrain
 
-# The sub-networks are trained as manoeuvre trains its genomes: in phase (the dispatch makes
-# the travelling wave), with bounded noise that keeps them on their cycle closed loop.
+# Networks trained here (genomes=null, or missing from a directory) are trained as manoeuvre
+# trains its genomes: in phase (the dispatch makes the travelling wave), with bounded noise
+# that keeps them on their cycle closed loop.
 signal:
   name: subnet
   lag: 0

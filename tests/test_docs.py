@@ -15,6 +15,7 @@ GENERATED = [
     "bench/RESULTS.md",
     "bench/EVOLVE_CHOICE.md",
     "bench/SIBLING_EYE.md",
+    "selfrep_cli/genomes/evolved/stages.md",
 ]
 HAND_WRITTEN = ["README.md", *sorted(str(p.relative_to(ROOT)) for p in ROOT.glob("docs/*.md"))]
 UNIT = r"(?:\s?(?:%|×|°|px|Hz|rad|cm|mm|m/s|m\b|s\b|kg|GB|MB))"

@@ -411,6 +411,9 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     assert code == 0, err
     s = summary(out)
     assert s["growth"] == "retrain"
+    table = (out / "stages.md").read_text().splitlines()
+    rows = [line.split("|")[1].strip() for line in table if line.startswith("| ") and "→" in line]
+    assert rows == ["3", "4", "5", "6"]
     names = {f"{b}-{n}" for b in ("forward", "anticlockwise") for n in (2, 3, 4, 5)}
     assert {p.stem for p in (out / "library").glob("*.json")} == names
     for name in names:

@@ -33,8 +33,21 @@ def oracle_run(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def genomes(oracle_run: Path) -> Path:
-    """The sub-networks the oracle run trained, for the shorter runs below."""
+    """The networks the oracle run drove its organisms with (the shipped evolved library),
+    for the shorter runs below."""
     return oracle_run / "organisms" / "o1" / "subnets"
+
+
+@pytest.fixture(scope="module")
+def composed_genomes(tmp_path_factory) -> Path:
+    """eq. 4.2's four sub-networks, trained (as experiment=replication runs): gaits that
+    turn on arcs, which the homing rules below were made for."""
+    from selfrep_cli.cli.app import main
+
+    out = tmp_path_factory.mktemp("replicate") / "composed"
+    args = ["--stages", "1", "sensing=oracle", "brain.growth=compose", "genomes=null"]
+    assert main(["replicate", *args, "replication.stage_budget_s=1", "--out", str(out)]) in (0, 1)
+    return out / "organisms" / "o1" / "subnets"
 
 
 def test_four_stages_end_in_two_three_module_copies_with_identical_genomes(oracle_run):
@@ -513,12 +526,12 @@ def _docked(events: list[dict]) -> list[str]:
     return [e["spare"] for e in events if e["event"] == "docked"]
 
 
-def test_homing_keeps_to_the_near_module_when_a_far_one_shows_between_looks(genomes):
+def test_homing_keeps_to_the_near_module_when_a_far_one_shows_between_looks(composed_genomes):
     """The head swings with the gait: a module 0.4 m away and 25° to the left drops out
     of view at every other look, and a far one 20° to the right shows instead. Steering
     to whichever is in view left a 5-module organism turning on the spot (seed 2 of two
     generations, 700 s); keeping to the nearer docks it."""
-    spares = [(0.4, 25.0), (2.0, -20.0)]
+    spares, genomes = [(0.4, 25.0), (2.0, -20.0)], composed_genomes
     assert _docked(_home_in(genomes, spares)) == ["spare-0-1"]
     # Without it (and without the jump rule, which also keeps to the target here).
     assert _docked(_home_in(genomes, spares, farther_share=0.0, jump_deg=0.0)) == []
@@ -526,12 +539,12 @@ def test_homing_keeps_to_the_near_module_when_a_far_one_shows_between_looks(geno
     assert _docked(_home_in(genomes, spares, farther_share=0.0)) == ["spare-0-1"]
 
 
-def test_a_module_near_and_to_the_side_is_reached_by_backing_off(genomes):
+def test_a_module_near_and_to_the_side_is_reached_by_backing_off(composed_genomes):
     """0.5 m away and 28° off, inside the arc a 5-module body turns on: it backs off until
     the module is ahead, then docks; without backing off it walks past and is lost."""
     spares = [(0.5, 28.0)]
-    assert _docked(_home_in(genomes, spares)) == ["spare-0-1"]
-    assert _docked(_home_in(genomes, spares, back_off=False)) == []
+    assert _docked(_home_in(composed_genomes, spares)) == ["spare-0-1"]
+    assert _docked(_home_in(composed_genomes, spares, back_off=False)) == []
 
 
 def test_a_sibling_taken_for_a_module_is_not_agreement_though_a_module_is_in_view():

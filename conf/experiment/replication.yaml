@@ -5,6 +5,10 @@
 defaults:
   - override /factory: thesis
 stages: 4
+# eq. 4.2 as the thesis writes it: sub-networks composed, trained for each run.
+brain:
+  growth: compose
+genomes: null
 hydra:
   sweeper:
     params:

@@ -19,6 +19,10 @@ from selfrep_cli.errors import UserError
 from selfrep_cli.signals import fundamental_period, wave_from_dict
 
 MAX_SERVOS = 5  # stage 4: six modules
+# `genomes=evolved`: the library shipped with the package, one network per stage body,
+# its turns evolved (`selfrep evolve --library` at its defaults; its summary.json beside).
+EVOLVED = "evolved"
+SHIPPED_LIBRARY = Path(__file__).resolve().parent.parent / "genomes" / "evolved"
 
 
 @dataclass(frozen=True)
@@ -158,8 +162,11 @@ def plan_library(
     rest. Retraining is compared with composition, so it needs composition's too."""
     growths = {growth, Growth.compose}
     names = sorted({n for g in growths for n in subnet_names(g, stages)})
-    given = load_subnets(given_dir, names, delays, base.made_for or {}) if given_dir else {}
-    check_evolved_for(given, growth, stages)
+    if str(given_dir) == EVOLVED:
+        given = _shipped(names, growth, stages, delays, base.made_for or {})
+    else:
+        given = load_subnets(given_dir, names, delays, base.made_for or {}) if given_dir else {}
+        check_evolved_for(given, growth, stages)
     recipes = {n: subnet_recipe(base, n, turn) for n in names if n not in given}
     periods = {fundamental_period(r.wave) for r in recipes.values()}
     periods |= {g.period_ticks() for g in given.values()}
@@ -169,6 +176,26 @@ def plan_library(
             f"trained on (signal.period): {sorted(periods)}; a composed brain needs one"
         )
     return given, recipes
+
+
+def _shipped(
+    names: list[str], growth: Growth, stages: int, delays: int, made_for: dict[str, Any]
+) -> dict[str, Genome]:
+    """The shipped library, or one line saying why this run cannot use it and what to do."""
+    if growth != Growth.retrain:
+        raise UserError(
+            f"genomes=evolved is the shipped library of one network per stage body "
+            f"(brain.growth=retrain); with brain.growth={growth.value} give genomes=null "
+            f"(trained for this run) or --genomes DIR"
+        )
+    try:
+        return load_subnets(SHIPPED_LIBRARY, names, delays, made_for)
+    except UserError as error:
+        raise UserError(
+            f"{error}; the shipped library (genomes=evolved) drives the default body only: "
+            f"give genomes=null to train the networks for this one, or --genomes DIR from "
+            f"`selfrep evolve --library` with the same settings"
+        ) from None
 
 
 def genome_libraries(

@@ -18,6 +18,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
+from selfrep_cli.analysis.library import library_table
 from selfrep_cli.behaviour import rollout, stage_spec
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
@@ -230,6 +231,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "run_directory": str(run_dir),
     }
     write_summary(run_dir, summary)
+    (run_dir / "stages.md").write_text(library_table(summary))
     _report(summary)
     return summary
 
