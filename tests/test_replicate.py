@@ -215,6 +215,9 @@ def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tm
         (["--generations", "0"], "--generations must be 1 to 6"),
         (["sensing=lidar"], "sensing: Invalid value 'lidar', expected one of [camera, oracle]"),
         (["brain.growth=graft"], "Invalid value 'graft', expected one of [compose, retrain]"),
+        (["brain.growth=compose"], "genomes=evolved is the shipped library of one network"),
+        (["brain.delays=3"], "the shipped library (genomes=evolved) is for the default body"),
+        (["body.module.length=0.12"], "give genomes=null to train the networks for this one"),
         (
             ["factory=thesis", "factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"],
             "the factory has no stock",

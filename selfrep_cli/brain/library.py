@@ -192,7 +192,7 @@ def _shipped(
         return load_subnets(SHIPPED_LIBRARY, names, delays, made_for)
     except UserError as error:
         raise UserError(
-            f"{error}; the shipped library (genomes=evolved) drives the default body only: "
+            f"{error}; the shipped library (genomes=evolved) is for the default body and brain: "
             f"give genomes=null to train the networks for this one, or --genomes DIR from "
             f"`selfrep evolve --library` with the same settings"
         ) from None

@@ -215,8 +215,9 @@ COMMANDS = (
                 "genomes",
                 "--genomes",
                 Path,
-                "A directory of sub-network genomes (forward-2.json, anticlockwise-3.json, "
-                "…); missing ones are trained.",
+                "A directory of networks (forward-2.json, anticlockwise-3.json, …; missing "
+                "ones are trained); default: the shipped evolved library (genomes=evolved), "
+                "genomes=null trains them all.",
                 "genomes",
             ),
             LIVE,
