@@ -1,6 +1,6 @@
 """What an evolved library shows: each stage body's walk and turn with the trained networks
-and with the evolved ones, as a Markdown table (`stages.md` beside the run's summary), so
-that prose can quote the numbers a run wrote."""
+and with the evolved ones, as a Markdown table (`stages.md` beside the run's summary, so
+that prose can quote the numbers a run wrote) and as the run's terminal report."""
 
 from __future__ import annotations
 
@@ -37,3 +37,24 @@ def library_table(summary: dict[str, Any]) -> str:
     goal = summary["goal"]
     lines += ["", f"Goal: {goal['goal']}: {'met' if goal['met'] else 'not met'}.", ""]
     return "\n".join(lines)
+
+
+def print_library_report(summary: dict[str, Any]) -> None:
+    from selfrep_cli.terminal import console
+
+    for s in summary["stages"]:
+        t, e = s["trained"], s["evolved"]
+        console.print(
+            f"{s['modules']} modules: forward {t['forward_per_100_iterations_m']:.3f} → "
+            f"{e['forward_per_100_iterations_m']:.3f} m, turn "
+            f"{t['turn_per_100_iterations_deg']:.0f} → {e['turn_per_100_iterations_deg']:.0f}° "
+            "per 100 iterations "
+            f"(travel {e['turn_com_travel_per_100_iterations_m']:.3f} m)"
+        )
+    console.print(
+        f"goal: {summary['goal']['goal']}: {'met' if summary['goal']['met'] else 'not met'}"
+    )
+    console.print(
+        f"library: {summary['library']} (selfrep replicate --genomes {summary['library']} "
+        f"brain.growth={summary['growth']})"
+    )

@@ -8,6 +8,7 @@ Names are `<behaviour>-<servos>`: `forward-2`, `forward-3`, `anticlockwise-2`,
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -84,7 +85,7 @@ def check_evolved_for(genomes: dict[str, Genome], growth: Growth, stages: int) -
             )
 
 
-def _modules(bodies) -> str:
+def _modules(bodies: Iterable[int]) -> str:
     return " and ".join(str(b) for b in bodies) + " modules"
 
 

@@ -18,7 +18,7 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from selfrep_cli.analysis.library import library_table
+from selfrep_cli.analysis.library import library_table, print_library_report
 from selfrep_cli.behaviour import rollout, stage_spec
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
@@ -232,26 +232,5 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     }
     write_summary(run_dir, summary)
     (run_dir / "stages.md").write_text(library_table(summary))
-    _report(summary)
+    print_library_report(summary)
     return summary
-
-
-def _report(summary: dict[str, Any]) -> None:
-    from selfrep_cli.terminal import console
-
-    for s in summary["stages"]:
-        t, e = s["trained"], s["evolved"]
-        console.print(
-            f"{s['modules']} modules: forward {t['forward_per_100_iterations_m']:.3f} → "
-            f"{e['forward_per_100_iterations_m']:.3f} m, turn "
-            f"{t['turn_per_100_iterations_deg']:.0f} → {e['turn_per_100_iterations_deg']:.0f}° "
-            "per 100 iterations "
-            f"(travel {e['turn_com_travel_per_100_iterations_m']:.3f} m)"
-        )
-    console.print(
-        f"goal: {summary['goal']['goal']}: {'met' if summary['goal']['met'] else 'not met'}"
-    )
-    growth = "" if summary["growth"] == "compose" else f" brain.growth={summary['growth']}"
-    console.print(
-        f"library: {summary['library']} (selfrep replicate --genomes {summary['library']}{growth})"
-    )
