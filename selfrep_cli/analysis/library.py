@@ -11,6 +11,19 @@ def _scan(seconds: float | None) -> str:
     return "never" if seconds is None else f"{seconds:.0f} s"
 
 
+def _cells(stage: dict[str, Any]) -> tuple[str, str, str, str]:
+    """A stage body's forward, turn, travel while turning and scan, trained → evolved."""
+    t, e = stage["trained"], stage["evolved"]
+    walk, turn = "forward_per_100_iterations_m", "turn_per_100_iterations_deg"
+    travel = "turn_com_travel_per_100_iterations_m"
+    return (
+        f"{t[walk]:.3f} → {e[walk]:.3f} m",
+        f"{t[turn]:.0f} → {e[turn]:.0f}°",
+        f"{100 * t[travel]:.1f} → {100 * e[travel]:.1f} cm",
+        f"{_scan(t['scan_360_s'])} → {_scan(e['scan_360_s'])}",
+    )
+
+
 def library_table(summary: dict[str, Any]) -> str:
     """Per stage body: forward per 100 iterations, turn per 100 iterations, the centre of
     mass's travel while turning, and the time a full 360° scan takes, trained → evolved."""
@@ -24,16 +37,7 @@ def library_table(summary: dict[str, Any]) -> str:
         "|---|---|---|---|---|",
     ]
     for stage in summary["stages"]:
-        t, e = stage["trained"], stage["evolved"]
-        walk = "forward_per_100_iterations_m"
-        lines.append(
-            f"| {stage['modules']} "
-            f"| {t[walk]:.3f} → {e[walk]:.3f} m "
-            f"| {t['turn_per_100_iterations_deg']:.0f} → {e['turn_per_100_iterations_deg']:.0f}° "
-            f"| {100 * t['turn_com_travel_per_100_iterations_m']:.1f} → "
-            f"{100 * e['turn_com_travel_per_100_iterations_m']:.1f} cm "
-            f"| {_scan(t['scan_360_s'])} → {_scan(e['scan_360_s'])} |"
-        )
+        lines.append(f"| {stage['modules']} | " + " | ".join(_cells(stage)) + " |")
     goal = summary["goal"]
     lines += ["", f"Goal: {goal['goal']}: {'met' if goal['met'] else 'not met'}.", ""]
     return "\n".join(lines)
@@ -42,14 +46,11 @@ def library_table(summary: dict[str, Any]) -> str:
 def print_library_report(summary: dict[str, Any]) -> None:
     from selfrep_cli.terminal import console
 
-    for s in summary["stages"]:
-        t, e = s["trained"], s["evolved"]
+    for stage in summary["stages"]:
+        walk, turn, travel, scan = _cells(stage)
         console.print(
-            f"{s['modules']} modules: forward {t['forward_per_100_iterations_m']:.3f} → "
-            f"{e['forward_per_100_iterations_m']:.3f} m, turn "
-            f"{t['turn_per_100_iterations_deg']:.0f} → {e['turn_per_100_iterations_deg']:.0f}° "
-            "per 100 iterations "
-            f"(travel {e['turn_com_travel_per_100_iterations_m']:.3f} m)"
+            f"{stage['modules']} modules: forward {walk}, turn {turn} per 100 iterations "
+            f"(travel {travel}), 360° scan {scan}"
         )
     console.print(
         f"goal: {summary['goal']['goal']}: {'met' if summary['goal']['met'] else 'not met'}"

@@ -46,12 +46,16 @@ class TurnSettings:
             )
 
 
+def _stage_servos(stages: int) -> range:
+    """The servo counts of the bodies that scan: a body of 2 + stages modules after its
+    last dock (5 servos at most: the sixth module is the one fission follows), and copies
+    after fission start again at 3 modules."""
+    return range(2, min(MAX_SERVOS, 2 + stages) + 1)
+
+
 def subnet_names(growth: Growth, stages: int) -> list[str]:
-    """Every network a run may need: a body of 2 + stages modules after its last dock (5
-    servos at most: the sixth module is the one fission follows), and copies after fission
-    start again at 3 modules."""
-    top = min(MAX_SERVOS, 2 + stages)
-    servos = range(2, top + 1)
+    """Every network a run may need (`_stage_servos`)."""
+    servos = _stage_servos(stages)
     if growth == Growth.retrain:
         return [f"{b}-{n}" for n in servos for b in ("forward", "anticlockwise")]
     library = GenomeLibrary(Growth.compose, {})
@@ -63,8 +67,7 @@ def bodies_using(growth: Growth, name: str, stages: int) -> tuple[int, ...]:
     composition one sub-network drives several (anticlockwise-3 turns 4 and 6 modules),
     under retraining each body has its own."""
     library = GenomeLibrary(growth, {})
-    top = min(MAX_SERVOS, 2 + stages)
-    return tuple(n + 1 for n in range(2, top + 1) if name in library.needs(n))
+    return tuple(n + 1 for n in _stage_servos(stages) if name in library.needs(n))
 
 
 def check_evolved_for(genomes: dict[str, Genome], growth: Growth, stages: int) -> None:

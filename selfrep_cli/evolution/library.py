@@ -36,10 +36,12 @@ from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.world import World
 
 
-def evolution_order(growth: Growth, stages: int) -> dict[str, tuple[int, ...]]:
-    """The sub-networks in the order they are evolved, walks first, each with the stage
-    bodies (modules) it is scored on."""
-    names = subnet_names(growth, stages)
+def evolution_order(
+    growth: Growth, stages: int, behaviours: list[str]
+) -> dict[str, tuple[int, ...]]:
+    """The sub-networks of `behaviours` in the order they are evolved, walks first, each
+    with the stage bodies (modules) it is scored on."""
+    names = [n for n in subnet_names(growth, stages) if n.rsplit("-", 1)[0] in behaviours]
     ordered = sorted(names, key=lambda n: (not n.startswith("forward"), n))
     return {n: bodies_using(growth, n, stages) for n in ordered}
 

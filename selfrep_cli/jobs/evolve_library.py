@@ -48,7 +48,7 @@ from selfrep_cli.world import World
 
 COMMAND = "evolve-library"
 STAGES = 4
-STAGE_BODIES = (3, 4, 5, 6)
+STAGE_BODIES = tuple(range(3, 3 + STAGES))  # 3 to 6 modules
 
 
 @dataclass(frozen=True)
@@ -94,11 +94,7 @@ def parse_library(cfg: DictConfig) -> LibraryParts:
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
     growth = Growth(cfg.brain.growth)
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
-    order = {
-        name: bodies
-        for name, bodies in evolution_order(growth, STAGES).items()
-        if name.rsplit("-", 1)[0] in behaviours
-    }
+    order = evolution_order(growth, STAGES, behaviours)
     return LibraryParts(
         cfg, given, recipes, settings, fitness, turn_fitness, tick_steps, growth, order
     )
