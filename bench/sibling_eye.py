@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import sys
+from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -26,7 +27,7 @@ from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.record.metadata import environment, git_revision
 from selfrep_cli.vision.camera import CameraSpec, render
 from selfrep_cli.vision.classifier import GaussianBayes
-from selfrep_cli.vision.pipeline import floor_width, look
+from selfrep_cli.vision.pipeline import look, width_rules_out
 from selfrep_cli.vision.scenes import CLASSES, SceneMaker
 
 HERE = Path(__file__).resolve().parent
@@ -69,7 +70,7 @@ def _organism_view(maker: SceneMaker, rng: np.random.Generator) -> tuple[np.ndar
 def _views(camera: CameraSpec) -> dict[str, list]:
     rng = np.random.default_rng(SEED)
     maker = SceneMaker(camera, rng, 0.1, 3.0, ModuleGene(), 1.1)
-    rows: dict[str, list] = {"features": [], "label": [], "distance": [], "too_wide": []}
+    rows: dict[str, list] = {"features": [], "label": [], "distance": [], "ruled_out": []}
     widest = WIDTH_MARGIN * math.hypot(ModuleGene().length, 2 * ModuleGene().radius)
     try:
         for label in (*CLASSES, "organism"):
@@ -80,13 +81,14 @@ def _views(camera: CameraSpec) -> dict[str, list]:
                     scene = maker.scene(label)
                     rgb, distance = scene.rgb, scene.distance
                 view = look(rgb, camera, "below_background")
-                width = None
-                if view.region is not None:
-                    width = floor_width(view.region, camera, 2 * ModuleGene().radius)
+                lens = 2 * ModuleGene().radius
+                ruled_out = view.region is not None and bool(
+                    width_rules_out(view.region, camera, lens, widest)
+                )
                 rows["features"].append(view.features)
                 rows["label"].append(label)
                 rows["distance"].append(np.nan if distance is None else distance)
-                rows["too_wide"].append(width is not None and width > widest)
+                rows["ruled_out"].append(ruled_out)
     finally:
         maker.close()
     return rows
@@ -130,12 +132,16 @@ def _shares(called: np.ndarray, labels: np.ndarray, distance: np.ndarray, test: 
 
 
 def main() -> int:
-    camera = CameraSpec()
+    # From where the organism's lens is (the head module's top, `head_pose`), a centimetre
+    # above the camera's default mount that train-vision renders from: the width test
+    # reads depth from that height, and from a lower lens a far module rises above the
+    # horizon and reads too wide.
+    camera = replace(CameraSpec(), mount_height=2 * ModuleGene().radius)
     views = _views(camera)
     x = np.array(views["features"])
     labels = np.array(views["label"])
     distance = np.array(views["distance"])
-    too_wide = np.array(views["too_wide"])
+    ruled_out = np.array(views["ruled_out"])
     order = np.random.default_rng(SEED).permutation(len(labels))
     test = np.zeros(len(labels), bool)
     test[order[: round(len(labels) * HELD_OUT)]] = True
@@ -152,11 +158,11 @@ def main() -> int:
     network = _network_module_share(x, labels, train, classes)
     eyes = {
         "Gaussian Bayes, 5 classes (the eye today, shape alone)": five >= 0.8,
-        "Gaussian Bayes, 5 classes + floor-width test (the eye today)": (five >= 0.8) & ~too_wide,
+        "Gaussian Bayes, 5 classes + floor-width test (the eye today)": (five >= 0.8) & ~ruled_out,
         "Gaussian Bayes, + organism class": six >= 0.8,
-        "Gaussian Bayes, + organism class + floor-width test": (six >= 0.8) & ~too_wide,
+        "Gaussian Bayes, + organism class + floor-width test": (six >= 0.8) & ~ruled_out,
         "network 2×64, + organism class": network >= 0.8,
-        "network 2×64, + organism class + floor-width test": (network >= 0.8) & ~too_wide,
+        "network 2×64, + organism class + floor-width test": (network >= 0.8) & ~ruled_out,
     }
     bands = [f"{lo:g}–{min(hi, 3):g} m" for lo, hi in BANDS]
     header = ["eye", "module called module", *bands, "organism called module", *bands]

@@ -218,6 +218,7 @@ def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tm
         (["brain.growth=compose"], "genomes=evolved is the shipped library of one network"),
         (["brain.delays=3"], "the shipped library (genomes=evolved) is for the default body"),
         (["body.module.length=0.12"], "give genomes=null to train the networks for this one"),
+        (["eye_regions=0"], "eye_regions must be a whole number ≥ 1, got 0"),
         (
             ["factory=thesis", "factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"],
             "the factory has no stock",

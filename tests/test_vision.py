@@ -123,14 +123,29 @@ def test_the_head_camera_of_a_built_body_sees_a_module_ahead():
 
 
 @pytest.mark.parametrize(
-    "modules, heading, wider",
-    [(1, math.pi / 2, False), (1, 1.0, False), (3, math.pi / 2, True), (3, 1.0, True)],
-    ids=["module-side-on", "module-oblique", "chain-side-on", "chain-oblique"],
+    "modules, heading, ahead, wider",
+    [
+        (1, math.pi / 2, 0.6, False),
+        (1, 1.0, 0.6, False),
+        (3, math.pi / 2, 0.7, True),
+        (3, 1.0, 0.7, True),
+        (1, math.pi / 2, 2.5, False),
+        (3, math.pi / 2, 2.5, True),
+    ],
+    ids=[
+        "module-side-on",
+        "module-oblique",
+        "chain-side-on",
+        "chain-oblique",
+        "far-module-side-on",
+        "far-chain-side-on",
+    ],
 )
-def test_the_floor_width_tells_a_chain_from_one_module(modules, heading, wider):
-    """Rendered 0.6 m ahead of a level camera on a head's top: one lying module is never
-    wider where it meets the floor than 1.4 × its side's diagonal (the replicate default),
-    a 3-module chain side on or oblique always is."""
+def test_the_floor_width_tells_a_chain_from_one_module(modules, heading, ahead, wider):
+    """Rendered ahead of a level camera on a head's top: one lying module is never wider
+    where it meets the floor than 1.4 × its side's diagonal (the replicate default), a
+    3-module chain side on or oblique always is; also 2.5 m off, where the region is three
+    rows tall and the reading still tells them apart."""
     from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
     from selfrep_cli.vision.camera import render
     from selfrep_cli.vision.pipeline import floor_width, look
@@ -141,11 +156,11 @@ def test_the_floor_width_tells_a_chain_from_one_module(modules, heading, wider):
     camera = CameraSpec()
     with World(PhysicsSettings(), FrictionModel()) as world:
         if modules == 1:
-            spare = DispenserSpec(0.6, 0.0, yaw=heading)
+            spare = DispenserSpec(ahead, 0.0, yaw=heading)
             Factory(world, FactorySettings((spare,)), module).restock([])
         else:
             world.add_body(
-                BodyGenotype.chain(modules, module, ServoGene()), (0.7, 0.0), heading=heading
+                BodyGenotype.chain(modules, module, ServoGene()), (ahead, 0.0), heading=heading
             )
         rgb, _ = render(world.client, camera, (0.0, 0.0, 2 * module.radius), 0.0)
     view = look(rgb, camera, "below_background")
@@ -155,19 +170,62 @@ def test_the_floor_width_tells_a_chain_from_one_module(modules, heading, wider):
     assert (width > widest) == wider, width
 
 
-def test_the_floor_width_declines_a_region_cut_by_the_image_or_at_the_horizon():
+def test_the_floor_width_reads_a_region_between_its_outermost_pixels():
+    """Across between the outermost pixels' centres, in depth at the lowest pixel's lower
+    edge; a region cut by the side is at least that wide; none when cut by the bottom
+    (where it meets the floor is out of view) or not below the horizon."""
     from selfrep_cli.vision.pipeline import floor_width
 
     camera = CameraSpec()
     region = np.zeros((128, 128), np.uint8)
     region[60:74, 40:60] = 1  # meets the floor 9.5 rows below the horizon
-    assert floor_width(region, camera, 0.06) == pytest.approx(20 * 0.06 / 9.5)
+    assert floor_width(region, camera, 0.06) == pytest.approx(19 * 0.06 / 10)
+    side = np.zeros_like(region)
+    side[60:74, 0:20] = 1
+    assert floor_width(side, camera, 0.06) == pytest.approx(19 * 0.06 / 10)
     cut = region.copy()
     cut[60:128, 40:60] = 1
     assert floor_width(cut, camera, 0.06) is None
     far = np.zeros_like(region)
-    far[62:66, 40:60] = 1  # 2.5 rows below the horizon: too far to tell
-    assert floor_width(far, camera, 0.06) is None
+    far[62:66, 40:60] = 1  # 1.5 rows below the horizon
+    assert floor_width(far, camera, 0.06) == pytest.approx(19 * 0.06 / 2)
+    above = np.zeros_like(region)
+    above[50:63, 40:60] = 1
+    assert floor_width(above, camera, 0.06) is None
+
+
+def test_the_eye_reports_a_module_beside_a_larger_thing_it_rejects():
+    """A 3-module chain side on 0.6 m ahead and to the right, a module 1 m ahead and to the
+    left. Judging the largest region only, the eye sees the chain, too wide for a module,
+    and reports nothing; judging the three largest, it reports the module, at its bearing.
+    The classifier here calls every region a module, so only the choice is tested."""
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.vision.camera import render
+    from selfrep_cli.vision.pipeline import Detector
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+    from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
+
+    class EverythingIsAModule:
+        classes = ("module", "nothing")
+
+        def posterior(self, features: np.ndarray) -> np.ndarray:
+            return np.tile([1.0, 0.0], (len(features), 1))
+
+    module = ModuleGene()
+    camera = CameraSpec()
+    left = math.radians(15)
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        spare = DispenserSpec(math.cos(left), math.sin(left), yaw=math.pi / 2)
+        Factory(world, FactorySettings((spare,)), module).restock([])
+        world.add_body(BodyGenotype.chain(3, module, ServoGene()), (0.6, -0.1), heading=math.pi / 2)
+        rgb, _ = render(world.client, camera, (0.0, 0.0, 2 * module.radius), 0.0)
+    one, three = (
+        Detector.for_module(EverythingIsAModule(), camera, module, 1.4, regions=n).detect(rgb)
+        for n in (1, 3)
+    )
+    assert not one.seen and one.too_wide
+    assert three.seen and not three.too_wide
+    assert three.bearing == pytest.approx(left, abs=math.radians(3))
 
 
 def test_a_module_seen_against_a_far_organism_is_judged_alone():

@@ -227,6 +227,9 @@ class ReplicateConfig(PhysicsConfig, LiveConfig):
     # The eye calls no region a module that is wider, where it meets the floor, than this
     # many times the widest a lying module looks (its side's diagonal); null: shape alone.
     width_margin: float | None = 1.4
+    # How many of a snapshot's regions, largest first, the eye judges: the largest called a
+    # module is the one it reports. 1: the thesis's largest region only.
+    eye_regions: int = 3
 
 
 class Network(StrEnum):

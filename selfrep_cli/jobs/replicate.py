@@ -100,6 +100,8 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
     factory = factory.placed(cfg.seed, cfg.generations)
     if cfg.width_margin is not None and not cfg.width_margin >= 1:
         raise UserError(f"width_margin must be ≥ 1 or null, got {cfg.width_margin}")
+    if not cfg.eye_regions >= 1:
+        raise UserError(f"eye_regions must be a whole number ≥ 1, got {cfg.eye_regions}")
     body = made_for(start, cfg.controller.tick)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=body)
     turn = from_config(TurnSettings, cfg.turn)
@@ -134,7 +136,9 @@ def _eye(parts: ReplicateParts, classifier: GaussianBayes | None):
     if cfg.sensing != Sensing.camera:  # as far as the classifier would be trained to see
         return lambda factory: OracleEye(factory, parts.camera.fov_deg, parts.vision.max_distance)
     threshold = parts.vision.threshold
-    detector = Detector.for_module(classifier, parts.camera, module, cfg.width_margin, threshold)
+    detector = Detector.for_module(
+        classifier, parts.camera, module, cfg.width_margin, threshold, cfg.eye_regions
+    )
     rig = StereoRig(replace(parts.camera, width=64, height=64)) if cfg.obstacle_cue else None
     return lambda factory: CameraEye(detector, rig=rig)
 

@@ -17,7 +17,7 @@ from selfrep_cli.body import ModuleGene
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.features import EMPTY, region_features
-from selfrep_cli.vision.segment import Threshold, greyscale, largest_region, segment
+from selfrep_cli.vision.segment import Threshold, greyscale, largest_regions, segment
 
 
 @dataclass(frozen=True)
@@ -71,37 +71,54 @@ def nearest_object(region: np.ndarray, camera: CameraSpec, depth_ratio: float = 
     return trimmed
 
 
-def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
-    """Segment one image and describe the nearest object of its largest region."""
+def looks(rgb: np.ndarray, camera: CameraSpec, threshold: str, count: int) -> list[View]:
+    """Segment one image and describe the nearest object of each of its `count` largest
+    regions, largest first; one empty view when there is none."""
     grey = greyscale(rgb)
-    region = largest_region(segment(grey, threshold))
-    if region is None:
-        return View(EMPTY.copy(), None, None, 0.0)
-    region = nearest_object(region, camera)
-    feats = region_features(region, grey)
-    return View(
-        feats.vector, region, camera.bearing_of_column(feats.centroid_column), feats.area_share
-    )
+    views = []
+    for region in largest_regions(segment(grey, threshold), count):
+        region = nearest_object(region, camera)
+        feats = region_features(region, grey)
+        bearing = camera.bearing_of_column(feats.centroid_column)
+        views.append(View(feats.vector, region, bearing, feats.area_share))
+    return views or [View(EMPTY.copy(), None, None, 0.0)]
 
 
-def floor_width(
-    region: np.ndarray, camera: CameraSpec, lens_height: float, min_rows: float = 4.0
-) -> float | None:
-    """How wide (m) a region is, its column span scaled at the depth of its lowest row
-    (where it meets the floor), for a camera looking level from `lens_height`: a row `k`
-    pixels below the horizon sees the floor at depth f·h/k, where a pixel spans h/k metres
-    (f cancels); an oblique object's far end is wider than that, so this errs high. None
-    when the region is cut by the image's bottom or sides, or meets the floor under
-    `min_rows` below the horizon, where one pixel's error is a quarter of the estimate or
-    more."""
+def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
+    """Segment one image and describe the nearest object of its largest region (what the
+    classifier is trained on: a training view holds one object)."""
+    return looks(rgb, camera, threshold, 1)[0]
+
+
+def floor_width(region: np.ndarray, camera: CameraSpec, lens_height: float) -> float | None:
+    """How wide (m) a region is where it meets the floor, for a camera looking level from
+    `lens_height`: a row `k` pixels below the horizon sees the floor at depth f·h/k, where
+    a pixel spans h/k metres (f cancels). Across, it is read between the outermost pixels'
+    centres, so a pixel's error never makes it wider than it is, however far; in depth, at
+    the lowest pixel's lower edge. A region cut by the image's sides is at least this wide.
+    None when the region is cut by the image's bottom (where it meets the floor is out of
+    view, nearer) or does not reach below the horizon."""
     rows = np.flatnonzero(region.any(axis=1))
     cols = np.flatnonzero(region.any(axis=0))
-    if rows[-1] >= camera.height - 1 or cols[0] == 0 or cols[-1] >= camera.width - 1:
+    if rows[-1] >= camera.height - 1:
         return None
     below = rows_below_horizon(rows[-1], camera)
-    if below < min_rows:
+    if below <= 0:
         return None
-    return float((cols[-1] - cols[0] + 1) * lens_height / below)
+    return float((cols[-1] - cols[0]) * lens_height / (below + 0.5))
+
+
+def width_rules_out(
+    region: np.ndarray, camera: CameraSpec, lens_height: float, max_width: float
+) -> str | None:
+    """Why a region cannot be a lying module by its width on the floor: "too wide" (wider
+    than `max_width` m), "unmeasured" (`floor_width` cannot read
+    it: it meets the floor below the picture's bottom row, nearer than the eye measures,
+    where a module is docked blind), or None: it can be one."""
+    width = floor_width(region, camera, lens_height)
+    if width is None:
+        return "unmeasured"
+    return "too wide" if width > max_width else None
 
 
 @dataclass(frozen=True)
@@ -125,10 +142,14 @@ class Detector:
     confidence: float = 0.8  # posterior of "module" needed to call it seen
     # The region's shape moments are scale-invariant, so a chain of modules seen obliquely
     # can pass for one; its width where it meets the floor cannot. A region wider than
-    # `max_width` (m) there is not called a module; None: shape alone. `lens_height` (m)
-    # is the camera's height above the floor.
+    # `max_width` (m) there, or meeting the floor out of view, is not called a module;
+    # None: shape alone. `lens_height` (m) is the camera's height above the floor.
     max_width: float | None = None
     lens_height: float = 0.06
+    # How many regions, largest first, are judged; the largest called a module is reported,
+    # so a module beside a larger sibling the eye rejects is still seen. 1: the thesis's
+    # largest region only.
+    regions: int = 1
 
     @classmethod
     def for_module(
@@ -138,6 +159,7 @@ class Detector:
         module: ModuleGene,
         width_margin: float | None,
         threshold: str = Threshold.below_background,
+        regions: int = 1,
     ) -> Detector:
         """The eye of an organism made of `module`s, with the width test sized to that
         module: the widest a lying module can look is its side's diagonal; the lens sits on
@@ -149,18 +171,23 @@ class Detector:
             threshold,
             max_width=None if width_margin is None else width_margin * widest,
             lens_height=2 * module.radius,
+            regions=regions,
         )
 
     def detect(self, rgb: np.ndarray) -> Detection:
-        view = look(rgb, self.camera, self.threshold)
+        """The largest of the judged regions called a module, or else the largest."""
+        judged = [self._judge(v) for v in looks(rgb, self.camera, self.threshold, self.regions)]
+        return next((d for d in judged if d.seen), judged[0])
+
+    def _judge(self, view: View) -> Detection:
         posterior = self.classifier.posterior(view.features[None, :])[0]
         by_class = dict(zip(self.classifier.classes, posterior.tolist(), strict=True))
         predicted = self.classifier.classes[int(np.argmax(posterior))]
         seen = view.region is not None and by_class.get("module", 0.0) >= self.confidence
         too_wide = False
         if seen and self.max_width is not None:
-            width = floor_width(view.region, self.camera, self.lens_height)
-            too_wide = width is not None and width > self.max_width
+            why_not = width_rules_out(view.region, self.camera, self.lens_height, self.max_width)
+            too_wide, seen = why_not == "too wide", why_not is None
         return Detection(
             seen and not too_wide,
             by_class,

@@ -75,13 +75,18 @@ def segment(grey: np.ndarray, method: str = Threshold.below_background) -> np.nd
     raise UserError(f"vision.threshold must be one of {', '.join(THRESHOLDS)}, got {method!r}")
 
 
+def largest_regions(mask: np.ndarray, count: int) -> list[np.ndarray]:
+    """The `count` largest 8-connected regions of a binary mask (uint8 0/1), largest
+    first; fewer when the mask holds fewer."""
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    order = 1 + np.argsort(-stats[1:, cv2.CC_STAT_AREA], kind="stable")
+    return [(labels == k).astype(np.uint8) for k in order[:count]]
+
+
 def largest_region(mask: np.ndarray) -> np.ndarray | None:
     """The largest 8-connected region of a binary mask, or None if the mask is empty."""
-    count, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-    if count <= 1:
-        return None
-    best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
-    return (labels == best).astype(np.uint8)
+    regions = largest_regions(mask, 1)
+    return regions[0] if regions else None
 
 
 def greyscale(rgb: np.ndarray) -> np.ndarray:
