@@ -346,7 +346,8 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
 
 
 def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
-    """The thesis's hand-placed world and the camera at seed 0."""
+    """The thesis's hand-placed world and eye (the largest region only, as
+    experiment=replication runs it) at seed 0."""
     code, _, err, out = run(
         selfrep,
         tmp_path,
@@ -356,6 +357,7 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
         "--generations",
         "2",
         "factory=thesis",
+        "eye_regions=1",
         "--genomes",
         str(genomes),
     )

@@ -9,6 +9,9 @@ stages: 4
 brain:
   growth: compose
 genomes: null
+# The thesis's eye judges the largest region only (§3.2); the colony's judges three
+# (docs/physics.md, "Several regions").
+eye_regions: 1
 hydra:
   sweeper:
     params:
