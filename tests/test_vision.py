@@ -259,3 +259,27 @@ def test_a_module_seen_against_a_far_organism_is_judged_alone():
     cols = np.flatnonzero(region.any(axis=0))
     assert abs(cols[0] - spare_cols[0]) <= 1 and abs(cols[-1] - spare_cols[-1]) <= 1
     assert floor_width(region, camera, 2 * module.radius) <= widest
+
+
+def test_a_classifier_records_the_height_its_scenes_were_rendered_from():
+    """Its training scenes are rendered from `camera.mount_height`; one trained from
+    another height is refused (and the eye's cache, keyed by the same record, trains
+    anew)."""
+    from dataclasses import replace
+
+    from selfrep_cli.body import ModuleGene
+    from selfrep_cli.errors import UserError
+    from selfrep_cli.vision.classifier import check_made_with
+    from selfrep_cli.vision.training import VisionTraining, made_with
+
+    low, high = (
+        made_with(replace(CameraSpec(), mount_height=h), VisionTraining(), ModuleGene())
+        for h in (0.05, 0.06)
+    )
+    assert low["camera"]["mount_height"] == 0.05 and low != high
+
+    class Trained:
+        made_with = low
+
+    with pytest.raises(UserError, match="was trained with camera="):
+        check_made_with(Trained(), high, "classifier.json")

@@ -128,10 +128,18 @@ class TrainedVision:
 def made_with(
     camera: CameraSpec, settings: VisionTraining, module: ModuleGene | None
 ) -> dict[str, Any]:
-    """What a classifier depends on: the image (camera), the segmentation (threshold and
+    """What a classifier depends on: the image (the camera, with the height its training
+    scenes are rendered from and its clipping planes), the segmentation (threshold and
     which region is described), the feature vector, and the module it learnt to see."""
     return {
-        "camera": {"width": camera.width, "height": camera.height, "fov_deg": camera.fov_deg},
+        "camera": {
+            "width": camera.width,
+            "height": camera.height,
+            "fov_deg": camera.fov_deg,
+            "near": camera.near,
+            "far": camera.far,
+            "mount_height": camera.mount_height,
+        },
         "threshold": str(settings.threshold),
         "region": REGION_RULE,
         "features": list(FEATURE_NAMES),
