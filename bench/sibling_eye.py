@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -132,11 +131,7 @@ def _shares(called: np.ndarray, labels: np.ndarray, distance: np.ndarray, test: 
 
 
 def main() -> int:
-    # From where the organism's lens is (the head module's top, `head_pose`), a centimetre
-    # above the camera's default mount that train-vision renders from: the width test
-    # reads depth from that height, and from a lower lens a far module rises above the
-    # horizon and reads too wide.
-    camera = replace(CameraSpec(), mount_height=2 * ModuleGene().radius)
+    camera = CameraSpec()
     views = _views(camera)
     x = np.array(views["features"])
     labels = np.array(views["label"])
