@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import sys
+from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -131,7 +132,11 @@ def _shares(called: np.ndarray, labels: np.ndarray, distance: np.ndarray, test: 
 
 
 def main() -> int:
-    camera = CameraSpec()
+    # From where the organism's lens is (the head module's top, `head_pose`), a centimetre
+    # above the camera's default mount that train-vision renders from: the width test
+    # reads depth from that height, and from a lower lens a far module rises above the
+    # horizon and reads too wide.
+    camera = replace(CameraSpec(), mount_height=2 * ModuleGene().radius)
     views = _views(camera)
     x = np.array(views["features"])
     labels = np.array(views["label"])

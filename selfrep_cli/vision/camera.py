@@ -21,10 +21,8 @@ class CameraSpec:
     fov_deg: float = 60.0
     near: float = 0.02
     far: float = 5.0
-    # Height of the lens above the ground: the default head module's top (twice its radius),
-    # where `head_pose` puts it. train-vision renders its scenes from here, so the eye is
-    # trained on what the organism sees (docs/physics.md, "The eye among siblings").
-    mount_height: float = 0.06
+    # Height of the lens above the ground (the head module's top, about).
+    mount_height: float = 0.05
 
     def validate(self) -> None:
         if self.width < 8 or self.height < 8 or self.width > 1024 or self.height > 1024:

@@ -1,7 +1,7 @@
 """Greyscale → histogram → Gaussian-smoothed histogram → threshold → largest region (§3.2).
 
-The default threshold rule follows the measured note (docs/physics.md): from a camera a few
-centimetres above the floor the two big histogram modes are sky and floor, so a valley or Otsu
+The default threshold rule follows the measured note (docs/physics.md): from a camera 5 cm
+above the floor the two big histogram modes are sky and floor, so a valley or Otsu
 threshold splits sky from floor. Objects are darker than both, so the threshold sits just
 below the darker of the sky's and the floor's modes (found from the top and bottom rows).
 Otsu and adaptive thresholding are there to show the difference.
