@@ -54,7 +54,7 @@ from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
 from selfrep_cli.vision.flow import StereoRig
-from selfrep_cli.vision.pipeline import Detector
+from selfrep_cli.vision.pipeline import Detector, check_eye_settings
 from selfrep_cli.vision.training import VisionTraining, made_with, trained_eye
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import FactorySettings
@@ -98,10 +98,7 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
     factory = from_config(FactorySettings, cfg.factory)
     factory.validate()
     factory = factory.placed(cfg.seed, cfg.generations)
-    if cfg.width_margin is not None and not cfg.width_margin >= 1:
-        raise UserError(f"width_margin must be ≥ 1 or null, got {cfg.width_margin}")
-    if not cfg.eye_regions >= 1:
-        raise UserError(f"eye_regions must be a whole number ≥ 1, got {cfg.eye_regions}")
+    check_eye_settings(cfg.width_margin, cfg.eye_regions)
     body = made_for(start, cfg.controller.tick)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=body)
     turn = from_config(TurnSettings, cfg.turn)
@@ -135,9 +132,8 @@ def _eye(parts: ReplicateParts, classifier: GaussianBayes | None):
     cfg, module = parts.cfg, parts.start.modules[0]
     if cfg.sensing != Sensing.camera:  # as far as the classifier would be trained to see
         return lambda factory: OracleEye(factory, parts.camera.fov_deg, parts.vision.max_distance)
-    threshold = parts.vision.threshold
     detector = Detector.for_module(
-        classifier, parts.camera, module, cfg.width_margin, threshold, cfg.eye_regions
+        classifier, parts.camera, module, cfg.width_margin, parts.vision.threshold, cfg.eye_regions
     )
     rig = StereoRig(replace(parts.camera, width=64, height=64)) if cfg.obstacle_cue else None
     return lambda factory: CameraEye(detector, rig=rig)

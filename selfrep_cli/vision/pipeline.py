@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from selfrep_cli.body import ModuleGene
+from selfrep_cli.errors import UserError
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.features import EMPTY, region_features
@@ -130,6 +131,15 @@ class Detection:
     area_share: float
     region: np.ndarray | None = None  # the region judged (uint8 0/1 mask), if any
     too_wide: bool = False  # a module by its shape, but wider on the floor than one can be
+
+
+def check_eye_settings(width_margin: float | None, regions: int) -> None:
+    """Refuse a width margin under 1 (the width test would throw out modules lying side on)
+    and fewer than one region judged."""
+    if width_margin is not None and not width_margin >= 1:
+        raise UserError(f"width_margin must be ≥ 1 or null, got {width_margin}")
+    if not regions >= 1:
+        raise UserError(f"eye_regions must be a whole number ≥ 1, got {regions}")
 
 
 @dataclass(frozen=True)
