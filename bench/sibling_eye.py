@@ -81,9 +81,8 @@ def _views(camera: CameraSpec) -> dict[str, list]:
                     scene = maker.scene(label)
                     rgb, distance = scene.rgb, scene.distance
                 view = look(rgb, camera, "below_background")
-                lens = 2 * ModuleGene().radius
                 ruled_out = view.region is not None and bool(
-                    width_rules_out(view.region, camera, lens, widest)
+                    width_rules_out(view.region, camera, camera.mount_height, widest)
                 )
                 rows["features"].append(view.features)
                 rows["label"].append(label)

@@ -9,6 +9,7 @@ built on it, so a snapshot taken during a run is judged exactly as a training vi
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,23 +73,25 @@ def nearest_object(region: np.ndarray, camera: CameraSpec, depth_ratio: float = 
     return trimmed
 
 
-def looks(rgb: np.ndarray, camera: CameraSpec, threshold: str, count: int) -> list[View]:
+def looks(rgb: np.ndarray, camera: CameraSpec, threshold: str, count: int) -> Iterator[View]:
     """Segment one image and describe the nearest object of each of its `count` largest
-    regions, largest first; one empty view when there is none."""
+    regions, largest first, one at a time (the eye stops at the first it calls a module);
+    one empty view when there is none."""
     grey = greyscale(rgb)
-    views = []
-    for region in largest_regions(segment(grey, threshold), count):
+    regions = largest_regions(segment(grey, threshold), count)
+    if not regions:
+        yield View(EMPTY.copy(), None, None, 0.0)
+    for region in regions:
         region = nearest_object(region, camera)
         feats = region_features(region, grey)
         bearing = camera.bearing_of_column(feats.centroid_column)
-        views.append(View(feats.vector, region, bearing, feats.area_share))
-    return views or [View(EMPTY.copy(), None, None, 0.0)]
+        yield View(feats.vector, region, bearing, feats.area_share)
 
 
 def look(rgb: np.ndarray, camera: CameraSpec, threshold: str) -> View:
     """Segment one image and describe the nearest object of its largest region (what the
     classifier is trained on: a training view holds one object)."""
-    return looks(rgb, camera, threshold, 1)[0]
+    return next(looks(rgb, camera, threshold, 1))
 
 
 def floor_width(region: np.ndarray, camera: CameraSpec, lens_height: float) -> float | None:
@@ -113,9 +116,9 @@ def width_rules_out(
     region: np.ndarray, camera: CameraSpec, lens_height: float, max_width: float
 ) -> str | None:
     """Why a region cannot be a lying module by its width on the floor: "too wide" (wider
-    than `max_width` m), "unmeasured" (`floor_width` cannot read
-    it: it meets the floor below the picture's bottom row, nearer than the eye measures,
-    where a module is docked blind), or None: it can be one."""
+    than `max_width` m), "unmeasured" (`floor_width` cannot read it: it meets the floor
+    below the picture's bottom row, nearer than the eye measures, where a module is docked
+    blind), or None: it can be one."""
     width = floor_width(region, camera, lens_height)
     if width is None:
         return "unmeasured"
@@ -186,8 +189,14 @@ class Detector:
 
     def detect(self, rgb: np.ndarray) -> Detection:
         """The largest of the judged regions called a module, or else the largest."""
-        judged = [self._judge(v) for v in looks(rgb, self.camera, self.threshold, self.regions)]
-        return next((d for d in judged if d.seen), judged[0])
+        largest = None
+        for view in looks(rgb, self.camera, self.threshold, self.regions):
+            judged = self._judge(view)
+            if judged.seen:
+                return judged
+            largest = largest or judged
+        assert largest is not None  # looks yields at least one view
+        return largest
 
     def _judge(self, view: View) -> Detection:
         posterior = self.classifier.posterior(view.features[None, :])[0]
@@ -199,7 +208,7 @@ class Detector:
             why_not = width_rules_out(view.region, self.camera, self.lens_height, self.max_width)
             too_wide, seen = why_not == "too wide", why_not is None
         return Detection(
-            seen and not too_wide,
+            seen,
             by_class,
             predicted,
             view.bearing,
