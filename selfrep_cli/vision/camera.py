@@ -21,8 +21,10 @@ class CameraSpec:
     fov_deg: float = 60.0
     near: float = 0.02
     far: float = 5.0
-    # Height of the lens above the ground (the head module's top, about).
-    mount_height: float = 0.05
+    # Height of the lens above the ground: the top of a lying head module of the default
+    # 3 cm radius, where `head_pose` puts it. The eye's training scenes are rendered from
+    # here, so it learns the shapes it will judge (docs/physics.md, "The eye among siblings").
+    mount_height: float = 0.06
 
     def validate(self) -> None:
         if self.width < 8 or self.height < 8 or self.width > 1024 or self.height > 1024:

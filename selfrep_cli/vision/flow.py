@@ -87,6 +87,11 @@ class StereoRig:
     # (module doc).
     near_parallax: float = 20.0
     side_ratio: float = 2.0
+    # Height (m) of the two cameras, on the head's front face below the eye's lens (6 cm):
+    # the thresholds above were measured here. From 6 cm a camera that saw only floor and
+    # sky once gave 58 as the head rolled (the floor's far edge at the far clipping plane
+    # is a horizontal edge whose staircase reads as flow; docs/physics.md, "The obstacle cue").
+    mount_height: float = 0.05
 
     def frames(self, client: int, x: float, y: float, heading: float) -> tuple[np.ndarray, ...]:
         """Greyscale views of the left and right cameras from a head at (x, y, heading)."""
@@ -95,7 +100,7 @@ class StereoRig:
             ox = -math.sin(heading) * side * self.baseline / 2
             oy = math.cos(heading) * side * self.baseline / 2
             yaw = heading + side * math.radians(self.splay_deg)
-            rgb, _ = render(client, self.camera, (x + ox, y + oy, self.camera.mount_height), yaw)
+            rgb, _ = render(client, self.camera, (x + ox, y + oy, self.mount_height), yaw)
             views.append(greyscale(rgb))
         return tuple(views)
 
