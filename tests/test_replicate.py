@@ -135,7 +135,8 @@ def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     snapshots = [from_message(VisionSnapshot, m) for m in snaps]  # the data contract
     assert all(is_right(s) == bool(s.region_on_module) for s in snapshots if s.seen)
     assert {m["avoid"] for m in snaps} <= {-1, 0, 1}  # the flow cue, computed per snapshot
-    assert topic_counts(out / "log.mcap")["/camera/o1/image"] == len(snaps)
+    counts = topic_counts(out / "log.mcap")
+    assert counts["/camera/o1/image"] == counts["/camera/o1/truth"] == len(snaps)
     from layouts import check_layout
 
     check_layout("replicate", out / "log.mcap")
@@ -392,6 +393,31 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
     report = json.loads((tmp_path / "report" / "summary.json").read_text())
     verdict = next(c for c in report["claims"] if c["claim"] == "generations")["verdict"]
     assert verdict == "reproduced"
+    _judged_again_as_logged(out, s)
+
+
+def _judged_again_as_logged(out: Path, s: dict) -> None:
+    """`python -m bench.rejudge`: the run's eye on the logged pictures gives every verdict
+    and the summary's figures as logged; another eye runs on them; no run is exit 2."""
+    root = Path(__file__).resolve().parents[1]
+
+    def rejudge(*args: str) -> subprocess.CompletedProcess:
+        command = [sys.executable, "-m", "bench.rejudge", *args]
+        return subprocess.run(command, cwd=root, capture_output=True, text=True, timeout=300)
+
+    same = rejudge(str(out))
+    assert same.returncode == 0, same.stderr
+    snaps = s["snapshots"]["in_trained_range"]
+    taken, recognised = snaps["organism_taken_for_module"], snaps["detected_when_in_view"]
+    assert f"verdicts changed: 0 of {s['snapshots']['count']}" in same.stdout
+    figures = f"organism taken for a module {taken:.3f}"
+    assert figures in same.stdout.split("judged again:")[1]
+    assert f"module recognised {recognised:.3f}" in same.stdout
+    other = rejudge(str(out), "--eye-regions", "3", "--width-margin", "none")
+    assert other.returncode == 0 and "verdicts changed:" in other.stdout, other.stderr
+    missing = rejudge(str(out / "organisms"))
+    assert missing.returncode == 2 and missing.stderr.count("\n") == 1
+    assert "not a replicate run directory" in missing.stderr
 
 
 def test_three_generations_by_true_positions_grow_to_eight_organisms(selfrep, genomes, tmp_path):

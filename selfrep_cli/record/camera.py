@@ -1,7 +1,9 @@
 """An organism's head camera in the log, as Foxglove wants it: `/camera/<name>/image`
 (CompressedImage), `/camera/<name>/calibration` (CameraCalibration, pinhole from the
 field of view) and, on `/tf`, the frame `<name>/head_camera` under the head module's frame
-`<name>/module0` (an optical frame: z along the view, x to the right, y down).
+`<name>/module0` (an optical frame: z along the view, x to the right, y down). Beside each
+image, `/camera/<name>/truth`: what the renderer says each pixel shows (`TRUTH_LEVELS`), so
+an eye can be judged again on the same pictures, exactly, without the world.
 
 The image panel then projects the 3D scene onto the picture, and the 3D panel shows the
 camera's frustum where the organism's head is.
@@ -25,9 +27,24 @@ from selfrep_cli.vision.camera import CameraSpec
 # −y_module (right), y_optical = −z_module (down).
 _OPTICAL = (-0.5, 0.5, -0.5, 0.5)  # xyzw
 
+# The grey level of each kind of thing in a truth image: far apart, to be seen in Foxglove.
+TRUTH_LEVELS = {"nothing": 0, "self": 85, "organism": 170, "spare": 255}
+
 
 def camera_topics(name: str) -> tuple[str, str]:
     return f"/camera/{name}/image", f"/camera/{name}/calibration"
+
+
+def truth_topic(name: str) -> str:
+    return f"/camera/{name}/truth"
+
+
+def truth_image(mask: np.ndarray, own: int, others: list[int], spares: list[int]) -> np.ndarray:
+    """The renderer's mask (body id per pixel) as `TRUTH_LEVELS` grey levels."""
+    truth = np.zeros(mask.shape, dtype=np.uint8)
+    for ids, kind in ((others, "organism"), (spares, "spare"), ([own], "self")):
+        truth[np.isin(mask, ids)] = TRUTH_LEVELS[kind]
+    return truth
 
 
 def calibration(spec: CameraSpec, frame_id: str, time_s: float) -> fm.CameraCalibration:
@@ -50,10 +67,13 @@ def calibration(spec: CameraSpec, frame_id: str, time_s: float) -> fm.CameraCali
 
 class CameraLog:
     """One organism's camera channels; `log_frame` writes an image with its calibration
-    and the camera's transform at the same time."""
+    and the camera's transform at the same time (and, made with `truth`, its truth image)."""
 
-    def __init__(self, log: RunLog, name: str, spec: CameraSpec, head: ModuleGene) -> None:
+    def __init__(
+        self, log: RunLog, name: str, spec: CameraSpec, head: ModuleGene, truth: bool = False
+    ) -> None:
         self.log, self.spec = log, spec
+        self.name = name
         self.image_topic, self.calibration_topic = camera_topics(name)
         self.frame_id = f"{name}/head_camera"
         self.parent = f"{name}/module0"
@@ -61,9 +81,11 @@ class CameraLog:
         self.offset = (head.length / 2 + 0.005, 0.0, head.radius)
         log.typed_channel(self.image_topic, fch.CompressedImageChannel)
         log.typed_channel(self.calibration_topic, fch.CameraCalibrationChannel)
+        if truth:
+            log.typed_channel(truth_topic(name), fch.CompressedImageChannel)
         log.typed_channel(TF_TOPIC, fch.FrameTransformsChannel)
 
-    def log_frame(self, rgb: np.ndarray, time_s: float) -> None:
+    def log_frame(self, rgb: np.ndarray, time_s: float, truth: np.ndarray | None = None) -> None:
         stamp = stamp_of(time_s)
         x, y, z = self.offset
         transform = fm.FrameTransform(
@@ -76,3 +98,6 @@ class CameraLog:
         self.log.log(TF_TOPIC, fm.FrameTransforms(transforms=[transform]), time_s)
         self.log.log(self.calibration_topic, calibration(self.spec, self.frame_id, time_s), time_s)
         self.log.log(self.image_topic, compressed_png(rgb, self.frame_id, stamp), time_s)
+        if truth is not None:
+            image = compressed_png(truth, self.frame_id, stamp)
+            self.log.log(truth_topic(self.name), image, time_s)

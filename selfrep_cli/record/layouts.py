@@ -5,8 +5,8 @@ One topic scheme serves every command (`/organism/<name>/…`, `/camera/<name>/i
 
 - `foxglove/manoeuvre.json`: the 3D scene following o1's head, o1's camera with its
   calibration, o1's joint angles against their targets, and the event log;
-- `foxglove/replicate.json`: the same for the first organism, plus every organism's
-  heading, and the snapshots' verdicts.
+- `foxglove/replicate.json`: the same for the first organism, its camera's truth image
+  beside the picture, its heading, and the snapshots' verdicts.
 
 `python -m selfrep_cli.record.layouts` writes them; tests/test_layouts.py checks that the
 files are what this module makes and that every topic they name is in that command's log.
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import foxglove.layouts as fl
 
-from selfrep_cli.record.camera import camera_topics
+from selfrep_cli.record.camera import camera_topics, truth_topic
 from selfrep_cli.record.events import EVENTS_TOPIC
 from selfrep_cli.record.scene import SCENE_TOPIC
 
@@ -42,6 +42,14 @@ def _camera(name: str) -> fl.ImagePanel:
     image, calibration = camera_topics(name)
     mode = fl.ImageModeConfig(image_topic=image, calibration_topic=calibration)
     return fl.ImagePanel(title=f"{name}'s head camera", config=fl.ImageConfig(image_mode=mode))
+
+
+def _truth(name: str) -> fl.ImagePanel:
+    mode = fl.ImageModeConfig(
+        image_topic=truth_topic(name), calibration_topic=camera_topics(name)[1]
+    )
+    title = f"{name}'s camera, truth: spare white, organism grey"
+    return fl.ImagePanel(title=title, config=fl.ImageConfig(image_mode=mode))
 
 
 def _joints(name: str) -> fl.PlotPanel:
@@ -85,9 +93,8 @@ def replicate_layout() -> fl.Layout:
             ]
         ),
     )
-    right = _split(
-        "column", _camera(FIRST), _joints(FIRST), _split("row", headings, verdicts), _events()
-    )
+    cameras = _split("row", _camera(FIRST), _truth(FIRST))
+    right = _split("column", cameras, _joints(FIRST), _split("row", headings, verdicts), _events())
     return fl.Layout(content=_split("row", _scene(FIRST), right, proportions=[3, 2]))
 
 

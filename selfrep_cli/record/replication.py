@@ -20,7 +20,7 @@ from selfrep_cli.behaviour.percept import Percept
 from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.kinematics import heading_of
-from selfrep_cli.record.camera import CameraLog
+from selfrep_cli.record.camera import CameraLog, truth_image
 from selfrep_cli.record.channels import Joints, OrganismPose, ReplicationEvent, VisionSnapshot
 from selfrep_cli.record.events import EventLog, describe
 from selfrep_cli.record.organism import module_shapes
@@ -123,7 +123,9 @@ class ReplicationRecorder:
             self.log.json_channel(f"/organism/{name}/pose", OrganismPose)
             self.log.json_channel(f"/organism/{name}/joints", Joints)
             if self.camera_log:
-                self.cameras[name] = CameraLog(self.log, name, self.camera_spec, self.module)
+                self.cameras[name] = CameraLog(
+                    self.log, name, self.camera_spec, self.module, truth=True
+                )
         return self.colours[name]
 
     def on_event(self, message: dict[str, Any]) -> None:
@@ -166,7 +168,12 @@ class ReplicationRecorder:
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
             if frame.image is not None:
-                self.cameras[organism.name].log_frame(frame.image, scene.time_s)
+                truth = None
+                if frame.mask is not None:
+                    others = [o.body.body_id for o in scene.organisms if o is not organism]
+                    spares = [s.body_id for s in scene.rules.factory.presented.values()]
+                    truth = truth_image(frame.mask, organism.body.body_id, others, spares)
+                self.cameras[organism.name].log_frame(frame.image, scene.time_s, truth)
 
         return on_look
 
