@@ -138,13 +138,16 @@ def main(argv: list[str] | None = None) -> int:
     except UserError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    differ = sum(a.seen != b.seen for a, b in zip(logged, again, strict=True))
+    differ = sum(
+        (a.seen, a.region_on_module) != (b.seen, b.region_on_module)
+        for a, b in zip(logged, again, strict=True)
+    )
     print(f"{args.run}: {len(logged)} snapshots judged again")
     print(f"  as logged:   {_figures(snapshot_agreement(logged, nearest))}")
     print(f"  judged again: {_figures(snapshot_agreement(again, nearest))}")
-    print(f"  verdicts changed: {differ} of {len(logged)}")
+    print(f"  verdicts changed (seen, or the region reported): {differ} of {len(logged)}")
     if not changed and differ:
-        print("  the run's own eye gave other verdicts: the log and this code disagree")
+        print("  with the run's own settings this code's eye differs: the run had another's")
         return 1
     return 0
 

@@ -409,12 +409,12 @@ def _judged_again_as_logged(out: Path, s: dict) -> None:
     assert same.returncode == 0, same.stderr
     snaps = s["snapshots"]["in_trained_range"]
     taken, recognised = snaps["organism_taken_for_module"], snaps["detected_when_in_view"]
-    assert f"verdicts changed: 0 of {s['snapshots']['count']}" in same.stdout
+    assert f"reported): 0 of {s['snapshots']['count']}" in same.stdout
     figures = f"organism taken for a module {taken:.3f}"
     assert figures in same.stdout.split("judged again:")[1]
     assert f"module recognised {recognised:.3f}" in same.stdout
     other = rejudge(str(out), "--eye-regions", "3", "--width-margin", "none")
-    assert other.returncode == 0 and "verdicts changed:" in other.stdout, other.stderr
+    assert other.returncode == 0 and "verdicts changed" in other.stdout, other.stderr
     missing = rejudge(str(out / "organisms"))
     assert missing.returncode == 2 and missing.stderr.count("\n") == 1
     assert "not a replicate run directory" in missing.stderr
