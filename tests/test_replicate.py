@@ -398,7 +398,8 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
 
 def _judged_again_as_logged(out: Path, s: dict) -> None:
     """`python -m bench.rejudge`: the run's eye on the logged pictures gives every verdict
-    and the summary's figures as logged; another eye runs on them; no run is exit 2."""
+    and the summary's figures as logged; without the width test it calls other things
+    modules; bad input is one line and exit 2."""
     root = Path(__file__).resolve().parents[1]
 
     def rejudge(*args: str) -> subprocess.CompletedProcess:
@@ -410,14 +411,22 @@ def _judged_again_as_logged(out: Path, s: dict) -> None:
     snaps = s["snapshots"]["in_trained_range"]
     taken, recognised = snaps["organism_taken_for_module"], snaps["detected_when_in_view"]
     assert f"reported): 0 of {s['snapshots']['count']}" in same.stdout
-    figures = f"organism taken for a module {taken:.3f}"
-    assert figures in same.stdout.split("judged again:")[1]
-    assert f"module recognised {recognised:.3f}" in same.stdout
-    other = rejudge(str(out), "--eye-regions", "3", "--width-margin", "none")
-    assert other.returncode == 0 and "verdicts changed" in other.stdout, other.stderr
-    missing = rejudge(str(out / "organisms"))
-    assert missing.returncode == 2 and missing.stderr.count("\n") == 1
-    assert "not a replicate run directory" in missing.stderr
+    assert "every verdict as logged" in same.stdout
+    again = same.stdout.split("judged again:")[1]
+    assert f"organism taken for a module {taken:.3f}" in again
+    assert f"module recognised {recognised:.3f}" in again
+    unwidthed = rejudge(str(out), "--width-margin", "none")
+    assert unwidthed.returncode == 0, unwidthed.stderr
+    changed = int(unwidthed.stdout.split("reported): ")[1].split(" of ")[0])
+    assert changed > 0  # the thesis-world run's siblings, too wide, now called modules
+    for bad, message in (
+        ([str(out / "organisms")], "not a replicate run directory"),
+        ([str(out), "--confidence", "1.5"], "--confidence"),
+        ([str(out), "--eye-regions", "0"], "eye_regions must be"),
+    ):
+        result = rejudge(*bad)
+        assert result.returncode == 2 and result.stderr.count("\n") == 1, result.stderr
+        assert message in result.stderr
 
 
 def test_three_generations_by_true_positions_grow_to_eight_organisms(selfrep, genomes, tmp_path):

@@ -65,6 +65,12 @@ def _nearest_other(scene: Scene, organism: Organism) -> float | None:
     )
 
 
+def region_on_spares(spares: np.ndarray, region: np.ndarray | None) -> bool | None:
+    """Whether a judged region lies on a spare: half its pixels do (`spares`: a boolean
+    image of the spares' pixels). None when no region was judged."""
+    return None if region is None else bool(spares[region.astype(bool)].mean() >= 0.5)
+
+
 def observe(
     scene: Scene, factory: Factory, organism: Organism, percept: Percept, frame: Frame
 ) -> dict[str, Any]:
@@ -76,9 +82,7 @@ def observe(
         spares = np.isin(frame.mask, [s.body_id for s in factory.presented.values()])
         pixels = int(spares.sum())
         in_view = pixels >= MIN_TRUE_PIXELS
-        on_module = (
-            None if frame.region is None else bool(spares[frame.region.astype(bool)].mean() >= 0.5)
-        )
+        on_module = region_on_spares(spares, frame.region)
         distance = _nearest_spare(factory, frame.lens)
         others = [o.body.body_id for o in scene.organisms if o is not organism]
         organism_in_view = int(np.isin(frame.mask, others).sum()) >= MIN_TRUE_PIXELS
