@@ -20,7 +20,7 @@ from selfrep_cli.behaviour.percept import Percept
 from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.kinematics import heading_of
-from selfrep_cli.record.camera import CameraLog, truth_image
+from selfrep_cli.record.camera import TRUTH_LEVELS, CameraLog, truth_image
 from selfrep_cli.record.channels import Joints, OrganismPose, ReplicationEvent, VisionSnapshot
 from selfrep_cli.record.events import EventLog, describe
 from selfrep_cli.record.organism import module_shapes
@@ -71,21 +71,35 @@ def region_on_spares(spares: np.ndarray, region: np.ndarray | None) -> bool | No
     return None if region is None else bool(spares[region.astype(bool)].mean() >= 0.5)
 
 
+def truth_of(scene: Scene, factory: Factory, organism: Organism, mask: np.ndarray) -> np.ndarray:
+    """The renderer's mask as a truth image (`TRUTH_LEVELS`): the observer scores a
+    snapshot from it, and the log keeps it for judging the picture again."""
+    others = [o.body.body_id for o in scene.organisms if o is not organism]
+    spares = [s.body_id for s in factory.presented.values()]
+    return truth_image(mask, organism.body.body_id, others, spares)
+
+
 def observe(
-    scene: Scene, factory: Factory, organism: Organism, percept: Percept, frame: Frame
+    scene: Scene,
+    factory: Factory,
+    organism: Organism,
+    percept: Percept,
+    frame: Frame,
+    truth_pixels: np.ndarray | None,
 ) -> dict[str, Any]:
-    """The truth of one snapshot, from the renderer's mask and the world's positions."""
+    """The truth of one snapshot, from its truth image (`truth_of`; None for the oracle)
+    and the world's positions."""
     view = percept.view
     assert view is not None
     truth = nearest_in_view(factory, frame.lens, frame.yaw, math.radians(frame.fov_deg))
-    if frame.mask is not None:
-        spares = np.isin(frame.mask, [s.body_id for s in factory.presented.values()])
+    if truth_pixels is not None:
+        spares = truth_pixels == TRUTH_LEVELS["spare"]
         pixels = int(spares.sum())
         in_view = pixels >= MIN_TRUE_PIXELS
         on_module = region_on_spares(spares, frame.region)
         distance = _nearest_spare(factory, frame.lens)
-        others = [o.body.body_id for o in scene.organisms if o is not organism]
-        organism_in_view = int(np.isin(frame.mask, others).sum()) >= MIN_TRUE_PIXELS
+        others = int((truth_pixels == TRUTH_LEVELS["organism"]).sum())
+        organism_in_view = others >= MIN_TRUE_PIXELS
     else:  # the oracle: what it sees is the truth
         pixels, in_view, on_module, distance = 0, truth is not None, view.seen or None, None
         organism_in_view = False
@@ -149,7 +163,9 @@ class ReplicationRecorder:
             view = percept.view
             assert view is not None
             flow = percept.flow
-            truth = observe(scene, scene.rules.factory, organism, percept, frame)
+            factory = scene.rules.factory
+            pixels = None if frame.mask is None else truth_of(scene, factory, organism, frame.mask)
+            truth = observe(scene, factory, organism, percept, frame, pixels)
             record = VisionSnapshot(
                 organism.name,
                 view.seen,
@@ -172,12 +188,7 @@ class ReplicationRecorder:
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
             if frame.image is not None:
-                truth = None
-                if frame.mask is not None:
-                    others = [o.body.body_id for o in scene.organisms if o is not organism]
-                    spares = [s.body_id for s in scene.rules.factory.presented.values()]
-                    truth = truth_image(frame.mask, organism.body.body_id, others, spares)
-                self.cameras[organism.name].log_frame(frame.image, scene.time_s, truth)
+                self.cameras[organism.name].log_frame(frame.image, scene.time_s, pixels)
 
         return on_look
 
