@@ -20,9 +20,9 @@ from typing import Any
 
 from selfrep_cli.behaviour import Scene
 from selfrep_cli.behaviour.eyes import CameraEye
-from selfrep_cli.behaviour.organism import Organism, repertoire
-from selfrep_cli.behaviour.policy import ReplicationSettings
-from selfrep_cli.behaviour.replication import Replication
+from selfrep_cli.behaviour.organism import Organism
+from selfrep_cli.behaviour.policy import ReplicationPolicy, ReplicationSettings
+from selfrep_cli.behaviour.replication import Replication, replicating_mind
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain.ideal import ideal_library
 from selfrep_cli.vision.camera import CameraSpec
@@ -55,8 +55,8 @@ def _colony(world: World, n: int, eye: CameraEye) -> Scene:
     library = ideal_library()
     for k, (x, y) in enumerate(cells):
         body = world.add_body(start, (x, y), 0.0)
-        moves = repertoire(library, body.genotype.servo_count, None)
-        rules.start(scene, Organism(f"o{k + 1}", body, moves, TICK_STEPS, library=library))
+        mind = replicating_mind(scene, body, library, ReplicationPolicy(rules.settings))
+        rules.start(scene, Organism(f"o{k + 1}", body, mind))
     return scene
 
 

@@ -16,7 +16,7 @@ import pytest
 
 from selfrep_cli.behaviour import percept as percept_module
 from selfrep_cli.behaviour import policy as policy_module
-from selfrep_cli.behaviour.percept import Flow, Percept, View
+from selfrep_cli.behaviour.percept import Change, Flow, Happened, Percept, View
 from selfrep_cli.behaviour.policy import Memory, ReplicationPolicy, ReplicationSettings, State
 
 POLICY = ReplicationPolicy(ReplicationSettings())
@@ -110,13 +110,16 @@ def test_homing_that_never_docks_gives_up_turns_the_other_way_and_ignores_what_i
     assert never.decide(still, seen(20.0), t=1e6).memory.state == State.home
 
 
-def test_nothing_in_view_scans_in_discrete_turns_and_rests_when_stock_is_gone():
+def test_nothing_in_view_scans_in_discrete_turns_until_its_stage_runs_out_of_time():
     d = POLICY.decide(Memory(), NOTHING_IN_VIEW, t=5.0)
     assert d.memory.state == State.scan
     assert d.memory.manoeuvre == "anticlockwise"
     assert d.scan_turns == 1 and d.look_in_s == POLICY.settings.scan_turn_s
-    empty = dataclasses.replace(NOTHING_IN_VIEW, stock_left=False)
-    d = POLICY.decide(Memory(), empty, t=5.0)
+    # It cannot know the factory is empty; it scans until the world says time is up.
+    for t in (10.0, 500.0, 5000.0):
+        assert POLICY.decide(d.memory, NOTHING_IN_VIEW, t=t).memory.state == State.scan
+    out = dataclasses.replace(NOTHING_IN_VIEW, happened=(Happened(Change.out_of_time, 2),))
+    d = POLICY.decide(d.memory, out, t=900.0)
     assert d.memory.state == State.done and d.memory.manoeuvre == "hold"
 
 
@@ -145,8 +148,7 @@ def test_a_sibling_near_on_one_side_is_turned_away_from_only_with_others_about()
 def test_nothing_is_decided_between_snapshots_and_the_memory_is_not_changed():
     memory = Memory()
     before = dataclasses.asdict(memory)
-    d = POLICY.decide(memory, Percept(joint_angles=(0.1, 0.2)), t=3.0)
-    assert d.memory is memory and not d.events
+    assert POLICY.decide(memory, Percept(joint_angles=(0.1, 0.2)), t=3.0) is None
     POLICY.decide(memory, seen(30.0), t=3.0)  # decides on a copy
     assert dataclasses.asdict(memory) == before
 
@@ -154,7 +156,7 @@ def test_nothing_is_decided_between_snapshots_and_the_memory_is_not_changed():
 def test_a_departing_half_starts_its_next_stage_or_rests_after_its_last_generation():
     born = POLICY.newborn(Memory(), t=100.0)
     assert born.state == State.depart and born.generation == 2 and born.others_about
-    assert POLICY.decide(born, Percept(), t=101.0).memory is born
+    assert POLICY.decide(born, Percept(), t=101.0) is None
     two = ReplicationPolicy(ReplicationSettings(generations=2))
     d = two.decide(born, Percept(), t=100.0 + two.settings.depart_s)
     assert d.began_stage and d.memory.state == State.scan
@@ -163,11 +165,24 @@ def test_a_departing_half_starts_its_next_stage_or_rests_after_its_last_generati
     assert d.events[-1] == ("rests", {"reason": "generation 2 is past --generations"})
 
 
+def felt(change: Change, servos: int) -> Percept:
+    return Percept(joint_angles=(0.0,) * servos, happened=(Happened(change, servos),))
+
+
 def test_after_the_last_dock_it_waits_to_split():
-    assert POLICY.docked(Memory(state=State.home), modules=6).memory.state == State.split
-    assert POLICY.docked(Memory(state=State.home), modules=4).memory.state == State.scan
+    home = Memory(state=State.home)
+    assert POLICY.decide(home, felt(Change.docked, 5), t=1.0).memory.state == State.split
+    assert POLICY.decide(home, felt(Change.docked, 3), t=1.0).memory.state == State.scan
     two_stages = ReplicationPolicy(ReplicationSettings(stages=2))
-    assert two_stages.docked(Memory(), modules=5).memory.state == State.done
+    assert two_stages.decide(home, felt(Change.docked, 4), t=1.0).memory.state == State.done
+
+
+def test_each_half_of_a_fission_departs_as_the_next_generation():
+    parent = Memory(state=State.split, generation=1)
+    for half in (Change.front_half, Change.rear_half):
+        d = POLICY.decide(parent, felt(half, 2), t=50.0)
+        assert d.memory.state == State.depart and d.memory.generation == 2
+        assert d.memory.depart_until_s == 50.0 + POLICY.settings.depart_s
 
 
 # -- the policy cannot see the truth ----------------------------------------------------

@@ -474,7 +474,7 @@ def test_the_flow_cue_of_a_walking_head_turns_away_from_a_near_organism_only(
     tick) taken out: the cue turns away from the near one on most looks and never towards
     it, and says nothing of the far one or of nothing."""
     from selfrep_cli.behaviour import Scene, Watcher
-    from selfrep_cli.behaviour.organism import Organism, repertoire
+    from selfrep_cli.behaviour.organism import Organism, repertoire, rollout_mind
     from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
     from selfrep_cli.brain import GenomeLibrary, load_genome
     from selfrep_cli.vision.camera import CameraSpec, head_pose
@@ -491,10 +491,8 @@ def test_the_flow_cue_of_a_walking_head_turns_away_from_a_near_organism_only(
         if obstacle is not None:
             world.add_body(BodyGenotype.chain(3, ModuleGene(), ServoGene()), obstacle)
         scene = Scene(world, 24)
-        walker = scene.add(
-            Organism("o", body, repertoire(library, 3, None), blend_steps=120, library=library)
-        )
-        walker.run("forward", 0)
+        mind = rollout_mind(body, repertoire(library, 3, None), "forward", 24, 0, blend_steps=120)
+        scene.add(Organism("o", body, mind))
         rig = StereoRig(CameraSpec(width=64, height=64))
         look, lead = round(1.0 / world.physics.dt), round(rig.pair_s / world.physics.dt)
         verdicts, before = [], [None]
@@ -525,9 +523,9 @@ def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> li
 
     from selfrep_cli.behaviour import Scene
     from selfrep_cli.behaviour.eyes import OracleEye
-    from selfrep_cli.behaviour.organism import Organism, repertoire
-    from selfrep_cli.behaviour.policy import ReplicationSettings
-    from selfrep_cli.behaviour.replication import Replication
+    from selfrep_cli.behaviour.organism import Organism
+    from selfrep_cli.behaviour.policy import ReplicationPolicy, ReplicationSettings
+    from selfrep_cli.behaviour.replication import Replication, replicating_mind
     from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
     from selfrep_cli.brain import GenomeLibrary, load_genome
     from selfrep_cli.vision.camera import head_pose
@@ -553,10 +551,8 @@ def _home_in(genomes: Path, spares: list[tuple[float, float]], **settings) -> li
         events: list[dict] = []
         rules = Replication(factory, ReplicationSettings(stages=3, stage_budget_s=60.0, **settings))
         scene = Scene(world, 24, OracleEye(factory, range_m=3.0), rules, on_event=events.append)
-        organism = Organism(
-            "o", body, repertoire(library, 4, None), blend_steps=120, library=library
-        )
-        rules.start(scene, organism)
+        mind = replicating_mind(scene, body, library, ReplicationPolicy(rules.settings), None, 0.5)
+        rules.start(scene, Organism("o", body, mind))
         scene.run(scene.done)
     finally:
         world.close()

@@ -57,6 +57,10 @@ class Eye(Protocol):
 
     def glance(self, world: World, body: BuiltBody, who: str) -> None: ...
 
+    def gyro(self, world: World, body: BuiltBody, who: str) -> None:
+        """One reading of the head's yaw-rate gyro, between a glance and its look."""
+        ...
+
     def look(self, world: World, body: BuiltBody, who: str) -> tuple[View, Flow | None, Frame]: ...
 
 
@@ -87,6 +91,9 @@ class CameraEye:
     @property
     def lead_s(self) -> float:
         return self.rig.pair_s if self.rig is not None else 0.0
+
+    def gyro(self, world: World, body: BuiltBody, who: str) -> None:
+        return None
 
     def glance(self, world: World, body: BuiltBody, who: str) -> None:
         """The stereo frames a control tick before a look, and the head's yaw then."""
@@ -136,6 +143,9 @@ class OracleEye:
     lead_s: float = 0.0  # no obstacle cue
 
     def glance(self, world: World, body: BuiltBody, who: str) -> None:
+        return None
+
+    def gyro(self, world: World, body: BuiltBody, who: str) -> None:
         return None
 
     def look(self, world: World, body: BuiltBody, who: str) -> tuple[View, Flow | None, Frame]:

@@ -1,11 +1,18 @@
-"""What an organism senses, and nothing else.
+"""What an organism senses, and what it does: the two sides of the one seam.
 
 A `Percept` is everything an organism may decide from at one physics step: its joint
 angles (proprioception), what its camera made of the last snapshot (`View`), the stereo
-optical-flow cue with its head's gyro, and the factory's beacon (whether any module is
-left to be had). Ground truth (where the modules really are, what the renderer's mask
-says) never enters it: the recorder's observer gets that beside the percept, from the same
-render, and only for the reports (tests/test_policy.py checks the fields).
+optical-flow cue with the turn its head's gyro integrated (`Flow`), and what the world did
+to its body since its last step, as touch and its own joints feel it (`happened`: a module
+docked at its head, the body let go at its middle servo and it is one of the halves, its
+stage's time ran out). Ground truth (where the modules really are, how many a dispenser
+still holds, what the renderer's mask says) never enters it: the recorder's observer gets
+that beside the percept, from the same render, and only for the reports
+(tests/test_policy.py checks the fields, tests/test_replicate.py that hidden truth leaves
+the percepts alone).
+
+An `Action` is everything it does at that step: the servo targets, what it intends (the
+state a dock latch and the stage ledger read), and what it wants logged.
 
 Reading a sensor costs time (a camera render costs more than a physics step), so an
 organism says with `Wants` what it needs at a step and the scene reads only that.
@@ -13,20 +20,23 @@ organism says with `Wants` what it needs at a step and the scene reads only that
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from enum import StrEnum
+from typing import Any
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Wants:
     """What an organism asks its senses for at one physics step."""
 
     joints: bool = False
     look: bool = False  # a camera snapshot, judged by its eye
     glance: bool = False  # the stereo frames the flow cue compares the next look with
+    gyro: bool = False  # a reading of the head's yaw-rate gyro (between glance and look)
 
     @property
     def anything(self) -> bool:
-        return self.joints or self.look or self.glance
+        return self.joints or self.look or self.glance or self.gyro
 
 
 NOTHING = Wants()
@@ -52,7 +62,24 @@ class Flow:
 
     avoid: int  # +1 turn left, −1 turn right (something near on the other side), 0 none
     parallax: tuple[float, float]  # left, right (px)
-    gyro_turn: float  # the head's turn since the glance (rad), as its gyro read it
+    gyro_turn: float  # the head's turn since the glance (rad), as its gyro integrated it
+
+
+class Change(StrEnum):
+    """What the world did to an organism's body, as the organism feels it."""
+
+    docked = "docked"  # a module latched on at its head: one servo more, at the head
+    front_half = "front half"  # fission: it is the half that kept the head
+    rear_half = "rear half"  # fission: it is the other half, its head the old tail
+    out_of_time = "out of time"  # its stage's time budget ran out
+
+
+@dataclass(frozen=True)
+class Happened:
+    """One change to an organism's body, delivered on its next step."""
+
+    change: Change
+    servos: int  # servos the body has now
 
 
 @dataclass(frozen=True)
@@ -66,8 +93,33 @@ class Percept:
     body_heading: float | None = None
     view: View | None = None
     flow: Flow | None = None
-    # The factory's beacon: a module is still presented or in stock somewhere.
-    stock_left: bool = True
+    happened: tuple[Happened, ...] = ()
 
 
 EMPTY = Percept()
+
+Event = tuple[str, dict[str, Any]]
+
+
+@dataclass(frozen=True, slots=True)
+class Tally:
+    """What one step adds to the stage's counters (the ledger's columns)."""
+
+    snapshots: int = 0  # snapshots judged
+    seen: int = 0  # of them, a module seen
+    scan_turns: int = 0
+    began_stage: bool = False  # replicating again after departing
+
+
+NO_TALLY = Tally()
+
+
+@dataclass(frozen=True, slots=True)
+class Action:
+    """What an organism does at one physics step."""
+
+    targets: list[float]  # rad, one per servo, within the servo's range
+    intent: str  # its state: scan, home, split, depart, done, or run (a rollout)
+    events: tuple[Event, ...] = ()  # what it wants logged: (kind, details)
+    reason: str | None = None  # why its intent changed, when it did
+    tally: Tally = field(default=NO_TALLY)

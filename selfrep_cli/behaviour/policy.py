@@ -1,9 +1,10 @@
 """Replication's decisions as a pure policy: `decide(memory, percept, t)` → a `Decision`.
 
 Thesis §4.2, stages 1–4. The policy sees only a `Percept` (camera verdict and bearing,
-joint angles, the flow cue, the factory's beacon) and its own `Memory`; it imports no
-physics and changes nothing outside the decision it returns, so every rule is tested on
-hand-made percepts (tests/test_policy.py). The states:
+joint angles, the flow cue, what the world did to its body) and its own `Memory`; it
+imports no physics and changes nothing outside the decision it returns, so every rule is
+tested on hand-made percepts (tests/test_policy.py). It knows nothing of the factory's
+stock: a module is what the camera sees. The states:
 
     scan   turn in discrete turns (`scan_turn_s`), a snapshot after each, towards the side
            where a module was last seen (anticlockwise at first); a module seen → home
@@ -20,8 +21,8 @@ hand-made percepts (tests/test_policy.py). The states:
            snapshots → scan
     split  at 6 modules the world lets go at the middle servo (behaviour/replication.py)
     depart the two halves walk apart, head first, for `depart_s`, then replicate again if
-           generations and stock remain, else rest
-    done   resting
+           generations remain, else rest
+    done   resting (also when its stage's time runs out)
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import Any
 
-from selfrep_cli.behaviour.percept import Percept
+from selfrep_cli.behaviour.percept import Change, Happened, Percept
 from selfrep_cli.errors import UserError
 
 FINAL_MODULES = 6  # stage 4: binary fission
@@ -152,6 +153,7 @@ class Decision:
     memory: Memory
     look_in_s: float | None = None  # when to take the next snapshot; None: as planned
     events: list[Event] = field(default_factory=list)
+    reason: str | None = None  # why its state changed, when it did
     looked: bool = False  # a snapshot was judged (the stage's counters)
     seen: bool = False
     scan_turns: int = 0
@@ -176,18 +178,26 @@ def _off_heading_deg(percept: Percept) -> float:
 class ReplicationPolicy:
     settings: ReplicationSettings
 
-    def decide(self, memory: Memory, percept: Percept, t: float) -> Decision:
-        """The decision at time `t` (s). Nothing is due without a snapshot, except the end
-        of a departure; then the same memory comes back."""
+    def sees(self, memory: Memory) -> bool:
+        return memory.state in (State.scan, State.home)
+
+    def offspring(self) -> ReplicationPolicy:
+        return self
+
+    def decide(self, memory: Memory, percept: Percept, t: float) -> Decision | None:
+        """The decision at time `t` (s), or None: nothing is due without a snapshot, a
+        change of body, or the end of a departure."""
+        if percept.happened:
+            return self.felt(memory, percept.happened[0], t)
         if memory.state == State.depart:
             if t < memory.depart_until_s:
-                return Decision(memory)
+                return None
             d = Decision(replace(memory))
-            self._after_depart(d, percept)
+            self._after_depart(d)
             return d
         view = percept.view
         if view is None or memory.state not in (State.scan, State.home):
-            return Decision(memory)
+            return None
         d = Decision(replace(memory), looked=True, seen=view.seen)
         m, s = d.memory, self.settings
         if view.near:
@@ -201,8 +211,6 @@ class ReplicationPolicy:
                     sensing=view.sensing,
                 )
                 self._home(d, percept, t)
-            elif not percept.stock_left:
-                self._rest(d, "no stock left")
             else:
                 d.scan_turns += 1
                 d.run(m.last_side)
@@ -243,6 +251,17 @@ class ReplicationPolicy:
             d.event("lost", after_looks=m.misses)
             self._scan(d)
         return d
+
+    def felt(self, memory: Memory, happened: Happened, t: float) -> Decision:
+        """The decision on what the world did to the body: a dock, a fission (this is one
+        of the halves), its stage's time run out."""
+        if happened.change == Change.docked:
+            return self.docked(memory, happened.servos + 1)
+        if happened.change == Change.out_of_time:
+            d = Decision(replace(memory))
+            self._rest(d, "its stage ran out of time")
+            return d
+        return Decision(self.newborn(memory, t))
 
     def docked(self, memory: Memory, modules: int) -> Decision:
         """The decision after the world docked a module: the body has `modules` now and
@@ -329,17 +348,13 @@ class ReplicationPolicy:
     def _rest(self, d: Decision, why: str) -> None:
         d.memory.state = State.done
         d.run("hold")
+        d.reason = why
         d.event("rests", reason=why)
 
-    def _after_depart(self, d: Decision, percept: Percept) -> None:
+    def _after_depart(self, d: Decision) -> None:
         m = d.memory
-        if m.generation <= self.settings.generations and percept.stock_left:
+        if m.generation <= self.settings.generations:
             d.began_stage = True
             self._scan(d)
         else:
-            why = (
-                "no stock left"
-                if not percept.stock_left
-                else f"generation {m.generation} is past --generations"
-            )
-            self._rest(d, why)
+            self._rest(d, f"generation {m.generation} is past --generations")

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from selfrep_cli.behaviour.controller import Feedback
+from selfrep_cli.behaviour.controller import ControllerSettings, Feedback
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.behaviour.manoeuvres import ManoeuvrePlan, manoeuvre_plan, mirror_lag_periods
-from selfrep_cli.behaviour.organism import Move, Organism
+from selfrep_cli.behaviour.organism import Move, Organism, rollout_mind
 from selfrep_cli.behaviour.scene import Scene, Watcher
 from selfrep_cli.body import BodyGenotype
 from selfrep_cli.body.kinematics import centre_of_mass, heading_of
@@ -67,7 +67,7 @@ def sample_of(organism: Organism, time: float) -> Sample:
         centre_of_mass(body.masses, positions),
         heading_of(positions),
         np.array(body.joint_angles()),
-        np.array(organism.last_targets),
+        np.array(organism.targets),
         positions,
         orientations,
     )
@@ -97,13 +97,11 @@ def rollout_organism(spec: RolloutSpec, genome: Brain, world: World) -> Organism
     """A new body at the origin, heading +x, running the genome under the behaviour's
     dispatch from its first step."""
     body = world.add_body(spec.genotype)
-    move = Move(genome, spec.plan.order, spec.lag_periods)
-    behaviour = spec.plan.behaviour
-    organism = Organism(
-        "organism", body, {behaviour: move}, spec.tick_steps, feedback=spec.feedback
+    moves = {spec.plan.behaviour: Move(genome, spec.plan.order, spec.lag_periods)}
+    mind = rollout_mind(
+        body, moves, spec.plan.behaviour, spec.tick_steps, world.steps, feedback=spec.feedback
     )
-    organism.run(behaviour, world.steps)
-    return organism
+    return Organism("organism", body, mind)
 
 
 def rollout_scene(spec: RolloutSpec, genome: Brain, world: World) -> Scene:
@@ -238,7 +236,7 @@ def default_spec(
 
     servos = modules - 1
     physics = PhysicsSettings()
-    tick_steps = round(0.1 / physics.dt)
+    tick_steps = ControllerSettings().tick_steps(physics.dt)
     return RolloutSpec(
         BodyGenotype.chain(modules, ModuleGene(), ServoGene()),
         physics,

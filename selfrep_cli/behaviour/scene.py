@@ -1,19 +1,20 @@
 """The one loop: a world, its organisms, and the rules of the run, stepped together.
 
-A `Scene` owns a World, the organisms in it, an eye (if they see) and `rules`: the world's
-side of an experiment (replication's factory, docking, fission and stage budget) or none
-(a rollout). Every physics job steps a Scene: a rollout is a Scene with one organism
-(`manoeuvre` logs one, `evolve` scores thousands, the Gymnasium env steps one), replication
-a Scene with many (the PettingZoo env steps that). Nothing else in the package steps the
-world.
+A `Scene` owns a World, the bodies in it, the organisms they belong to, an eye (if they
+see) and `rules`: the world's side of an experiment (replication's factory, docking,
+fission and stage budget) or none (a rollout). Every physics job steps a Scene: a rollout
+is a Scene with one organism (`manoeuvre` logs one, `evolve` scores thousands, the
+Gymnasium env steps one), replication a Scene with many (the PettingZoo env steps that).
+Nothing else in the package steps the world.
 
 One physics step (`_advance`), in this order:
 1. on a control tick, the rules' turn (`on_tick`: present modules, dock what touches);
-2. the rules watch each organism (`watch`: a stage out of budget, fission at the middle
+2. the rules watch each organism (`watch`: a stage out of time, fission at the middle
    servo), which may replace organisms;
-3. each organism senses what it asks for (`Organism.wants`), decides and returns its servo
-   targets (`Organism.control`), which the body applies; a snapshot's `Frame` (the
-   renderer's truth) goes to `on_look`, never to the organism;
+3. each organism's mind gets its percept: what it asks for (`Mind.wants`) and what the
+   world did to its body since its last step (`deliver`); it returns an `Action`, whose
+   targets its body takes, whose events go out, and whose tally the rules' ledger counts.
+   A snapshot's `Frame` (the renderer's truth) goes to `on_look`, never to the mind;
 4. the world steps.
 `step()` runs one control tick of these; `run(until, watchers)` runs them until a step
 count or a condition, calling each watcher at its own rate (a sampler, a camera log,
@@ -28,8 +29,7 @@ from typing import Any, Protocol
 
 from selfrep_cli.behaviour.eyes import Eye, Frame
 from selfrep_cli.behaviour.organism import Organism
-from selfrep_cli.behaviour.percept import Percept
-from selfrep_cli.behaviour.policy import Decision
+from selfrep_cli.behaviour.percept import EMPTY, NO_TALLY, Action, Happened, Percept
 from selfrep_cli.body.kinematics import body_heading_in_head_frame
 from selfrep_cli.world import World
 
@@ -43,9 +43,7 @@ class Rules(Protocol):
 
     def watch(self, scene: Scene, organism: Organism) -> None: ...
 
-    def note(self, scene: Scene, organism: Organism, decision: Decision) -> None: ...
-
-    def stock_left(self) -> bool: ...
+    def note(self, scene: Scene, organism: Organism, action: Action) -> None: ...
 
     def done(self, scene: Scene) -> bool: ...
 
@@ -76,6 +74,7 @@ class Scene:
         self.on_event, self.on_look = on_event, on_look
         self.organisms: list[Organism] = []
         self.everyone: dict[str, Organism] = {}  # every organism that lived, by name
+        self._pending: dict[str, list[Happened]] = {}
 
     # -- the scene's contents ---------------------------------------------------------
     @property
@@ -94,24 +93,26 @@ class Scene:
             self.on_event({"time_s": self.time_s, "organism": organism, "event": kind, **details})
 
     def add(self, organism: Organism) -> Organism:
-        organism.dt = self.world.physics.dt
-        organism.next_look = self.now
-        if self.eye is not None and self.eye.lead_s:
-            organism.glance_lead = round(self.eye.lead_s / self.world.physics.dt)
         self.organisms.append(organism)
         self.everyone[organism.name] = organism
         self.emit(organism.name, "born", modules=organism.modules, generation=organism.generation)
         return organism
 
-    def remove(self, organism: Organism) -> None:
+    def remove(self, organism: Organism) -> tuple[Happened, ...]:
+        """Take an organism out; returns the changes to its body it has not felt yet."""
         self.organisms.remove(organism)
+        return tuple(self._pending.pop(organism.name, ()))
+
+    def deliver(self, organism: Organism, happened: Happened) -> None:
+        """What the world did to an organism's body: it feels it on its next step."""
+        self._pending.setdefault(organism.name, []).append(happened)
 
     def reset(self, seed: int = 0) -> None:
         """An empty world with its clock at zero, then `populate(scene, seed)`: the same
         numbers as a new world (tests/test_scene.py). A world never used is new already."""
         if self.world.steps or self.world.bodies:
             self.world.reset()
-        self.organisms, self.everyone = [], {}
+        self.organisms, self.everyone, self._pending = [], {}, {}
         if self.populate is not None:
             self.populate(self, seed)
 
@@ -119,21 +120,24 @@ class Scene:
         return self.rules is not None and self.rules.done(self)
 
     # -- the loop -----------------------------------------------------------------------
-    def sense(self, organism: Organism, step: int) -> Percept:
+    def sense(self, organism: Organism, step: int, happened: tuple[Happened, ...] = ()) -> Percept:
         """Read what the organism asked for, and nothing else."""
-        wants = organism.wants(step)
-        stock = self.rules.stock_left() if self.rules is not None else True
+        wants = organism.mind.wants(step, happened)
         if not wants.anything:
-            return Percept(stock_left=stock)
+            return Percept(happened=happened) if happened else EMPTY
         body = organism.body
         joints = tuple(body.joint_angles()) if wants.joints else None
-        if wants.glance and self.eye is not None:
-            self.eye.glance(self.world, body, organism.name)
-        if not (wants.look and self.eye is not None):
-            return Percept(joints, stock_left=stock)
-        view, flow, frame = self.eye.look(self.world, body, organism.name)
+        eye = self.eye
+        if eye is not None:
+            if wants.gyro:
+                eye.gyro(self.world, body, organism.name)
+            if wants.glance:
+                eye.glance(self.world, body, organism.name)
+        if not (wants.look and eye is not None):
+            return Percept(joints, happened=happened)
+        view, flow, frame = eye.look(self.world, body, organism.name)
         heading = body_heading_in_head_frame(body.genotype, joints)
-        percept = Percept(joints, heading, view, flow, stock)
+        percept = Percept(joints, heading, view, flow, happened)
         if self.on_look is not None:
             self.on_look(organism, percept, frame)
         return percept
@@ -146,19 +150,22 @@ class Scene:
                 rules.on_tick(self)
             for organism in list(self.organisms):
                 rules.watch(self, organism)
+        pending = self._pending
         for organism in self.organisms:
-            targets = organism.control(now, self.sense(organism, now))
-            if organism.decided is not None:
-                self.publish(organism, organism.decided)
-            organism.last_targets = organism.body.drive(targets)
+            happened = tuple(pending.pop(organism.name)) if organism.name in pending else ()
+            action = organism.mind.act(now, self.sense(organism, now, happened))
+            organism.action = action
+            if action.events or action.tally is not NO_TALLY:
+                self.publish(organism, action)
+            organism.body.drive(action.targets)
         self.world.step()
 
-    def publish(self, organism: Organism, decision: Decision) -> None:
-        """A decision's events, and its counts for the rules' ledger."""
-        for kind, details in decision.events:
+    def publish(self, organism: Organism, action: Action) -> None:
+        """An action's events, and its tally for the rules' ledger."""
+        for kind, details in action.events:
             self.emit(organism.name, kind, **details)
         if self.rules is not None:
-            self.rules.note(self, organism, decision)
+            self.rules.note(self, organism, action)
 
     def step(self) -> None:
         """One control tick."""

@@ -1,9 +1,10 @@
 """`colony_v0`: the replication Scene as a PettingZoo `ParallelEnv`.
 
 Agents are organisms. Each step every live agent chooses a manoeuvre (`MANOEUVRES`), which
-its brain runs for `look_s` of simulated time; then it takes a snapshot, and its
-observation is what it senses: the eye's verdict (seen, bearing, apparent size, near),
-its module count and its joint angles. The dock and the split are the world's doing: a
+its brain runs for `look_s` of simulated time; its mind takes a snapshot at the end of the
+step, and its observation is what it sensed then (`OutsidePolicy`, the same seam the
+organisms' own policy uses): the eye's verdict (seen, bearing, apparent size, near), its
+module count and its joint angles. The dock and the split are the world's doing: a
 head that touches a presented module docks it (reward 1), a 6-module body splits at its
 middle servo when that servo passes 0 rad (reward 1; the parent ends, `terminated`, and
 its two copies appear as new agents in the same step). An organism that completes its
@@ -28,9 +29,12 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.eyes import OracleEye
+from selfrep_cli.behaviour.outside import OutsidePolicy
 from selfrep_cli.behaviour.policy import ReplicationSettings, State
 from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
+from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import GenomeLibrary
 from selfrep_cli.brain.ideal import ideal_library
@@ -86,10 +90,11 @@ class ColonyEnv(ParallelEnv):
             library or ideal_library(),
             settings,
             lambda factory: OracleEye(factory),
-            autonomous=False,
+            policy=lambda s: OutsidePolicy(s, look_s),
         )
         self.world = World(PhysicsSettings(), FrictionModel())
-        self.scene = None
+        self.tick_steps = ControllerSettings().tick_steps(self.world.physics.dt)
+        self.scene: Scene | None = None
 
     @functools.cache  # noqa: B019 (one space per agent name, as PettingZoo asks)
     def observation_space(self, agent: str) -> spaces.Space:
@@ -100,25 +105,27 @@ class ColonyEnv(ParallelEnv):
         return spaces.Discrete(len(MANOEUVRES))
 
     def _observe(self, organism) -> np.ndarray:
-        scene = self.scene
-        view, _, _ = scene.eye.look(scene.world, organism.body, organism.name)
-        angles = organism.body.joint_angles()[:MAX_SERVOS]
+        """What its mind sensed at its last snapshot."""
+        policy = organism.mind.policy
+        view, angles = policy.view, policy.joint_angles or ()
+        angles = list(angles[:MAX_SERVOS])
         padded = [*angles, *[0.0] * (MAX_SERVOS - len(angles))]
         values = [
-            float(view.seen),
-            view.bearing or 0.0,
-            view.size,
-            float(view.near),
-            float(organism.modules),
+            float(view.seen) if view else 0.0,
+            (view.bearing or 0.0) if view else 0.0,
+            view.size if view else 0.0,
+            float(view.near) if view else 0.0,
+            float(len(angles) + 1),
             *padded,
         ]
         return np.clip(np.array(values, dtype=np.float32), LOW, HIGH)
 
     def _live(self) -> dict[str, Any]:
-        return {o.name: o for o in self.scene.organisms if o.memory.state != State.done}
+        return {o.name: o for o in self.scene.organisms if o.intent != State.done}
 
     def reset(self, seed: int | None = None, options: dict | None = None):
-        self.scene = replication_scene(self.world, self.setup, 24, seed=seed or 0)
+        self.scene = replication_scene(self.world, self.setup, self.tick_steps, seed=seed or 0)
+        self.scene.run(1)  # the first snapshot: the first observation
         self.steps = 0
         self._finished: set[str] = set()  # terminated or truncated: never an agent again
         live = self._live()
@@ -131,7 +138,7 @@ class ColonyEnv(ParallelEnv):
         scene = self.scene
         for name, organism in self._live().items():
             if name in actions:
-                organism.run(MANOEUVRES[int(actions[name])], scene.now)
+                organism.mind.policy.choice = MANOEUVRES[int(actions[name])]
         before = set(self.agents)
         end = scene.now + scene.steps(self.look_s)
         scene.run(lambda: scene.now >= end or scene.done())
@@ -151,7 +158,7 @@ class ColonyEnv(ParallelEnv):
             if not removed:
                 self._last[name] = self._observe(organism)
             observations[name] = self._last[name]
-            infos[name] = {"modules": organism.modules, "state": str(organism.memory.state)}
+            infos[name] = {"modules": organism.modules, "state": str(organism.intent)}
             self._modules[name] = organism.modules
         if scene.rules.failure:
             truncations = {n: True for n in observations}

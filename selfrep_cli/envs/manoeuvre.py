@@ -19,28 +19,13 @@ from gymnasium import spaces
 
 from selfrep_cli.behaviour import Behaviour, Scene
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
-from selfrep_cli.behaviour.organism import Move, Organism
+from selfrep_cli.behaviour.organism import Organism, servo_limits
+from selfrep_cli.behaviour.outside import Puppet
 from selfrep_cli.behaviour.rollout import default_spec, sample_of
 from selfrep_cli.evolution.fitness import Fitness
+from selfrep_cli.signals.waves import WaveSpec
 from selfrep_cli.vision.camera import CameraSpec, head_pose, render
 from selfrep_cli.world import World
-
-
-class ActionBrain:
-    """A brain whose next targets are whatever the agent last asked for."""
-
-    def __init__(self, servos: int) -> None:
-        self.action = np.zeros(servos)
-        self.servos = servos
-
-    def numpy_brain(self):
-        return lambda window: self.action
-
-    def seed_window(self) -> np.ndarray:
-        return np.zeros((3, self.servos))
-
-    def period_ticks(self) -> float:
-        return 24.0  # only scales the dispatch lag, which is 0 here
 
 
 class ManoeuvreEnv(gym.Env):
@@ -72,13 +57,13 @@ class ManoeuvreEnv(gym.Env):
             self.observation_space = spaces.Dict({"state": state, "image": image})
         self.world = World(self.spec_.physics, self.spec_.friction)
         self.scene = Scene(self.world, self.spec_.tick_steps, populate=self._populate)
-        self.brain = ActionBrain(self.servos)
+        # The averaging window of the fitness: one period of the wave the networks learn.
+        self.period_s = WaveSpec().period * self.spec_.tick_s
 
     def _populate(self, scene: Scene, seed: int) -> None:
         body = scene.world.add_body(self.spec_.genotype)
-        move = Move(self.brain, tuple(range(self.servos)), 0.0)
-        organism = scene.add(Organism("organism", body, {"agent": move}, self.spec_.tick_steps))
-        organism.run("agent", scene.now)
+        self.puppet = Puppet(self.servos, self.spec_.tick_steps, servo_limits(body))
+        scene.add(Organism("organism", body, self.puppet))
 
     @property
     def organism(self) -> Organism:
@@ -99,7 +84,6 @@ class ManoeuvreEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        self.brain.action = np.zeros(self.servos)
         self.scene.reset(seed or 0)
         self.ticks = 0
         first = sample_of(self.organism, self.scene.time_s)
@@ -108,7 +92,7 @@ class ManoeuvreEnv(gym.Env):
         return self._observe(), {"fitness": 0.0}
 
     def step(self, action):
-        self.brain.action = np.asarray(action, dtype=float).copy()
+        self.puppet.command(np.asarray(action, dtype=float).tolist(), self.scene.now)
         before = self.samples[-1]
         self.scene.step()
         self.ticks += 1
@@ -128,8 +112,7 @@ class ManoeuvreEnv(gym.Env):
         time = np.array([s.time for s in self.samples])
         com = np.array([s.com[:2] for s in self.samples])
         heading = np.array([s.heading for s in self.samples])
-        period_s = 24 * self.spec_.tick_s
-        metrics = locomotion_metrics(time, com, heading, max(self.ticks, 1), period_s)
+        metrics = locomotion_metrics(time, com, heading, max(self.ticks, 1), self.period_s)
         return float(self.fitness.score(metrics))
 
     def render(self):

@@ -50,7 +50,7 @@ def write_genomes(run_dir: Path, organisms: dict[str, Any]) -> dict[str, str]:
     byte for byte."""
     digests = {}
     for name, organism in organisms.items():
-        library = organism.library
+        library = organism.mind.library
         folder = run_dir / "organisms" / name
         (folder / "subnets").mkdir(parents=True, exist_ok=True)
         genome_file = folder / "genome.json"

@@ -213,7 +213,7 @@ class ReplicationRecorder:
             self.paths.setdefault(o.name, []).append((float(com[0]), float(com[1])))
             pose = OrganismPose(float(com[0]), float(com[1]), heading)
             self.log.log(f"/organism/{o.name}/pose", pose, t)
-            joints = Joints(o.body.joint_angles(), list(o.last_targets))
+            joints = Joints(o.body.joint_angles(), o.targets)
             self.log.log(f"/organism/{o.name}/joints", joints, t)
         for spare in scene.rules.factory.presented.values():
             orn = _yaw_quaternion(spare.yaw)
