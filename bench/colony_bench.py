@@ -19,15 +19,14 @@ from pathlib import Path
 from typing import Any
 
 from selfrep_cli.behaviour import Scene
-from selfrep_cli.behaviour.eyes import CameraEye
+from selfrep_cli.behaviour.eyes import CameraEye, build_eye
 from selfrep_cli.behaviour.organism import Organism
 from selfrep_cli.behaviour.policy import ReplicationPolicy, ReplicationSettings
 from selfrep_cli.behaviour.replication import Replication, replicating_mind
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain.ideal import ideal_library
-from selfrep_cli.vision.camera import CameraSpec
-from selfrep_cli.vision.pipeline import Detector
-from selfrep_cli.vision.training import VisionTraining, trained_eye
+from selfrep_cli.vision.eye import EyeSettings
+from selfrep_cli.vision.training import trained_eye
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
 
@@ -77,10 +76,10 @@ def _wall(measured: dict[str, float]) -> float:
 
 
 def run() -> list[dict[str, Any]]:
-    camera, vision = CameraSpec(), VisionTraining()
+    settings = EyeSettings(width_margin=None, regions=1)  # the thesis's eye: shape alone
     cache = Path(os.environ.get("SELFREP_CACHE", "runs/cache"))
-    classifier, _, _ = trained_eye(camera, vision, 0, ModuleGene(), cache)
-    eye = CameraEye(Detector.for_module(classifier, camera, ModuleGene(), None))
+    classifier, _, _ = trained_eye(settings.camera, settings.training, settings.module, cache)
+    eye = build_eye(settings, classifier, obstacle_cue=False)
     measured = {
         n: min((_wall_per_organism_second(n, eye) for _ in range(REPEATS)), key=_wall)
         for n in SIZES

@@ -32,17 +32,14 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.replication import snapshot_agreement
-from selfrep_cli.config.parse import chain_genotype
-from selfrep_cli.config.values import from_config
+from selfrep_cli.config.parse import parse_eye
 from selfrep_cli.errors import UserError
 from selfrep_cli.record import read_messages, topic_counts
 from selfrep_cli.record.camera import TRUTH_LEVELS, camera_topics, truth_topic
 from selfrep_cli.record.channels import VisionSnapshot, from_message
 from selfrep_cli.record.replication import region_on_spares
-from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import load_module_classifier
-from selfrep_cli.vision.pipeline import Detector, check_eye_settings
-from selfrep_cli.vision.training import VisionTraining, made_with
+from selfrep_cli.vision.pipeline import Detector
 
 RUNS_OWN = object()  # an option left out: the run's own setting (not a string: argparse
 # would pass a string default through the option's type)
@@ -125,25 +122,25 @@ def _eye(run: Path, args: argparse.Namespace) -> tuple[Detector, bool, float]:
     nearest training distance (the summary's in-range split)."""
     cfg = _run_config(run)
     try:
-        camera = from_config(CameraSpec, cfg.camera)
-        vision = from_config(VisionTraining, cfg.vision)
-        module = chain_genotype(cfg, 3).modules[0]
+        eye = parse_eye(cfg)
+    except UserError as exc:
+        raise UserError(f"{run}: {exc}") from None
     except Exception as exc:
         raise UserError(f"{run}: unreadable .hydra/config.yaml ({exc})") from None
-    regions = cfg.eye_regions if args.eye_regions is RUNS_OWN else args.eye_regions
-    margin = cfg.width_margin if args.width_margin is RUNS_OWN else args.width_margin
-    check_eye_settings(margin, regions)
+    regions = eye.regions if args.eye_regions is RUNS_OWN else args.eye_regions
+    margin = eye.width_margin if args.width_margin is RUNS_OWN else args.width_margin
+    judged = replace(eye, regions=regions, width_margin=margin)
+    judged.validate()
     path = run / "classifier.json"
     if not path.is_file() and cfg.classifier is not None:
         path = Path(cfg.classifier)  # a run given --classifier keeps no copy
     if not path.is_file():
         raise UserError(f"{run}: no classifier.json, and the run named none that exists")
-    classifier = load_module_classifier(path, made_with(camera, vision, module))
-    detector = Detector.for_module(classifier, camera, module, margin, vision.threshold, regions)
-    changed = (regions, margin) != (cfg.eye_regions, cfg.width_margin)
+    detector = judged.detector(load_module_classifier(path, eye.made_with))
+    changed = judged != eye
     if args.confidence is not RUNS_OWN and args.confidence != detector.confidence:
         detector, changed = replace(detector, confidence=args.confidence), True
-    return detector, changed, vision.min_distance
+    return detector, changed, eye.training.min_distance
 
 
 def _regions(text: str) -> int:

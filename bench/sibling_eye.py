@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 import sys
-from dataclasses import replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -25,7 +24,7 @@ import numpy as np
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.record.metadata import environment, git_revision
-from selfrep_cli.vision.camera import CameraSpec, render
+from selfrep_cli.vision.camera import CameraSpec, lens_height, render
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.pipeline import look, width_rules_out
 from selfrep_cli.vision.scenes import CLASSES, SceneMaker
@@ -62,7 +61,7 @@ def _organism_view(maker: SceneMaker, rng: np.random.Generator) -> tuple[np.ndar
         body.body_id, [spot[0], spot[1], position[2]], turned, physicsClientId=c
     )
     light = (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(1, 3)))
-    rgb, _ = render(c, camera, (0.0, 0.0, camera.mount_height), 0.0, light)
+    rgb, _ = render(c, camera, (0.0, 0.0, lens_height(ModuleGene())), 0.0, light)
     world.remove_body(body)
     return rgb, distance
 
@@ -82,7 +81,7 @@ def _views(camera: CameraSpec) -> dict[str, list]:
                     rgb, distance = scene.rgb, scene.distance
                 view = look(rgb, camera, "below_background")
                 ruled_out = view.region is not None and bool(
-                    width_rules_out(view.region, camera, camera.mount_height, widest)
+                    width_rules_out(view.region, camera, lens_height(ModuleGene()), widest)
                 )
                 rows["features"].append(view.features)
                 rows["label"].append(label)
@@ -131,11 +130,10 @@ def _shares(called: np.ndarray, labels: np.ndarray, distance: np.ndarray, test: 
 
 
 def main() -> int:
-    # From where the organism's lens is (the head module's top, `head_pose`), a centimetre
-    # above the camera's default mount that train-vision renders from: the width test
-    # reads depth from that height, and from a lower lens a far module rises above the
-    # horizon and reads too wide.
-    camera = replace(CameraSpec(), mount_height=2 * ModuleGene().radius)
+    # From where the organism's lens is (the head module's top, `lens_height`): the width
+    # test reads depth from that height, and from a lower lens a far module rises above
+    # the horizon and reads too wide.
+    camera = CameraSpec()
     views = _views(camera)
     x = np.array(views["features"])
     labels = np.array(views["label"])

@@ -17,6 +17,8 @@ camera:
   height: 128
   fov_deg: 60.0
 vision:
+  # the eye's seed is the run's: replicate's eye at vision.seed N is train-vision's at --seed N
+  seed: ${seed}
   threshold: below_background
   scenes_per_class: 400
   held_out: 0.3

@@ -61,7 +61,9 @@ def test_the_colony_passes_the_parallel_api_test_and_fission_makes_two_agents():
     from selfrep_cli.world.factory import DispenserSpec
 
     ahead = (DispenserSpec(0.3, 0.0, yaw=math.pi / 2),)  # one dock from fission
-    env = colony_v0.parallel_env(generations=2, max_steps=30, start_modules=5, dispensers=ahead)
+    env = colony_v0.parallel_env(
+        generations=2, max_steps=30, start_modules=5, dispensers=ahead, eye="camera"
+    )
     parallel_api_test(env, num_cycles=30)
     env.reset(seed=0)
     ended, appeared = set(), set()
@@ -80,10 +82,35 @@ def test_colony_agents_that_ended_stay_ended():
     after it ended)."""
     from selfrep_cli.envs import colony_v0
 
-    env = colony_v0.parallel_env(generations=1, max_steps=2)
+    env = colony_v0.parallel_env(generations=1, max_steps=2, eye="oracle")
     env.reset(seed=0)
     for _ in range(2):
         _, _, _, truncations, _ = env.step({a: 1 for a in env.agents})
     assert truncations == {"o1": True} and env.agents == []
     assert env.step({}) == ({}, {}, {}, {}, {})
     env.close()
+
+
+def test_an_outside_policy_drives_the_colony_by_what_its_camera_sees():
+    """A scripted agent that turns until its camera sees a module and then walks at it
+    docks the one ahead and to its left, and its observations are its camera's: the
+    module seen, its bearing and apparent size, from the organism's own snapshots."""
+    from selfrep_cli.envs import colony_v0
+    from selfrep_cli.envs.colony_v0 import MANOEUVRES
+    from selfrep_cli.world.factory import DispenserSpec
+
+    spare = (DispenserSpec(0.6, 0.25, yaw=math.pi / 2),)
+    env = colony_v0.parallel_env(generations=1, max_steps=120, dispensers=spare, eye="camera")
+    observations, _ = env.reset(seed=0)
+    forward, left, right = (MANOEUVRES.index(m) for m in ("forward", "anticlockwise", "clockwise"))
+    seen_any, rewards = False, 0.0
+    while env.agents and "o1" in env.agents:
+        seen, bearing = observations["o1"][0], observations["o1"][1]
+        seen_any |= bool(seen)
+        act = (left if bearing > 0.1 else right if bearing < -0.1 else forward) if seen else left
+        observations, reward, _, _, infos = env.step({"o1": act})
+        rewards += reward.get("o1", 0.0)
+        if infos["o1"]["modules"] == 4:
+            break
+    env.close()
+    assert seen_any and rewards >= 1.0, "the agent saw the module and docked it"

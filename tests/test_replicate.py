@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import asyncio
 import json
+import math
 import os
 import signal
 import socket
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -617,3 +619,75 @@ def test_a_classifier_trained_under_other_settings_is_refused_in_one_line(selfre
     )
     assert code == 2 and len(err.strip().splitlines()) == 1, err
     assert "was trained with threshold=otsu; this run has threshold=below_background" in err
+
+
+def _percepts(dispensers, until_s: float = 60.0, after_dock_s: float = 3.0):
+    """Every percept o1's mind got, by step, in a world with these dispensers, until
+    `after_dock_s` after its first dock; and whether any dispenser presented a second
+    module by then."""
+    from selfrep_cli.behaviour.eyes import build_eye
+    from selfrep_cli.behaviour.mind import Mind
+    from selfrep_cli.behaviour.policy import ReplicationSettings
+    from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.brain.ideal import ideal_library
+    from selfrep_cli.vision.eye import EyeSettings
+    from selfrep_cli.vision.training import trained_eye
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+    from selfrep_cli.world.factory import FactorySettings
+
+    eye = EyeSettings()
+    cache = Path(os.environ["SELFREP_CACHE"])
+    classifier, _, _ = trained_eye(eye.camera, eye.training, eye.module, cache)
+    setup = ReplicationSetup(
+        FactorySettings(tuple(dispensers)),
+        ModuleGene(),
+        BodyGenotype.chain(3, ModuleGene(), ServoGene()),
+        ideal_library(),
+        ReplicationSettings(stages=1),
+        lambda factory: build_eye(eye, classifier, obstacle_cue=True, seed=4),
+    )
+    seen: list[tuple[int, object]] = []
+    act = Mind.act
+
+    def spy(mind, step, percept):
+        seen.append((step, percept))
+        return act(mind, step, percept)
+
+    events: list[dict] = []
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        Mind.act = spy
+        try:
+            scene = replication_scene(world, setup, 24, events.append)
+            docked = lambda: next((e["time_s"] for e in events if e["event"] == "docked"), None)  # noqa: E731
+            scene.run(
+                lambda: (
+                    scene.time_s > until_s
+                    or (docked() is not None and scene.time_s > docked() + after_dock_s)
+                )
+            )
+        finally:
+            Mind.act = act
+        restocked = any(p.serial > 1 for p in scene.rules.factory.presented.values())
+    return seen, docked(), restocked
+
+
+def test_what_no_sensor_can_see_leaves_every_percept_as_it_was():
+    """Only what a robot can sense reaches its mind: the same world but for what no
+    sensor of o1 reaches (three more modules in stock behind the dispenser it docks from,
+    and a second dispenser with stock 4 m behind it, outside every camera's view) gives
+    the same percept at every step, before its dock and after it (a stock beacon, as the
+    percept once had, told them apart from the dock on)."""
+    from selfrep_cli.world.factory import DispenserSpec
+
+    ahead = DispenserSpec(0.45, 0.0, yaw=math.pi / 2, stock=1)
+    plain, docked_at, _ = _percepts([ahead])
+    hidden = [replace(ahead, stock=4), DispenserSpec(-4.0, 0.0, yaw=0.0, stock=3)]
+    other, other_docked_at, restocked = _percepts(hidden)
+    assert docked_at is not None and docked_at == other_docked_at
+    assert not restocked, "a module presented in view would be a sensed difference"
+    assert len(plain) == len(other) > 0
+    looks = [p for _, p in plain if p.view is not None]
+    assert looks and any(p.flow is not None for p in looks), "camera and flow cue were read"
+    assert [s for s, _ in plain] == [s for s, _ in other]
+    assert [p for _, p in plain] == [p for _, p in other]

@@ -82,7 +82,6 @@ def test_train_vision_beats_chance_by_a_wide_margin(selfrep, tmp_path: Path):
         (["camera.width=0"], "resolution"),
         (["camera.fov_deg=200"], "fov"),
         (["camera.fov_deg=0"], "fov"),
-        (["camera.mount_height=-1.4e16"], "mount_height"),
         (["camera.far=1e9"], "far ≤ 100 m"),
     ],
 )
@@ -262,21 +261,18 @@ def test_a_module_seen_against_a_far_organism_is_judged_alone():
 
 
 def test_a_classifier_records_the_height_its_scenes_were_rendered_from():
-    """Its training scenes are rendered from `camera.mount_height`; one trained from
-    another height is refused (and the eye's cache, keyed by the same record, trains
-    anew)."""
-    from dataclasses import replace
-
+    """Its training scenes are rendered from the lens on top of the head module, so the
+    height follows from the module's radius; one trained for another module is refused
+    (and the eye's cache, keyed by the same record, trains anew)."""
     from selfrep_cli.body import ModuleGene
     from selfrep_cli.errors import UserError
     from selfrep_cli.vision.classifier import check_made_with
     from selfrep_cli.vision.training import VisionTraining, made_with
 
     low, high = (
-        made_with(replace(CameraSpec(), mount_height=h), VisionTraining(), ModuleGene())
-        for h in (0.05, 0.06)
+        made_with(CameraSpec(), VisionTraining(), ModuleGene(radius=r)) for r in (0.025, 0.03)
     )
-    assert low["camera"]["mount_height"] == 0.05 and low != high
+    assert low["camera"]["lens_height"] == 0.05 and high["camera"]["lens_height"] == 0.06
 
     class Trained:
         made_with = low

@@ -3,24 +3,29 @@
 `CameraEye` (the default) renders the head camera and runs the classifier of train-vision
 on the image, and (with its stereo rig) the optical-flow obstacle cue between a glance a
 control tick before the snapshot and the snapshot itself, less the head's turn in between
-as a gyro on the head reads it: that is all the organism knows. What the renderer knows
-besides (its segmentation mask, the region judged) goes out in a `Frame`, which the scene
-hands to the recorder's observer and never to the organism. `OracleEye` reads the spare
-modules' true positions (`sensing=oracle`, for tests and debugging only).
+as the head's gyro integrated it (`behaviour/gyro.py`): that is all the organism knows.
+What the renderer knows besides (its segmentation mask, the region judged) goes out in a
+`Frame`, which the scene hands to the recorder's observer and never to the organism.
+`OracleEye` reads the spare modules' true positions (`sensing=oracle`: a named fast
+option for tests and debugging, not a sense).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from enum import StrEnum
 from typing import Protocol
 
 import numpy as np
 
+from selfrep_cli.behaviour.gyro import Gyro, GyroSpec
 from selfrep_cli.behaviour.percept import Flow, View
 from selfrep_cli.body import BuiltBody
 from selfrep_cli.vision.camera import CameraSpec, head_pose, render
+from selfrep_cli.vision.classifier import GaussianBayes
+from selfrep_cli.vision.eye import EyeSettings
 from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.world import World
@@ -84,33 +89,39 @@ class CameraEye:
     detector: Detector
     near_share: float = 0.04  # area share above which a module is taken to be close
     sensing: str = "camera"
-    # The obstacle cue's two small cameras, or None for no cue.
+    # The obstacle cue's two small cameras and the head's gyro, or None for no cue.
     rig: StereoRig | None = None
-    _glances: dict[str, tuple[float, float, tuple[np.ndarray, ...]]] = field(default_factory=dict)
+    head_gyro: Gyro | None = None
+    _glances: dict[str, tuple[float, tuple[np.ndarray, ...]]] = field(default_factory=dict)
 
     @property
     def lead_s(self) -> float:
         return self.rig.pair_s if self.rig is not None else 0.0
 
     def gyro(self, world: World, body: BuiltBody, who: str) -> None:
-        return None
+        if self.head_gyro is not None:
+            self.head_gyro.read(body, who)
 
     def glance(self, world: World, body: BuiltBody, who: str) -> None:
-        """The stereo frames a control tick before a look, and the head's yaw then."""
+        """The stereo frames a control tick before a look; the gyro starts counting."""
         if self.rig is None:
             return
         lens, yaw = head_pose(body)
-        self._glances[who] = (world.time, yaw, self.rig.frames(world.client, lens[0], lens[1], yaw))
+        self._glances[who] = (world.time, self.rig.frames(world.client, lens[0], lens[1], yaw))
+        if self.head_gyro is not None:
+            self.head_gyro.start(who)
 
     def _flow(
         self, world: World, who: str, lens: tuple[float, float, float], yaw: float
     ) -> Flow | None:
         """Turn away from the side whose camera sees more parallax since the glance."""
         glance = self._glances.pop(who, None)
+        turned = self.head_gyro.turned(who) if self.head_gyro is not None else None
         if self.rig is None or glance is None or world.time - glance[0] > 2 * self.rig.pair_s:
             return None
-        _, yaw_then, previous = glance
-        turned = math.atan2(math.sin(yaw - yaw_then), math.cos(yaw - yaw_then))
+        if turned is None:
+            return None
+        previous = glance[1]
         frames = self.rig.frames(world.client, lens[0], lens[1], yaw)
         left, right = self.rig.parallaxes(previous, frames, turned)
         return Flow(self.rig.turn(left, right), (left, right), turned)
@@ -131,6 +142,28 @@ class CameraEye:
             d.too_wide,
         )
         return view, flow, Frame(self.sensing, lens, yaw, camera.fov_deg, rgb, mask, d.region)
+
+
+def build_eye(
+    settings: EyeSettings,
+    classifier: GaussianBayes,
+    obstacle_cue: bool = True,
+    gyro: GyroSpec | None = None,
+    dt: float = 1 / 240,
+    seed: int = 0,
+) -> CameraEye:
+    """The organisms' camera eye: the detector `settings` make with `classifier`, and the
+    stereo obstacle cue (two 64 px cameras, the head's gyro seeded by `seed`) if asked."""
+    rig = StereoRig(replace(settings.camera, width=64, height=64)) if obstacle_cue else None
+    head_gyro = Gyro(gyro or GyroSpec(), dt, seed) if rig is not None else None
+    return CameraEye(settings.detector(classifier), rig=rig, head_gyro=head_gyro)
+
+
+def oracle_for(settings: EyeSettings) -> Callable[[Factory], OracleEye]:
+    """The oracle as far and as wide as the camera eye is trained to see (a fast named
+    option for tests, not a sense)."""
+    camera, training = settings.camera, settings.training
+    return lambda factory: OracleEye(factory, camera.fov_deg, training.max_distance)
 
 
 @dataclass

@@ -58,6 +58,12 @@ class BuiltBody:
         states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
         return [s[0] for s in states]
 
+    def head_yaw_rate(self) -> float:
+        """The head module's angular velocity about the world vertical (rad/s): what a
+        yaw-rate gyro on a levelled mount in the head reads, noise aside."""
+        _, angular = pb.getBaseVelocity(self.body_id, physicsClientId=self.client)
+        return float(angular[2])
+
     def joint_velocities(self) -> np.ndarray:
         states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
         return np.array([s[1] for s in states])

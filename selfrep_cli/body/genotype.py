@@ -107,3 +107,17 @@ class BodyGenotype:
             raise UserError(f"a chain of {n} modules needs {n - 1} servos, got {len(self.edges)}")
         if self.gap < 0:
             raise UserError(f"body.gap must be ≥ 0 metres, got {self.gap}")
+
+
+@dataclass(frozen=True)
+class Chain:
+    """How a chain is made, at any length: one module, one servo, one gap (`body.*`)."""
+
+    module: ModuleGene
+    servo: ServoGene
+    gap: float = 0.004
+
+    def of(self, count: int) -> BodyGenotype:
+        genotype = BodyGenotype.chain(count, self.module, self.servo, self.gap)
+        genotype.validate()
+        return genotype

@@ -20,6 +20,7 @@ from selfrep_cli.behaviour import RolloutSpec, check_genome_fits, manoeuvre_plan
 from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.manoeuvres import mirror_lag_periods
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+from selfrep_cli.body.genotype import Chain
 from selfrep_cli.brain import FtdnnTopology, Genome, GenomeRecipe, TrainSettings, load_genome
 from selfrep_cli.brain.genome import check_made_for
 from selfrep_cli.brain.recipe import TrainMethod
@@ -28,6 +29,9 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
 from selfrep_cli.record.writer import RecordSettings
 from selfrep_cli.signals import WaveSpec, fundamental_period
+from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.eye import EyeSettings
+from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 
 MAX_PERIOD_STEPS = 10_000
@@ -114,13 +118,39 @@ class RolloutParts:
     genome_attempts: int
 
 
-def chain_genotype(cfg: DictConfig, modules: int) -> BodyGenotype:
-    """A chain of `modules` copies of the configured module and servo."""
+# How many seeds a network may be trained from before it holds its wave (brain.select_genome).
+GENOME_ATTEMPTS = (1, 50)
+
+
+def check_genome_attempts(attempts: int) -> None:
+    low, high = GENOME_ATTEMPTS
+    if not low <= attempts <= high:
+        raise UserError(f"genome_attempts must be {low} to {high}, got {attempts}")
+
+
+def parse_chain(cfg: DictConfig) -> Chain:
+    """The configured module, servo and gap, as a chain of any length."""
     module = from_config(ModuleGene, cfg.body.module)
     servo = from_config(ServoGene, cfg.body.servo)
-    genotype = BodyGenotype.chain(modules, module, servo, gap=cfg.body.gap)
-    genotype.validate()
-    return genotype
+    return Chain(module, servo, cfg.body.gap)
+
+
+def chain_genotype(cfg: DictConfig, modules: int) -> BodyGenotype:
+    """A chain of `modules` copies of the configured module and servo."""
+    return parse_chain(cfg).of(modules)
+
+
+def parse_eye(cfg: DictConfig) -> EyeSettings:
+    """The organisms' camera eye: camera, vision training, module, width test, regions."""
+    eye = EyeSettings(
+        from_config(CameraSpec, cfg.camera),
+        from_config(VisionTraining, cfg.vision),
+        chain_genotype(cfg, 3).modules[0],
+        cfg.width_margin,
+        cfg.eye_regions,
+    )
+    eye.validate()
+    return eye
 
 
 def parse_world(cfg: DictConfig) -> tuple[PhysicsSettings, FrictionModel]:
@@ -176,8 +206,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
         raise UserError(
             f"iterations × controller.tick asks for more than {MAX_PHYSICS_STEPS} physics steps"
         )
-    if not 1 <= cfg.genome_attempts <= 50:
-        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    check_genome_attempts(cfg.genome_attempts)
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
         raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
     refuse_what_the_behaviour_sets(cfg.signal)

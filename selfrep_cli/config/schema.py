@@ -17,6 +17,7 @@ from hydra.core.config_store import ConfigStore
 
 from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.eyes import Sensing
+from selfrep_cli.behaviour.gyro import GyroSpec
 from selfrep_cli.behaviour.manoeuvres import Behaviour
 from selfrep_cli.behaviour.policy import ReplicationSettings
 from selfrep_cli.body.genotype import BodyGenotype, ModuleGene, ServoGene
@@ -74,6 +75,7 @@ WorldConfig = schema_of(
     PhysicsSettings, "WorldConfig", more=(("friction", FrictionConfig, FrictionConfig),)
 )
 ControllerConfig = schema_of(ControllerSettings, "ControllerConfig")
+GyroConfig = schema_of(GyroSpec, "GyroConfig")
 RecordConfig = schema_of(RecordSettings, "RecordConfig")
 CameraConfig = schema_of(CameraSpec, "CameraConfig")
 VisionSettings = schema_of(VisionTraining, "VisionSettings")
@@ -224,6 +226,8 @@ class ReplicateConfig(PhysicsConfig, LiveConfig):
     # The stereo optical-flow obstacle cue (two 64 px cameras on the head, frames a control
     # tick apart, the head's turn taken out), used while homing with no module in view.
     obstacle_cue: bool = True
+    # The head's yaw-rate gyro the cue takes the head's turn from (behaviour/gyro.py).
+    gyro: GyroConfig = field(default_factory=GyroConfig)
     # The eye calls no region a module that is wider, where it meets the floor, than this
     # many times the widest a lying module looks (its side's diagonal); null: shape alone.
     width_margin: float | None = 1.4

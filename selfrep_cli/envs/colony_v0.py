@@ -11,8 +11,13 @@ its two copies appear as new agents in the same step). An organism that complete
 last generation rests (terminated). `possible_agents` is the whole lineage the
 generations asked can make: o1, o1.1, o1.2, o1.1.1, …
 
+The eye is the organisms' own: the head camera with the classifier `selfrep replicate`
+trains (`eye="camera"`, the default; trained once and kept in the artefact cache, or
+`classifier=` one you have), or the oracle (`eye="oracle"`: the true positions within the
+camera's range and field of view, a named fast option for tests).
+
     from selfrep_cli.envs import colony_v0
-    env = colony_v0.parallel_env(generations=2)
+    env = colony_v0.parallel_env(generations=2)  # eye="oracle": the fast named option
     observations, infos = env.reset(seed=0)
     while env.agents:
         actions = {a: env.action_space(a).sample() for a in env.agents}
@@ -23,6 +28,9 @@ from __future__ import annotations
 
 import functools
 import math
+import os
+from collections.abc import Callable
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -30,7 +38,7 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from selfrep_cli.behaviour.controller import ControllerSettings
-from selfrep_cli.behaviour.eyes import OracleEye
+from selfrep_cli.behaviour.eyes import Eye, Sensing, build_eye, oracle_for
 from selfrep_cli.behaviour.outside import OutsidePolicy
 from selfrep_cli.behaviour.policy import ReplicationSettings, State
 from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
@@ -38,8 +46,11 @@ from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import GenomeLibrary
 from selfrep_cli.brain.ideal import ideal_library
+from selfrep_cli.vision.classifier import GaussianBayes
+from selfrep_cli.vision.eye import EyeSettings
+from selfrep_cli.vision.training import trained_eye
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
-from selfrep_cli.world.factory import DispenserSpec, FactorySettings
+from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
 
 MANOEUVRES = ("hold", "forward", "backward", "anticlockwise", "clockwise")
 MAX_SERVOS = 5
@@ -73,6 +84,8 @@ class ColonyEnv(ParallelEnv):
         stage_budget_s: float = 900.0,
         max_steps: int = 2000,
         start_modules: int = 3,
+        eye: str = "camera",
+        classifier: GaussianBayes | None = None,
     ) -> None:
         self.generations, self.look_s, self.max_steps = generations, look_s, max_steps
         self.possible_agents = lineage(generations)
@@ -89,12 +102,26 @@ class ColonyEnv(ParallelEnv):
             BodyGenotype.chain(start_modules, module, servo),
             library or ideal_library(),
             settings,
-            lambda factory: OracleEye(factory),
+            self._eye(Sensing(eye), classifier),
             policy=lambda s: OutsidePolicy(s, look_s),
         )
         self.world = World(PhysicsSettings(), FrictionModel())
         self.tick_steps = ControllerSettings().tick_steps(self.world.physics.dt)
         self.scene: Scene | None = None
+
+    @staticmethod
+    def _eye(sensing: Sensing, classifier: GaussianBayes | None) -> Callable[[Factory], Eye]:
+        """The head camera and its classifier (trained once, or read from the artefact
+        cache, as `selfrep replicate` trains it), or the oracle, a named fast option."""
+        settings = EyeSettings()
+        if sensing == Sensing.oracle:
+            return oracle_for(settings)
+        if classifier is None:
+            cache = Path(os.environ.get("SELFREP_CACHE", "runs/cache"))
+            classifier, _, _ = trained_eye(
+                settings.camera, settings.training, settings.module, cache
+            )
+        return lambda factory: build_eye(settings, classifier, obstacle_cue=False)
 
     @functools.cache  # noqa: B019 (one space per agent name, as PettingZoo asks)
     def observation_space(self, agent: str) -> spaces.Space:

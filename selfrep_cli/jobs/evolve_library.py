@@ -25,6 +25,7 @@ from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, plan_library
 from selfrep_cli.config.parse import (
     chain_genotype,
+    check_genome_attempts,
     made_for,
     parse_controller,
     parse_recipe,
@@ -73,8 +74,7 @@ def parse_library(cfg: DictConfig) -> LibraryParts:
     controller, tick_steps = parse_controller(cfg, physics)
     if not 10 <= cfg.iterations <= 10_000:
         raise UserError(f"iterations must be 10 to 10000, got {cfg.iterations}")
-    if not 1 <= cfg.genome_attempts <= 50:
-        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    check_genome_attempts(cfg.genome_attempts)
     settings = from_config(EvolveSettings, cfg.evolve)
     settings.validate()
     fitness = from_config(FitnessSettings, cfg.fitness)

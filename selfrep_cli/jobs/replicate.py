@@ -1,10 +1,11 @@
 """`selfrep replicate`: a 3-module organism sees spare modules, homes, docks, grows to 6
 modules and splits into two copies that carry its genome (thesis §4.2, stages 1–4).
 
-The job composes the rooms: it trains (or loads) the classifier in the world the organisms
-live in and the sub-networks their brains are composed of, builds the replication scene,
-runs it until every organism rests, logs the whole run for Foxglove, and measures each
-stage's forward gait with the rollout manoeuvre uses (the fig. 5.6 analogue).
+The job composes the rooms: it parses its config once into typed parts, trains (or loads)
+the classifier in the world the organisms live in and the sub-networks their brains are
+composed of, builds the replication scene, runs it until every organism rests, logs the
+whole run for Foxglove, and measures each stage's forward gait with the rollout manoeuvre
+uses (the fig. 5.6 analogue).
 """
 
 from __future__ import annotations
@@ -24,18 +25,21 @@ from selfrep_cli.analysis.replication import (
     replication_outcome,
 )
 from selfrep_cli.behaviour import Scene, Watcher
-from selfrep_cli.behaviour.eyes import CameraEye, OracleEye, Sensing
+from selfrep_cli.behaviour.eyes import Sensing, build_eye, oracle_for
+from selfrep_cli.behaviour.gyro import GyroSpec
 from selfrep_cli.behaviour.policy import ReplicationSettings
 from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
 from selfrep_cli.behaviour.rollout import stage_walks
-from selfrep_cli.body import BodyGenotype
+from selfrep_cli.body.genotype import Chain
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, genome_libraries, plan_library
 from selfrep_cli.config.parse import (
-    chain_genotype,
+    check_genome_attempts,
     made_for,
+    parse_chain,
     parse_controller,
+    parse_eye,
     parse_recipe,
     parse_record,
     parse_world,
@@ -51,12 +55,10 @@ from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.replication import ReplicationRecorder
 from selfrep_cli.terminal import progress_bar
-from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
-from selfrep_cli.vision.flow import StereoRig
-from selfrep_cli.vision.pipeline import Detector, check_eye_settings
-from selfrep_cli.vision.training import VisionTraining, made_with, trained_eye
-from selfrep_cli.world import World
+from selfrep_cli.vision.eye import EyeSettings
+from selfrep_cli.vision.training import trained_eye
+from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 from selfrep_cli.world.factory import FactorySettings
 
 COMMAND = "replicate"
@@ -64,17 +66,31 @@ COMMAND = "replicate"
 
 @dataclass(frozen=True)
 class ReplicateParts:
-    cfg: DictConfig
-    start: BodyGenotype
+    """Everything the run needs, parsed and validated once at its start."""
+
+    seed: int
+    sensing: Sensing
+    growth: Growth
+    chain: Chain
+    physics: PhysicsSettings
+    friction: FrictionModel
     tick_steps: int
     sample_every: int
-    camera: CameraSpec
-    vision: VisionTraining
+    lag_periods: float | None
+    eye: EyeSettings
+    obstacle_cue: bool
+    gyro: GyroSpec
     classifier: GaussianBayes | None
     given: dict[str, Genome]
     recipes: dict[str, GenomeRecipe]
+    genome_attempts: int
     factory: FactorySettings
     settings: ReplicationSettings
+    cache: Path | None
+
+    @property
+    def camera(self) -> bool:
+        return self.sensing == Sensing.camera
 
 
 def parse_replicate(cfg: DictConfig) -> ReplicateParts:
@@ -84,84 +100,77 @@ def parse_replicate(cfg: DictConfig) -> ReplicateParts:
         ReplicationSettings, cfg.replication, stages=cfg.stages, generations=cfg.generations
     )
     settings.validate()
-    if not 1 <= cfg.genome_attempts <= 50:
-        raise UserError(f"genome_attempts must be 1 to 50, got {cfg.genome_attempts}")
+    check_genome_attempts(cfg.genome_attempts)
     refuse_what_the_behaviour_sets(cfg.signal)
-    start = chain_genotype(cfg, 3)
-    physics, _ = parse_world(cfg)
-    _, tick_steps = parse_controller(cfg, physics)
-    sample_every = parse_record(cfg, physics)
-    camera = from_config(CameraSpec, cfg.camera)
-    camera.validate()
-    vision = from_config(VisionTraining, cfg.vision)
-    vision.validate(camera)
+    chain = parse_chain(cfg)
+    start = chain.of(3)
+    physics, friction = parse_world(cfg)
+    controller, tick_steps = parse_controller(cfg, physics)
+    eye = parse_eye(cfg)
     factory = from_config(FactorySettings, cfg.factory)
     factory.validate()
-    factory = factory.placed(cfg.seed, cfg.generations)
-    check_eye_settings(cfg.width_margin, cfg.eye_regions)
-    body = made_for(start, cfg.controller.tick)
-    base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=body)
+    gyro = from_config(GyroSpec, cfg.gyro)
+    gyro.validate()
+    base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
-    given, recipes = plan_library(
-        base, turn, Growth(cfg.brain.growth), cfg.stages, cfg.genomes, cfg.brain.delays
-    )
+    growth = Growth(cfg.brain.growth)
+    given, recipes = plan_library(base, turn, growth, cfg.stages, cfg.genomes, cfg.brain.delays)
+    sensing = Sensing(cfg.sensing)
     classifier = None
     if cfg.classifier is not None:
-        if cfg.sensing != Sensing.camera:
+        if sensing != Sensing.camera:
             raise UserError("--classifier is the camera's; sensing=oracle uses none")
-        expected = made_with(camera, vision, start.modules[0])
-        classifier = load_module_classifier(cfg.classifier, expected)
+        classifier = load_module_classifier(cfg.classifier, eye.made_with)
     return ReplicateParts(
-        cfg,
-        start,
-        tick_steps,
-        sample_every,
-        camera,
-        vision,
-        classifier,
-        given,
-        recipes,
-        factory,
-        settings,
+        seed=cfg.seed,
+        sensing=sensing,
+        growth=growth,
+        chain=chain,
+        physics=physics,
+        friction=friction,
+        tick_steps=tick_steps,
+        sample_every=parse_record(cfg, physics),
+        lag_periods=controller.lag_periods,
+        eye=eye,
+        obstacle_cue=cfg.obstacle_cue,
+        gyro=gyro,
+        classifier=classifier,
+        given=given,
+        recipes=recipes,
+        genome_attempts=cfg.genome_attempts,
+        factory=factory.placed(cfg.seed, cfg.generations),
+        settings=settings,
+        cache=Path(cfg.cache_dir) if cfg.cache_dir else None,
     )
-
-
-def _eye(parts: ReplicateParts, classifier: GaussianBayes | None):
-    """The organisms' eye, made once the factory exists (the oracle reads it)."""
-    cfg, module = parts.cfg, parts.start.modules[0]
-    if cfg.sensing != Sensing.camera:  # as far as the classifier would be trained to see
-        return lambda factory: OracleEye(factory, parts.camera.fov_deg, parts.vision.max_distance)
-    detector = Detector.for_module(
-        classifier, parts.camera, module, cfg.width_margin, parts.vision.threshold, cfg.eye_regions
-    )
-    rig = StereoRig(replace(parts.camera, width=64, height=64)) if cfg.obstacle_cue else None
-    return lambda factory: CameraEye(detector, rig=rig)
 
 
 def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: RunLog):
     """The replication scene, run until every organism rests or a stage fails."""
-    cfg = parts.cfg
-    physics, friction = parse_world(cfg)
-    camera = cfg.sensing == Sensing.camera
-    recorder = ReplicationRecorder(log, parts.start.modules[0], camera, parts.camera)
+    module, settings = parts.chain.module, parts.settings
+
+    def camera_eye(factory):  # the camera needs no factory; the oracle reads it
+        cue, dt = parts.obstacle_cue, parts.physics.dt
+        return build_eye(parts.eye, classifier, cue, parts.gyro, dt, parts.seed)
+
+    make_eye = camera_eye if parts.camera else oracle_for(parts.eye)
+    recorder = ReplicationRecorder(log, module, parts.camera, parts.eye.camera)
     setup = ReplicationSetup(
         parts.factory,
-        parts.start.modules[0],
-        parts.start,
+        module,
+        parts.chain.of(3),
         library,
-        parts.settings,
-        _eye(parts, classifier),
-        cfg.controller.lag_periods,
-        parts.settings.blend_s,
+        settings,
+        make_eye,
+        parts.lag_periods,
+        settings.blend_s,
     )
-    with World(physics, friction) as world:
+    with World(parts.physics, parts.friction) as world:
         scene = replication_scene(world, setup, parts.tick_steps, recorder.on_event)
         scene.on_look = recorder.look_logger(scene)
         rules = scene.rules
-        with progress_bar(
-            f"replicate ({cfg.stages} stages)", cfg.stages * (2**cfg.generations - 1)
-        ) as advance:
+        total = settings.stages * (2**settings.generations - 1)
+        with progress_bar(f"replicate ({settings.stages} stages)", total) as advance:
             shown = [0]
 
             def progress(s: Scene) -> None:
@@ -173,47 +182,49 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
         return scene, recorder, world.time
 
 
+def _stage_walks(parts: ReplicateParts, libraries: dict[str, GenomeLibrary]) -> list[dict]:
+    """Each stage body's forward walk and turn, alone, as `selfrep manoeuvre` drives it."""
+    return stage_walks(
+        libraries,
+        parts.settings.stages,
+        parts.chain.of,
+        parts.physics,
+        parts.friction,
+        parts.lag_periods,
+        parts.tick_steps,
+        parts.sample_every,
+    )
+
+
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep replicate`."""
     from selfrep_cli.brain import train_subnets  # torch: only when something is trained
 
     run_dir, parts = start_run(parse_replicate, cfg)
-    timing, vision_metrics = {}, None
+    timing, vision_metrics, settings = {}, None, parts.settings
     with (
         RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log,
         live_server(log, cfg.live_host, cfg.live_port, cfg.live, "selfrep replicate"),
     ):
-        clock, cache = time.perf_counter(), Path(cfg.cache_dir) if cfg.cache_dir else None
+        clock = time.perf_counter()
         classifier, sources = parts.classifier, {}
-        if cfg.sensing == Sensing.camera and classifier is None:
-            eye = (parts.camera, parts.vision, cfg.seed, parts.start.modules[0], cache)
-            classifier, vision_metrics, sources["eye"] = trained_eye(*eye)
+        if parts.camera and classifier is None:
+            eye = parts.eye
+            classifier, vision_metrics, sources["eye"] = trained_eye(
+                eye.camera, eye.training, eye.module, parts.cache
+            )
             classifier.save(run_dir / "classifier.json")
         timing["vision_training_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
-        trained_nets, attempts, made = train_subnets(parts.recipes, cfg.genome_attempts, cache)
+        trained, attempts, made = train_subnets(parts.recipes, parts.genome_attempts, parts.cache)
         sources.update(made)
         timing["brain_training_s"] = time.perf_counter() - clock
-        libraries = genome_libraries(
-            {**parts.given, **trained_nets}, Growth(cfg.brain.growth), cfg.stages
-        )
+        libraries = genome_libraries({**parts.given, **trained}, parts.growth, settings.stages)
         clock = time.perf_counter()
-        scene, recorder, simulated_s = _simulate(
-            parts, libraries[Growth(cfg.brain.growth)], classifier, log
-        )
+        scene, recorder, simulated_s = _simulate(parts, libraries[parts.growth], classifier, log)
         timing["simulation_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
-        physics, friction = parse_world(cfg)
-        stage_rows = stage_walks(
-            libraries,
-            cfg.stages,
-            lambda modules: chain_genotype(cfg, modules),
-            physics,
-            friction,
-            cfg.controller.lag_periods,
-            parts.tick_steps,
-            parts.sample_every,
-        )
+        stage_rows = _stage_walks(parts, libraries)
         log.json_channel("/replicate/stage_rollout", StageRollout)
         for row in stage_rows:
             log.log("/replicate/stage_rollout", StageRollout(**row), simulated_s)
@@ -223,15 +234,14 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     pd.DataFrame(rules.finished).to_csv(run_dir / "stages.csv", index=False)
     rollouts = pd.DataFrame(stage_rows)
     rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
-    camera = cfg.sensing == Sensing.camera
-    nearest = parts.vision.min_distance if camera else None
-    outcome = replication_outcome(scene, digests, recorder, str(cfg.sensing), nearest)
+    nearest = parts.eye.training.min_distance if parts.camera else None
+    outcome = replication_outcome(scene, digests, recorder, str(parts.sensing), nearest)
     summary = {
         "command": COMMAND,
-        "stages": cfg.stages,
-        "generations": cfg.generations,
-        "sensing": str(cfg.sensing),
-        "growth": str(cfg.brain.growth),
+        "stages": settings.stages,
+        "generations": settings.generations,
+        "sensing": str(parts.sensing),
+        "growth": str(parts.growth),
         **outcome,
         "vision_training": vision_metrics,
         "stage_rollouts": stage_rows,
@@ -242,7 +252,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     }
     summary |= replication_figures(run_dir / "figures", recorder, summary, rollouts, simulated_s)
     timing["writing_s"] = time.perf_counter() - clock
-    summary["timing"] = {**with_real_time(timing, simulated_s), "camera": camera}
+    summary["timing"] = {**with_real_time(timing, simulated_s), "camera": parts.camera}
     write_summary(run_dir, summary)
     print_replication_report(summary)
     if rules.failure:

@@ -66,7 +66,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     run_dir, (camera, v) = start_run(parse, cfg)
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log:
         with progress_bar("render", v.scenes_per_class * len(CLASSES)) as advance:
-            trained = train_vision(camera, v, cfg.seed, advance=advance)
+            trained = train_vision(camera, v, v.seed, advance=advance)
         log_samples(log, trained)
         trained.model.save(run_dir / "classifier.json")
 

@@ -21,10 +21,6 @@ class CameraSpec:
     fov_deg: float = 60.0
     near: float = 0.02
     far: float = 5.0
-    # Height of the lens above the ground: the top of a lying head module of the default
-    # 3 cm radius, where `head_pose` puts it. The eye's training scenes are rendered from
-    # here, so it learns the shapes it will judge (docs/physics.md, "The eye among siblings").
-    mount_height: float = 0.06
 
     def validate(self) -> None:
         if self.width < 8 or self.height < 8 or self.width > 1024 or self.height > 1024:
@@ -36,12 +32,6 @@ class CameraSpec:
         if not 0 < self.near < self.far <= 100:
             raise UserError(
                 f"camera planes must satisfy 0 < near < far ≤ 100 m, got {self.near}, {self.far}"
-            )
-        # The lens sits on the head module, above the floor: the eye measures a region's
-        # width from where it meets the floor below the horizon (vision/pipeline.py).
-        if not 0 < self.mount_height <= 1:
-            raise UserError(
-                f"camera.mount_height must be in (0, 1] m above the ground, got {self.mount_height}"
             )
 
     def bearing_of_column(self, column: float) -> float:
@@ -75,6 +65,14 @@ def render(
     )
     rgb = np.asarray(rgba, dtype=np.uint8).reshape(spec.height, spec.width, 4)[:, :, :3]
     return rgb, np.asarray(seg).reshape(spec.height, spec.width)
+
+
+def lens_height(module) -> float:
+    """How high the lens is above the floor: on top of a lying head module (`head_pose`
+    puts it there), its diameter. The one source of it: the eye's training scenes are
+    rendered from here, so it learns the shapes it will judge, and the width test reads
+    depth from here (vision/pipeline.py)."""
+    return 2 * module.radius
 
 
 def head_pose(body) -> tuple[tuple[float, float, float], float]:

@@ -16,7 +16,7 @@ import numpy as np
 
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.errors import UserError
-from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.camera import CameraSpec, lens_height
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.features import EMPTY, region_features
 from selfrep_cli.vision.segment import Threshold, greyscale, largest_regions, segment
@@ -183,7 +183,7 @@ class Detector:
             camera,
             threshold,
             max_width=None if width_margin is None else width_margin * widest,
-            lens_height=2 * module.radius,
+            lens_height=lens_height(module),
             regions=regions,
         )
 

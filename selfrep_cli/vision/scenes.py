@@ -14,7 +14,7 @@ import numpy as np
 
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.pybullet_quiet import pb
-from selfrep_cli.vision.camera import CameraSpec, render
+from selfrep_cli.vision.camera import CameraSpec, lens_height, render
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 
 CLASSES = ("module", "box", "sphere", "pole", "nothing")
@@ -102,7 +102,7 @@ class SceneMaker:
     def scene(self, label: str) -> Scene:
         rng, cam = self.rng, self.camera
         light = (float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(1, 3)))
-        eye = (0.0, 0.0, cam.mount_height)
+        eye = (0.0, 0.0, lens_height(self.module))
         if label == "nothing":
             rgb, seg = render(self.client, cam, eye, 0.0, light)
             return Scene(label, rgb, np.zeros_like(seg, dtype=bool), None, None)

@@ -20,7 +20,7 @@ from selfrep_cli.artefacts import cached
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.errors import UserError
 from selfrep_cli.terminal import progress_bar
-from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.camera import CameraSpec, lens_height
 from selfrep_cli.vision.classifier import GaussianBayes, load_classifier
 from selfrep_cli.vision.features import FEATURE_NAMES
 from selfrep_cli.vision.pipeline import REGION_RULE, look
@@ -43,8 +43,13 @@ class VisionTraining:
     min_distance: float = 0.1
     max_distance: float = 3.0
     bearing_share: float = 1.1
+    # The scenes' random seed: the eye's own, not the world's, so colonies in many worlds
+    # share one eye (its cache key holds what it is made from, and only that).
+    seed: int = 0
 
     def validate(self, camera: CameraSpec) -> None:
+        if self.seed < 0:
+            raise UserError(f"vision.seed must be ≥ 0, got {self.seed}")
         if self.threshold not in THRESHOLDS:
             raise UserError(f"vision.threshold must be one of {', '.join(THRESHOLDS)}")
         if not 4 <= self.scenes_per_class <= 100_000:
@@ -129,8 +134,10 @@ def made_with(
     camera: CameraSpec, settings: VisionTraining, module: ModuleGene | None
 ) -> dict[str, Any]:
     """What a classifier depends on: the image (the camera, with the height its training
-    scenes are rendered from and its clipping planes), the segmentation (threshold and
-    which region is described), the feature vector, and the module it learnt to see."""
+    scenes are rendered from, the module's lens height, and its clipping planes), the
+    segmentation (threshold and which region is described), the feature vector, and the
+    module it learnt to see."""
+    module = module or ModuleGene()
     return {
         "camera": {
             "width": camera.width,
@@ -138,15 +145,12 @@ def made_with(
             "fov_deg": camera.fov_deg,
             "near": camera.near,
             "far": camera.far,
-            "mount_height": camera.mount_height,
+            "lens_height": lens_height(module),
         },
         "threshold": str(settings.threshold),
         "region": REGION_RULE,
         "features": list(FEATURE_NAMES),
-        "module": {
-            "radius": (module or ModuleGene()).radius,
-            "length": (module or ModuleGene()).length,
-        },
+        "module": {"radius": module.radius, "length": module.length},
     }
 
 
@@ -188,17 +192,14 @@ def train_vision(
 
 
 def trained_eye(
-    camera: CameraSpec,
-    settings: VisionTraining,
-    seed: int,
-    module: ModuleGene,
-    cache: Path | None,
+    camera: CameraSpec, settings: VisionTraining, module: ModuleGene, cache: Path | None
 ) -> tuple[GaussianBayes, dict[str, Any], dict[str, str]]:
-    """The organisms' classifier, trained in their world, or the one trained before under
-    the same settings (artefacts.py): the model, its held-out metrics, where it came from."""
+    """The organisms' classifier, trained in their world (from `settings.seed`), or the one
+    trained before under the same settings (artefacts.py): the model, its held-out
+    metrics, where it came from."""
 
     def make() -> tuple[GaussianBayes, dict[str, Any]]:
-        trained = train_vision(camera, settings, seed, module)
+        trained = train_vision(camera, settings, settings.seed, module)
         return trained.model, trained.metrics()
 
     def save(made: tuple[GaussianBayes, dict[str, Any]], folder: Path) -> None:
@@ -209,7 +210,7 @@ def trained_eye(
         metrics = json.loads((folder / "metrics.json").read_text())
         return load_classifier(folder / "classifier.json"), metrics
 
-    inputs = {"made_with": made_with(camera, settings, module), "training": settings, "seed": seed}
+    inputs = {"made_with": made_with(camera, settings, module), "training": settings}
     makers = ("pybullet", "opencv-python-headless", "numpy")
     (model, metrics), source = cached(cache, "eye", inputs, make, save, load, makers)
     return model, metrics, source
