@@ -73,6 +73,9 @@ def test_the_colony_passes_the_parallel_api_test_and_fission_makes_two_agents():
         appeared |= set(env.agents)
     assert "o1" in ended and {"o1.1", "o1.2"} <= appeared
     assert set(env.possible_agents) >= {"o1", "o1.1", "o1.2", "o1.1.1", "o1.2.2"}
+    history = env.history()  # the episode as selfrep replicate reports a colony
+    assert history.lineage()["o1.2"]["parent"] == "o1" and len(history.splits) >= 1
+    assert history.population()[1][-1] == 1 + len(history.splits)
     env.close()
 
 

@@ -41,7 +41,7 @@ def test_a_module_ahead_is_homed_on_walking_forward():
     d = POLICY.decide(Memory(), seen(2.0), t=10.0)
     assert d.memory.state == State.home
     assert d.memory.manoeuvre == "forward"
-    assert [kind for kind, _ in d.events] == ["detected", "homing"]
+    assert [kind for kind, _ in d.events] == ["detected"]
     assert d.look_in_s == POLICY.settings.look_s
     assert d.looked and d.seen
 
@@ -162,7 +162,7 @@ def test_a_departing_half_starts_its_next_stage_or_rests_after_its_last_generati
     assert d.began_stage and d.memory.state == State.scan
     d = POLICY.decide(born, Percept(), t=100.0 + POLICY.settings.depart_s)
     assert d.memory.state == State.done
-    assert d.events[-1] == ("rests", {"reason": "generation 2 is past --generations"})
+    assert d.reason == "generation 2 is past --generations"
 
 
 def felt(change: Change, servos: int) -> Percept:

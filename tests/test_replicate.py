@@ -82,9 +82,13 @@ def test_the_log_replays_every_organism_and_spare(oracle_run):
     counts = topic_counts(log)
     assert {"/scene", "/tf", "/events", "/organism/o1/pose", "/organism/o1.2/joints"} <= set(counts)
     assert next(read_messages(log, ["/events"])).schema == "foxglove.Log"
-    events = [m.data["event"] for m in read_messages(log, ["/replication/events"])]
-    for kind in ("born", "detected", "homing", "touched", "docked", "grown", "split"):
-        assert kind in events, kind
+    notes = [m.data["event"] for m in read_messages(log, ["/colony/notes"])]
+    for kind in ("detected", "touched", "grown"):
+        assert kind in notes, kind
+    for topic in ("/colony/born", "/colony/docked", "/colony/split", "/colony/stage"):
+        assert counts[topic] > 0, topic
+    states = {m.data["state"] for m in read_messages(log, ["/colony/state"])}
+    assert {"scan", "home", "split", "depart", "done"} <= states
     scenes = [m.data for m in read_messages(log, ["/scene"])]
     ids = {e.id for s in scenes for e in s.entities}
     assert {"o1", "o1.1", "o1.2", "spare-0-1", "spare-1-1", "spare-2-1"} <= ids
@@ -161,8 +165,8 @@ def test_the_same_seed_gives_the_same_event_times(selfrep, genomes, tmp_path):
         assert code == 0, err
         times.append(
             [
-                (m.data["event"], m.data["time_s"])
-                for m in read_messages(out / "log.mcap", ["/replication/events"])
+                (m.topic, m.data["organism"], m.data["time_s"])
+                for m in read_messages(out / "log.mcap", ["/colony/notes", "/colony/state"])
             ]
         )
     assert times[0] == times[1]
@@ -183,9 +187,7 @@ def test_running_out_of_time_is_exit_1_with_a_report(selfrep, genomes, tmp_path)
     assert code == 1
     assert "ran out of its stage budget" in err and len(err.strip().splitlines()) == 1
     assert summary(out)["outcome"] == "failed"
-    assert "budget exhausted" in [
-        m.data["event"] for m in read_messages(out / "log.mcap", ["/replication/events"])
-    ]
+    assert topic_counts(out / "log.mcap")["/colony/out_of_time"] == 1
 
 
 def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tmp_path):

@@ -79,19 +79,6 @@ def colony_video(log: Path, path: Path, fps: float = 2.0, playback: float = 10.0
     return len(frames)
 
 
-def lineage(events: list[Any]) -> dict[str, dict[str, Any]]:
-    """Every organism's parent and time of birth, from the run's events."""
-    tree: dict[str, dict[str, Any]] = {}
-    for e in events:
-        if e.event == "born":
-            name = e.organism
-            parent = name.rsplit(".", 1)[0] if "." in name else None
-            tree[name] = {"parent": parent, "born_s": e.time_s, "children": []}
-            if parent in tree:
-                tree[parent]["children"].append(name)
-    return tree
-
-
 def plot_lineage(tree: dict[str, dict[str, Any]], title: str, path: Path) -> Path:
     """The tree o1 → o1.1, o1.2 → …: each organism at its birth time, one row per leaf."""
     import matplotlib.pyplot as plt

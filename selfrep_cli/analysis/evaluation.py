@@ -7,6 +7,7 @@ log cut off by a crash gives what it holds; what it lacks is simply not there.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Callable
 from dataclasses import asdict
@@ -16,7 +17,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from selfrep_cli.analysis.replication import homing_times, snapshot_agreement
+from selfrep_cli.analysis.replication import colony_outcome, snapshot_agreement
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
 from selfrep_cli.record import LogContents
 from selfrep_cli.record.channels import (
@@ -24,7 +25,6 @@ from selfrep_cli.record.channels import (
     EvolveGeneration,
     EvolveResult,
     OrganismPose,
-    ReplicationEvent,
     ServoAngles,
     StageRollout,
     TrainLoss,
@@ -32,6 +32,7 @@ from selfrep_cli.record.channels import (
     VisionSnapshot,
     from_message,
 )
+from selfrep_cli.record.history import history_of
 from selfrep_cli.signals.oscillation import compare_to_target, measure_oscillation
 
 Row = dict[str, Any]
@@ -218,24 +219,15 @@ def evolve_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:
 
 def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
     cfg = run_config(log)
-    events = log.read("/replication/events", ReplicationEvent)
-    alive: dict[str, int] = {}
-    for e in events:
-        if e.event == "born":
-            alive[e.organism] = e.details.get("modules", 3)
-        elif e.event == "docked" and e.organism in alive:
-            alive[e.organism] = e.details.get("modules", alive[e.organism] + 1)
-        elif e.event == "split":
-            alive.pop(e.organism, None)
+    history = history_of(log)
+    if not history.born:
+        return []  # a log without the colony's lifecycle channels (or cut off before one)
     snapshots = log.read("/vision/snapshot", VisionSnapshot)
     agreement = snapshot_agreement(snapshots)
-    doublings = ", ".join(f"{t:.0f}" for t in doubling_times(events))
-    homing = homing_times(events)
-    digests = {
-        p.parent.name: p.read_bytes()
-        for p in (run_dir / "organisms").glob("*/genome.json")
-        if p.parent.name in alive
-    }
+    genomes = {p.parent.name: p.read_bytes() for p in (run_dir / "organisms").glob("*/genome.json")}
+    digests = {name: hashlib.sha256(data).hexdigest() for name, data in genomes.items()}
+    organisms = colony_outcome(history, digests)
+    homing = history.homing_times()
     return [
         {
             **_base(log, run_dir),
@@ -243,33 +235,22 @@ def replicate_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "generations": OmegaConf.select(cfg, "generations"),
             "sensing": OmegaConf.select(cfg, "sensing"),
             "growth": OmegaConf.select(cfg, "brain.growth"),
-            "organisms_at_end": len(alive),
-            "all_three_modules": bool(alive) and set(alive.values()) == {3},
-            "identical_genomes": len(set(digests.values())) == 1 and len(digests) == len(alive),
-            "docks": sum(e.event == "docked" for e in events),
-            "splits": sum(e.event == "split" for e in events),
-            "failed": any(e.event == "budget exhausted" for e in events),
-            "simulated_s": max((e.time_s for e in events), default=0.0),
+            "organisms_at_end": organisms["count"],
+            "all_three_modules": bool(organisms["final"])
+            and set(organisms["final"].values()) == {3},
+            "identical_genomes": organisms["identical_genomes"],
+            "docks": len(history.docks),
+            "splits": len(history.splits),
+            "failed": history.failed,
+            "simulated_s": history.end_s,
             "snapshot_agreement": agreement.get("accuracy"),
             "organism_taken_for_module": agreement.get("organism_taken_for_module"),
             "factory": OmegaConf.select(cfg, "factory.rule.kind"),
-            "doublings_s": doublings,
+            "doublings_s": ", ".join(f"{t:.0f}" for t in history.doubling_times()),
             "homing_longest_s": homing["longest_s"],
             "homing_gave_up": homing["gave_up"],
         }
     ]
-
-
-def doubling_times(events: list[ReplicationEvent]) -> list[float]:
-    """When the colony first held 2, 4, 8 … organisms (simulated s)."""
-    alive, target, times = 1, 2, []
-    for e in events:
-        if e.event == "split":
-            alive += 1
-            if alive == target:
-                times.append(e.time_s)
-                target *= 2
-    return times
 
 
 def stage_rollout_rows(log: LogContents, run_dir: Path) -> list[Row]:

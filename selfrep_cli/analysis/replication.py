@@ -10,36 +10,8 @@ import numpy as np
 import pandas as pd
 
 from selfrep_cli import reference
-from selfrep_cli.record.channels import ReplicationEvent, VisionSnapshot
-
-
-def state_intervals(events: list[ReplicationEvent], end: float) -> tuple[dict, list]:
-    """States over time per organism, from the events; and the docks and splits."""
-    starts = {
-        "born": None,
-        "scan started": "scan",
-        "homing": "home",
-        "waiting to split": "split",
-        "rests": "done",
-        "split": "done",
-    }
-    current: dict[str, tuple[float, str]] = {}
-    intervals: dict[str, list[tuple[float, float, str]]] = {}
-    marks = []
-    for e in events:
-        name, kind, t = e.organism, e.event, e.time_s
-        if kind in ("docked", "split"):
-            marks.append((name, t, kind))
-        if kind not in starts:
-            continue
-        state = starts[kind] or ("depart" if "." in (name or "") else "scan")
-        if name in current:
-            t0, s0 = current[name]
-            intervals.setdefault(name, []).append((t0, t, s0))
-        current[name] = (t, state)
-    for name, (t0, s0) in current.items():
-        intervals.setdefault(name, []).append((t0, end, s0))
-    return intervals, marks
+from selfrep_cli.record.channels import VisionSnapshot
+from selfrep_cli.record.history import ColonyHistory
 
 
 def is_right(s: VisionSnapshot) -> bool:
@@ -93,19 +65,6 @@ def snapshot_agreement(
         )
         report["in_trained_range"] = _agreement(rest) if rest else {"count": 0}
     return report
-
-
-def population_series(events: list[ReplicationEvent], end: float) -> tuple[np.ndarray, np.ndarray]:
-    """Organisms alive over simulated time: one more at every split."""
-    times, counts, alive = [0.0], [1], 1
-    for e in events:
-        if e.event == "split":
-            alive += 1
-            times.append(e.time_s)
-            counts.append(alive)
-    times.append(end)
-    counts.append(alive)
-    return np.array(times), np.array(counts)
 
 
 def print_replication_report(summary: dict[str, Any]) -> None:
@@ -190,11 +149,15 @@ def print_replication_report(summary: dict[str, Any]) -> None:
 
 
 def replication_figures(
-    figures: Path, recorder: Any, summary: dict[str, Any], rollouts: pd.DataFrame, end: float
+    figures: Path,
+    recorder: Any,
+    history: ColonyHistory,
+    summary: dict[str, Any],
+    rollouts: pd.DataFrame,
 ) -> dict[str, Any]:
     """The timeline, the paths, distance per stage, the population against 2^g, the
     lineage, and the whole run from above as a video drawn from the finished log."""
-    from selfrep_cli.analysis.colony import colony_video, lineage, plot_lineage
+    from selfrep_cli.analysis.colony import colony_video, plot_lineage
     from selfrep_cli.analysis.figures import (
         plot_population,
         plot_replication_paths,
@@ -204,15 +167,13 @@ def replication_figures(
 
     stages, sensing = summary["stages"], summary["sensing"]
     dispensers = [(d["x"], d["y"]) for d in summary["factory"]["dispensers"]]
-    intervals, marks = state_intervals(recorder.events, end)
     title = f"replication, {stages} stages: states per organism"
-    plot_timeline(intervals, marks, title, figures / "timeline.png")
-    docks = [tuple(e.details["head_xy"]) for e in recorder.events if e.event == "docked"]
+    plot_timeline(history.states, history.marks(), title, figures / "timeline.png")
     plot_replication_paths(
         {n: np.array(p) for n, p in recorder.paths.items()},
         recorder.colours,
         dispensers,
-        docks,
+        [(d.head_x, d.head_y) for d in history.docks],
         f"centre-of-mass paths ({sensing} sensing)",
         figures / "paths.png",
     )
@@ -222,62 +183,48 @@ def replication_figures(
         "forward distance per stage (fig. 5.6 analogue)",
         figures / "stage_distance.png",
     )
-    times, counts = population_series(recorder.events, end)
+    times, counts = history.population()
     generations = summary["generations"]
     title = f"organisms over time ({generations} generation{'s' * (generations > 1)})"
     plot_population(times, counts, generations, title, figures / "population.png")
-    tree = lineage(recorder.events)
+    tree = history.lineage()
     plot_lineage(tree, "lineage: who split into whom, and when", figures / "lineage.png")
     frames = colony_video(Path(summary["run_directory"]) / "log.mcap", figures / "colony.mp4")
     return {"lineage": tree, "video_frames": frames}
 
 
-def homing_times(events: list[Any]) -> dict[str, Any]:
-    """How long each homing that ended in a dock took, from its "homing" event (a scan or
-    a lost target in between starts it again): the margin `replication.home_give_up_s`
-    keeps above the homings that succeed."""
-    began: dict[str, float] = {}
-    took = []
-    for e in events:
-        if e.event == "homing":
-            began.setdefault(e.organism, e.time_s)
-        elif e.event in ("scan started", "lost", "gave up homing"):
-            began.pop(e.organism, None)
-        elif e.event == "docked" and e.organism in began:
-            took.append(e.time_s - began.pop(e.organism))
+def colony_outcome(history: ColonyHistory, digests: dict[str, str]) -> dict[str, Any]:
+    """What a colony came to, from its history and its organisms' genome files: the
+    organisms alive at the end, their modules, whether their genomes are one."""
+    alive = history.modules
     return {
-        "count": len(took),
-        "median_s": float(np.median(took)) if took else None,
-        "longest_s": max(took) if took else None,
-        "gave_up": sum(e.event == "gave up homing" for e in events),
+        "final": dict(alive),
+        "count": len(alive),
+        "genome_sha256": {n: digests[n] for n in alive if n in digests},
+        "identical_genomes": len({digests.get(n) for n in alive}) <= 1
+        and all(n in digests for n in alive),
+        "parents": {n: b.parent for n, b in history.born.items() if b.parent},
     }
 
 
 def replication_outcome(
-    scene: Any, digests: dict[str, str], recorder: Any, sensing: str, trained_from_m: float | None
+    history: ColonyHistory,
+    digests: dict[str, str],
+    factory: dict[str, Any],
+    snapshots: list[VisionSnapshot],
+    sensing: str,
+    trained_from_m: float | None,
+    failure: str | None,
 ) -> dict[str, Any]:
     """What the run came to: outcome, organisms and their genomes, modules, eye."""
-    events = recorder.events
-    rules = scene.rules
-    alive = [o.name for o in scene.organisms]
-    final = {o.name: o.modules for o in scene.organisms}
     return {
-        "outcome": "failed" if rules.failure else "completed",
-        "failure": rules.failure,
-        "organisms": {
-            "final": final,
-            "count": len(final),
-            "genome_sha256": {n: digests[n] for n in alive},
-            "identical_genomes": len({digests[n] for n in alive}) <= 1,
-            "parents": rules.parent_of,
-        },
-        "factory": {
-            "dispensers": [d.__dict__ for d in rules.factory.specs],
-            "modules_taken": sum(e.event == "docked" for e in events),
-            "left": rules.factory.remaining,
-        },
-        "detections": {"by": sensing, "count": sum(e.event == "detected" for e in events)},
-        "homing_to_dock": homing_times(events),
-        "snapshots": snapshot_agreement(recorder.snapshots, trained_from_m),
-        "stages_table": rules.finished,
+        "outcome": "failed" if failure else "completed",
+        "failure": failure,
+        "organisms": colony_outcome(history, digests),
+        "factory": {**factory, "modules_taken": len(history.docks)},
+        "detections": {"by": sensing, "count": history.entered_home},
+        "homing_to_dock": history.homing_times(),
+        "doublings_s": history.doubling_times(),
+        "snapshots": snapshot_agreement(snapshots, trained_from_m),
+        "stages_table": history.stage_table(),
     }

@@ -272,7 +272,7 @@ class ReplicationPolicy:
             self._rest(d, f"completed stage {self.settings.stages}")
         elif modules >= FINAL_MODULES:
             d.memory.state = State.split
-            d.event("waiting to split", servo=SPLIT_SERVO + 1)
+            d.reason = f"waits for servo {SPLIT_SERVO + 1} to pass 0 rad"
         else:
             self._scan(d)
         return d
@@ -308,7 +308,6 @@ class ReplicationPolicy:
             m.state = State.home
             m.misses = 0
             m.home_since_s = t
-            d.event("homing")
         off = _off_heading_deg(percept)
         m.target_size, m.target_seen_s = view.size, t
         m.target_off_deg, m.target_near = off, view.near
@@ -340,7 +339,6 @@ class ReplicationPolicy:
         m.state = State.scan
         m.misses = 0
         m.target_seen_s = -1e9  # a new search: whatever it sees first is the target
-        d.event("scan started")
         d.run(m.last_side)
         d.scan_turns += 1
         d.look_in_s = self.settings.scan_turn_s
@@ -349,7 +347,6 @@ class ReplicationPolicy:
         d.memory.state = State.done
         d.run("hold")
         d.reason = why
-        d.event("rests", reason=why)
 
     def _after_depart(self, d: Decision) -> None:
         m = d.memory

@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from selfrep_cli.behaviour import lineage
 from selfrep_cli.behaviour.eyes import Eye
 from selfrep_cli.behaviour.gait import Gait, repertoire
 from selfrep_cli.behaviour.mind import Mind, Policy, offspring
@@ -120,18 +121,20 @@ class Replication:
     # -- the supervisor's work ------------------------------------------------------------
     def _finish_stage(self, scene: Scene, organism: Organism, ended_by: str) -> None:
         entry = self.stages[organism.name]
-        self.finished.append(
-            {
-                "organism": organism.name,
-                "generation": organism.generation,
-                "stage": entry.stage,
-                "modules": entry.stage + 2,
-                "ended_by": ended_by,
-                "started_s": entry.started_s,
-                "simulated_s": scene.time_s - entry.started_s,
-                "walked_m": entry.walked_m,
-                **entry.counters,
-            }
+        row = {
+            "organism": organism.name,
+            "generation": organism.generation,
+            "stage": entry.stage,
+            "modules": entry.stage + 2,
+            "ended_by": ended_by,
+            "started_s": entry.started_s,
+            "simulated_s": scene.time_s - entry.started_s,
+            "walked_m": entry.walked_m,
+            **entry.counters,
+        }
+        self.finished.append(row)
+        scene.emit(
+            organism.name, "stage ended", **{k: v for k, v in row.items() if k != "organism"}
         )
         entry.counters = {"scan_turns": 0, "snapshots": 0, "seen": 0}
         entry.walked_m = 0.0
@@ -162,10 +165,10 @@ class Replication:
         # A dock the parent has not felt yet (it split on the step it docked): each half
         # feels it first, then which half it is.
         unfelt = scene.remove(parent)
-        scene.emit(parent.name, "split", into=[f"{parent.name}.1", f"{parent.name}.2"])
+        names = [lineage.child(parent.name, k) for k in lineage.HALVES]
+        scene.emit(parent.name, "split", into=names)
         halves = ((front_body, Change.front_half), (rear_body, Change.rear_half))
-        for k, (body, half) in enumerate(halves, start=1):
-            name = f"{parent.name}.{k}"
+        for name, (body, half) in zip(names, halves, strict=True):
             child = Organism(name, body, offspring(parent.mind), parent.generation + 1)
             scene.add(child)
             for happened in (*unfelt, Happened(half, body.genotype.servo_count)):
@@ -224,7 +227,7 @@ class ReplicationSetup:
         body = scene.world.add_body(self.start)
         policy = self.policy(self.settings)
         mind = replicating_mind(scene, body, self.library, policy, self.lag_periods, self.blend_s)
-        rules.start(scene, Organism("o1", body, mind))
+        rules.start(scene, Organism(lineage.FIRST, body, mind))
 
 
 def replication_scene(

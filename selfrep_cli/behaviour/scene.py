@@ -154,9 +154,11 @@ class Scene:
         for organism in self.organisms:
             happened = tuple(pending.pop(organism.name)) if organism.name in pending else ()
             action = organism.mind.act(now, self.sense(organism, now, happened))
-            organism.action = action
+            intent, organism.action = organism.intent, action
             if action.events or action.tally is not NO_TALLY:
                 self.publish(organism, action)
+            if action.intent != intent:
+                self.emit(organism.name, "state", state=action.intent, reason=action.reason or "")
             organism.body.drive(action.targets)
         self.world.step()
 

@@ -37,6 +37,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from selfrep_cli.behaviour import lineage
 from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.eyes import Eye, Sensing, build_eye, oracle_for
 from selfrep_cli.behaviour.outside import OutsidePolicy
@@ -46,6 +47,7 @@ from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain import GenomeLibrary
 from selfrep_cli.brain.ideal import ideal_library
+from selfrep_cli.record.history import ColonyHistory, Lifecycle, lifecycle_event
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.eye import EyeSettings
 from selfrep_cli.vision.training import trained_eye
@@ -57,15 +59,6 @@ MAX_SERVOS = 5
 # seen, bearing (rad), apparent size (1/m, the oracle's), near, modules, then joint angles.
 LOW = np.array([0.0, -math.pi, 0.0, 0.0, 0.0, *[-math.pi] * MAX_SERVOS], dtype=np.float32)
 HIGH = np.array([1.0, math.pi, 100.0, 1.0, 6.0, *[math.pi] * MAX_SERVOS], dtype=np.float32)
-
-
-def lineage(generations: int) -> list[str]:
-    """Every name the organisms of `generations` generations can have."""
-    names, level = ["o1"], ["o1"]
-    for _ in range(generations):
-        level = [f"{n}.{k}" for n in level for k in (1, 2)]
-        names += level
-    return names
 
 
 def parallel_env(**kwargs: Any) -> ColonyEnv:
@@ -88,7 +81,7 @@ class ColonyEnv(ParallelEnv):
         classifier: GaussianBayes | None = None,
     ) -> None:
         self.generations, self.look_s, self.max_steps = generations, look_s, max_steps
-        self.possible_agents = lineage(generations)
+        self.possible_agents = lineage.names(generations)
         module, servo = ModuleGene(), ServoGene()
         spares = dispensers or tuple(
             DispenserSpec(0.45 + 0.5 * k, 0.0, yaw=math.pi / 2, stock=2) for k in range(4)
@@ -150,8 +143,21 @@ class ColonyEnv(ParallelEnv):
     def _live(self) -> dict[str, Any]:
         return {o.name: o for o in self.scene.organisms if o.intent != State.done}
 
+    def history(self) -> ColonyHistory:
+        """The episode so far as a colony's history (record/history.py): population,
+        doublings, lineage, homing times, the stage table, as `selfrep replicate` reports."""
+        return ColonyHistory.from_events(self._events, self.scene.time_s if self.scene else 0.0)
+
+    def _note(self, message: dict[str, Any]) -> None:
+        typed = lifecycle_event(message)
+        if typed is not None:
+            self._events.append(typed)
+
     def reset(self, seed: int | None = None, options: dict | None = None):
-        self.scene = replication_scene(self.world, self.setup, self.tick_steps, seed=seed or 0)
+        self._events: list[Lifecycle] = []
+        self.scene = replication_scene(
+            self.world, self.setup, self.tick_steps, self._note, seed=seed or 0
+        )
         self.scene.run(1)  # the first snapshot: the first observation
         self.steps = 0
         self._finished: set[str] = set()  # terminated or truncated: never an agent again

@@ -231,11 +231,16 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
     rules, digests = scene.rules, write_genomes(run_dir, scene.everyone)
-    pd.DataFrame(rules.finished).to_csv(run_dir / "stages.csv", index=False)
+    history = recorder.history(simulated_s)
+    pd.DataFrame(history.stage_table()).to_csv(run_dir / "stages.csv", index=False)
     rollouts = pd.DataFrame(stage_rows)
     rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
     nearest = parts.eye.training.min_distance if parts.camera else None
-    outcome = replication_outcome(scene, digests, recorder, str(parts.sensing), nearest)
+    factory = {"dispensers": [d.__dict__ for d in parts.factory.dispensers]}
+    factory["left"] = rules.factory.remaining
+    outcome = replication_outcome(
+        history, digests, factory, recorder.snapshots, str(parts.sensing), nearest, rules.failure
+    )
     summary = {
         "command": COMMAND,
         "stages": settings.stages,
@@ -250,7 +255,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "artefacts": sources,  # which it made and which it reused (artefacts.py)
         "run_directory": str(run_dir),
     }
-    summary |= replication_figures(run_dir / "figures", recorder, summary, rollouts, simulated_s)
+    summary |= replication_figures(run_dir / "figures", recorder, history, summary, rollouts)
     timing["writing_s"] = time.perf_counter() - clock
     summary["timing"] = {**with_real_time(timing, simulated_s), "camera": parts.camera}
     write_summary(run_dir, summary)

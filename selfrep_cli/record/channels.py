@@ -159,6 +159,90 @@ class ReplicationEvent:
         return cls(message["time_s"], message["event"], message.get("organism"), rest)
 
 
+# -- a colony's lifecycle (record/history.py makes them from what the scene emits) -------
+
+
+@dataclass(frozen=True)
+class Born:
+    """An organism appears: the first one, or a half of its parent's fission."""
+
+    time_s: float
+    organism: str
+    generation: int
+    modules: int
+    parent: str = ""  # empty for the first organism
+
+
+@dataclass(frozen=True)
+class StateChanged:
+    """An organism's intent changed: scan, home, split, depart, done (with why it rests)."""
+
+    time_s: float
+    organism: str
+    state: str
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class Docked:
+    """A spare module latched on at an organism's head; its body now has `modules`."""
+
+    time_s: float
+    organism: str
+    spare: str
+    modules: int
+    head_x: float
+    head_y: float
+
+
+@dataclass(frozen=True)
+class Split:
+    """An organism's body let go at its middle servo: `front` kept the head."""
+
+    time_s: float
+    organism: str
+    front: str
+    rear: str
+
+
+@dataclass(frozen=True)
+class GaveUp:
+    """An organism gave up homing on a target it had not docked after `after_s`."""
+
+    time_s: float
+    organism: str
+    after_s: float
+
+
+@dataclass(frozen=True)
+class OutOfTime:
+    """An organism's stage ran past its time budget: the run fails."""
+
+    time_s: float
+    organism: str
+    stage: int
+    state: str
+
+
+@dataclass(frozen=True)
+class StageEnded:
+    """One organism's stage, finished by a dock or a fission: when, how long, how far it
+    walked, and what it did (scan turns, snapshots judged, a module seen)."""
+
+    time_s: float
+    organism: str
+    generation: int
+    stage: int
+    modules: int
+    ended_by: str
+    started_s: float
+    simulated_s: float
+    walked_m: float
+    scan_turns: int
+    snapshots: int
+    seen: int
+
+
 @dataclass(frozen=True)
 class VisionSnapshot:
     """One snapshot of an organism's head camera during replication: what its eye decided,

@@ -1,5 +1,10 @@
 """What a replication run logs: every organism in 3D, poses, joints, events and snapshots.
 
+Events go out three ways: every one in words on `/events` (a Log panel), the colony's
+lifecycle as typed events on a channel each (`record/history.py`, `/colony/*`: what the
+summary, the figures and `evaluate` are computed from), and the notes (detected, lost,
+avoiding, touched, grown) structured on `/colony/notes`.
+
 The recorder owns the observer: for each snapshot it takes the organism's percept and
 the renderer's `Frame` and writes down the truth beside the verdict (was a spare in view,
 where, how near, did the judged region lie on one, how near was another organism). The
@@ -23,14 +28,14 @@ from selfrep_cli.body.kinematics import heading_of
 from selfrep_cli.record.camera import TRUTH_LEVELS, CameraLog, truth_image
 from selfrep_cli.record.channels import Joints, OrganismPose, ReplicationEvent, VisionSnapshot
 from selfrep_cli.record.events import EventLog, describe
+from selfrep_cli.record.history import LIFECYCLE_TOPICS, ColonyHistory, Lifecycle, lifecycle_event
 from selfrep_cli.record.organism import module_shapes
 from selfrep_cli.record.scene import EntityPose, ModuleShape, PopulationScene
 from selfrep_cli.record.writer import RunLog
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.world.factory import Factory
 
-# Events, structured, for `evaluate` (`/events` holds them as foxglove.Log for a Log panel).
-STRUCTURED_EVENTS = "/replication/events"
+NOTES = "/colony/notes"
 # A spare module counts as in view when it covers at least this many pixels.
 MIN_TRUE_PIXELS = 4
 
@@ -125,12 +130,14 @@ class ReplicationRecorder:
         self.colours: dict[str, tuple[float, float, float, float]] = {}
         self.known: set[str] = set()
         self.paths: dict[str, list[tuple[float, float]]] = {}
-        self.events: list[ReplicationEvent] = []
+        self.lifecycle: list[Lifecycle] = []
         self.snapshots: list[VisionSnapshot] = []
         self.camera_log = camera_log
         self.spare_shape = [ModuleShape(module.radius, module.length, module.colour)]
         self.event_log = EventLog(log)
-        log.json_channel(STRUCTURED_EVENTS, ReplicationEvent)
+        log.json_channel(NOTES, ReplicationEvent)
+        for kind, topic in LIFECYCLE_TOPICS.items():
+            log.json_channel(topic, kind)
         log.json_channel("/vision/snapshot", VisionSnapshot)
         self.cameras: dict[str, CameraLog] = {}
         self.camera_spec, self.module = camera, module
@@ -148,13 +155,21 @@ class ReplicationRecorder:
 
     def on_event(self, message: dict[str, Any]) -> None:
         event = ReplicationEvent.from_message(message)
-        self.events.append(event)
-        self.log.log(STRUCTURED_EVENTS, event, event.time_s)
+        typed = lifecycle_event(message)
+        if typed is None:
+            self.log.log(NOTES, event, event.time_s)
+        else:
+            self.lifecycle.append(typed)
+            self.log.log(LIFECYCLE_TOPICS[type(typed)], typed, event.time_s)
         warning = event.event in ("budget exhausted", "lost")
         text = describe(event.event, event.details)
         self.event_log.note(event.time_s, event.organism or "selfrep", text, warning)
         if event.event == "born":
             self.colour(event.organism)
+
+    def history(self, end_s: float) -> ColonyHistory:
+        """The colony's history from the lifecycle events logged so far."""
+        return ColonyHistory.from_events(self.lifecycle, end_s)
 
     def look_logger(self, scene: Scene):
         """The scene's `on_look`: the verdict beside the observer's truth, and the image."""
