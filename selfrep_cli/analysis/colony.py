@@ -6,7 +6,6 @@ from __future__ import annotations
 import colorsys
 import hashlib
 from pathlib import Path
-from typing import Any
 
 import cv2
 import numpy as np
@@ -77,43 +76,3 @@ def colony_video(log: Path, path: Path, fps: float = 2.0, playback: float = 10.0
     finally:
         writer.release()
     return len(frames)
-
-
-def plot_lineage(tree: dict[str, dict[str, Any]], title: str, path: Path) -> Path:
-    """The tree o1 → o1.1, o1.2 → …: each organism at its birth time, one row per leaf."""
-    import matplotlib.pyplot as plt
-
-    from selfrep_cli.analysis.figures import _save
-
-    rows: dict[str, float] = {}
-    leaves = [0]
-
-    def place(name: str) -> float:
-        children = tree[name]["children"]
-        if children:
-            rows[name] = sum(place(c) for c in children) / len(children)
-        else:
-            rows[name] = float(leaves[0])
-            leaves[0] += 1
-        return rows[name]
-
-    roots = [n for n, v in tree.items() if v["parent"] is None]
-    for root in roots:
-        place(root)
-    fig, ax = plt.subplots(figsize=(8, 0.45 * max(4, len(tree)) + 1), constrained_layout=True)
-    for name, node in tree.items():
-        if node["parent"] in tree:
-            parent = tree[node["parent"]]
-            ax.plot(
-                [parent["born_s"], node["born_s"], node["born_s"]],
-                [rows[node["parent"]], rows[node["parent"]], rows[name]],
-                color="0.5",
-                lw=1,
-            )
-        ax.plot(node["born_s"], rows[name], "o", color="tab:blue")
-        ax.annotate(name, (node["born_s"], rows[name]), xytext=(4, 4), textcoords="offset points")
-    ax.set_xlabel("born at (simulated s)")
-    ax.set_yticks([])
-    ax.set_title(title)
-    ax.grid(True, axis="x", alpha=0.3)
-    return _save(fig, path)

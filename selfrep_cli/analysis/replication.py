@@ -157,8 +157,9 @@ def replication_figures(
 ) -> dict[str, Any]:
     """The timeline, the paths, distance per stage, the population against 2^g, the
     lineage, and the whole run from above as a video drawn from the finished log."""
-    from selfrep_cli.analysis.colony import colony_video, plot_lineage
+    from selfrep_cli.analysis.colony import colony_video
     from selfrep_cli.analysis.figures import (
+        plot_lineage,
         plot_population,
         plot_replication_paths,
         plot_stage_distance,

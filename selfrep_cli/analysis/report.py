@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from selfrep_cli.analysis.claims import NUMBER_TOLERANCE
+from selfrep_cli.analysis.verdicts import NUMBER_TOLERANCE
 from selfrep_cli.record.metadata import environment, git_revision
 
 

@@ -73,7 +73,7 @@ def _network_parts(base: GenomeRecipe, network: str, cmp: DictConfig) -> GenomeR
     return replace(base, topology=LrnTopology(servos, hidden=cmp.lrn_hidden), settings=settings)
 
 
-def parse_compare(cfg: DictConfig) -> list[Task]:
+def parse(cfg: DictConfig) -> list[Task]:
     """Every run of the comparison, validated before any starts."""
     cmp = cfg.compare
     if cmp.seeds < 1:
@@ -188,7 +188,7 @@ def run_task(task: Task) -> dict[str, Any]:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep compare-lrn-mlp`."""
-    run_dir, tasks = start_run(parse_compare, cfg)
+    run_dir, tasks = start_run(parse, cfg)
     first_seed = cfg.train.seed
     results: list[dict[str, Any]] = []
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, first_seed)) as log:

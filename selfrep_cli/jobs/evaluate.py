@@ -56,7 +56,7 @@ def default_runs() -> list[Path]:
     return newest
 
 
-def parse_evaluate(cfg: DictConfig) -> list[Path]:
+def parse(cfg: DictConfig) -> list[Path]:
     """Every log to read; UserError if none of the given paths holds one."""
     given = [Path(p) for p in cfg.runs] or default_runs()
     if not given:
@@ -155,7 +155,7 @@ def _point_latest(out: Path) -> None:
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep evaluate`."""
-    out, logs = start_run(parse_evaluate, cfg)
+    out, logs = start_run(parse, cfg)
     tables, skipped, warnings = read_runs(logs)
     for message in skipped:
         console.print(f"[yellow]skipped[/yellow]: {message}")

@@ -46,7 +46,7 @@ from selfrep_cli.record.training import loss_logger
 
 COMMAND = "evolve"
 THESIS_FITNESS = Fitness.for_behaviour("thesis", "forward")
-__all__ = ["main", "parse_evolve", "resume_overrides"]
+__all__ = ["main", "parse", "resume_overrides"]
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class EvolveParts:
         return self.fitnesses[1] if self.settings.refine_generations else self.fitnesses[0]
 
 
-def parse_evolve(cfg: DictConfig) -> EvolveParts:
+def parse(cfg: DictConfig) -> EvolveParts:
     """Validate everything before any work; UserError names the bad value."""
     parts = parse_rollout(cfg)
     f = from_config(FitnessSettings, cfg.fitness)
@@ -102,7 +102,7 @@ def _replay(parts: EvolveParts, genome: Genome, log: RunLog | None) -> tuple[Rol
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep evolve`."""
-    run_dir, parts = start_run(parse_evolve, cfg)
+    run_dir, parts = start_run(parse, cfg)
     clock = time.perf_counter()
     interrupted_log = None
     if parts.resume:

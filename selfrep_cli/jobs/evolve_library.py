@@ -65,7 +65,7 @@ class LibraryParts:
     order: dict[str, tuple[int, ...]]  # sub-network → the stage bodies it is scored on
 
 
-def parse_library(cfg: DictConfig) -> LibraryParts:
+def parse(cfg: DictConfig) -> LibraryParts:
     """Validate everything before any work; UserError names the bad value."""
     require_valid_numbers(cfg)
     refuse_what_the_behaviour_sets(cfg.signal)
@@ -180,7 +180,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep evolve --library`."""
     from selfrep_cli.brain import train_subnets  # torch: only to train the starting ones
 
-    run_dir, parts = start_run(parse_library, cfg)
+    run_dir, parts = start_run(parse, cfg)
     clock, timing = time.perf_counter(), {}
     with RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log:
         cache = Path(cfg.cache_dir) if cfg.cache_dir else None

@@ -60,7 +60,7 @@ class ManoeuvreParts:
         return len(self.rollout.spec.genotype.modules)
 
 
-def parse_manoeuvre(cfg: DictConfig) -> ManoeuvreParts:
+def parse(cfg: DictConfig) -> ManoeuvreParts:
     """Validate everything before any work; UserError names the bad value."""
     parts = parse_rollout(cfg)
     camera = from_config(CameraSpec, cfg.camera)
@@ -140,7 +140,7 @@ def _thesis(parts: ManoeuvreParts, metrics: dict[str, float]) -> dict[str, Any] 
 
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep manoeuvre`."""
-    run_dir, parts = start_run(parse_manoeuvre, cfg)
+    run_dir, parts = start_run(parse, cfg)
     rp, spec = parts.rollout, parts.rollout.spec
     clock = time.perf_counter()
     with (

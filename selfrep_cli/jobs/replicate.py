@@ -15,7 +15,6 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
 from omegaconf import DictConfig
 
 from selfrep_cli import reference
@@ -49,11 +48,10 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
-from selfrep_cli.record.channels import StageRollout
 from selfrep_cli.record.files import with_real_time, write_genomes, write_summary
 from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
-from selfrep_cli.record.replication import ReplicationRecorder
+from selfrep_cli.record.replication import ReplicationRecorder, write_tables
 from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
 from selfrep_cli.vision.eye import EyeSettings
@@ -93,7 +91,7 @@ class ReplicateParts:
         return self.sensing == Sensing.camera
 
 
-def parse_replicate(cfg: DictConfig) -> ReplicateParts:
+def parse(cfg: DictConfig) -> ReplicateParts:
     """Validate everything before any work; UserError names the bad value."""
     require_valid_numbers(cfg)
     settings = from_config(
@@ -182,25 +180,11 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
         return scene, recorder, world.time
 
 
-def _stage_walks(parts: ReplicateParts, libraries: dict[str, GenomeLibrary]) -> list[dict]:
-    """Each stage body's forward walk and turn, alone, as `selfrep manoeuvre` drives it."""
-    return stage_walks(
-        libraries,
-        parts.settings.stages,
-        parts.chain.of,
-        parts.physics,
-        parts.friction,
-        parts.lag_periods,
-        parts.tick_steps,
-        parts.sample_every,
-    )
-
-
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep replicate`."""
     from selfrep_cli.brain import train_subnets  # torch: only when something is trained
 
-    run_dir, parts = start_run(parse_replicate, cfg)
+    run_dir, parts = start_run(parse, cfg)
     timing, vision_metrics, settings = {}, None, parts.settings
     with (
         RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log,
@@ -224,17 +208,17 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         scene, recorder, simulated_s = _simulate(parts, libraries[parts.growth], classifier, log)
         timing["simulation_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
-        stage_rows = _stage_walks(parts, libraries)
-        log.json_channel("/replicate/stage_rollout", StageRollout)
-        for row in stage_rows:
-            log.log("/replicate/stage_rollout", StageRollout(**row), simulated_s)
+        # Each stage body's walk and turn, alone, as `selfrep manoeuvre` drives it.
+        walks = (parts.physics, parts.friction, parts.lag_periods, parts.tick_steps)
+        stage_rows = stage_walks(
+            libraries, settings.stages, parts.chain.of, *walks, parts.sample_every
+        )
+        recorder.log_stage_rollouts(stage_rows, simulated_s)
         timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
     rules, digests = scene.rules, write_genomes(run_dir, scene.everyone)
     history = recorder.history(simulated_s)
-    pd.DataFrame(history.stage_table()).to_csv(run_dir / "stages.csv", index=False)
-    rollouts = pd.DataFrame(stage_rows)
-    rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
+    rollouts = write_tables(run_dir, history, stage_rows)
     nearest = parts.eye.training.min_distance if parts.camera else None
     factory = {"dispensers": [d.__dict__ for d in parts.factory.dispensers]}
     factory["left"] = rules.factory.remaining

@@ -163,9 +163,14 @@ def print_report(summary: dict[str, Any], run_dir: Path) -> None:
     console.print(f"run directory: {run_dir}")
 
 
+def parse(cfg: DictConfig) -> GenomeRecipe:
+    """Validate the signal, brain and train groups before any work (the job protocol)."""
+    return parse_recipe(cfg)
+
+
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep train-cpg`."""
-    run_dir, parts = start_run(parse_recipe, cfg)
+    run_dir, parts = start_run(parse, cfg)
     metadata = run_metadata(COMMAND, cfg, parts.seed)
     with (
         RunLog(run_dir / "log.mcap", metadata) as log,

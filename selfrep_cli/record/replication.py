@@ -15,9 +15,11 @@ from __future__ import annotations
 
 import colorsys
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 
 from selfrep_cli.behaviour.eyes import Frame, nearest_in_view
 from selfrep_cli.behaviour.organism import Organism
@@ -26,7 +28,13 @@ from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.body.kinematics import heading_of
 from selfrep_cli.record.camera import TRUTH_LEVELS, CameraLog, truth_image
-from selfrep_cli.record.channels import Joints, OrganismPose, ReplicationEvent, VisionSnapshot
+from selfrep_cli.record.channels import (
+    Joints,
+    OrganismPose,
+    ReplicationEvent,
+    StageRollout,
+    VisionSnapshot,
+)
 from selfrep_cli.record.events import EventLog, describe
 from selfrep_cli.record.history import LIFECYCLE_TOPICS, ColonyHistory, Lifecycle, lifecycle_event
 from selfrep_cli.record.organism import module_shapes
@@ -36,6 +44,7 @@ from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.world.factory import Factory
 
 NOTES = "/colony/notes"
+STAGE_ROLLOUTS = "/replicate/stage_rollout"
 # A spare module counts as in view when it covers at least this many pixels.
 MIN_TRUE_PIXELS = 4
 
@@ -167,6 +176,12 @@ class ReplicationRecorder:
         if event.event == "born":
             self.colour(event.organism)
 
+    def log_stage_rollouts(self, rows: list[dict[str, Any]], time_s: float) -> None:
+        """Each stage body's walk and turn alone (`stage_walks`), for `evaluate`."""
+        self.log.json_channel(STAGE_ROLLOUTS, StageRollout)
+        for row in rows:
+            self.log.log(STAGE_ROLLOUTS, StageRollout(**row), time_s)
+
     def history(self, end_s: float) -> ColonyHistory:
         """The colony's history from the lifecycle events logged so far."""
         return ColonyHistory.from_events(self.lifecycle, end_s)
@@ -237,3 +252,12 @@ class ReplicationRecorder:
         gone = sorted(self.known - alive)
         self.known = alive
         self.scene.record(t, entities, gone)
+
+
+def write_tables(run_dir: Path, history: ColonyHistory, stage_rows: list[dict]) -> pd.DataFrame:
+    """`stages.csv` (every finished stage) and `stage_rollouts.csv` (each stage body alone);
+    returns the rollouts as a table for the figures."""
+    pd.DataFrame(history.stage_table()).to_csv(run_dir / "stages.csv", index=False)
+    rollouts = pd.DataFrame(stage_rows)
+    rollouts.drop(columns="composition").to_csv(run_dir / "stage_rollouts.csv", index=False)
+    return rollouts

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from selfrep_cli import reference
 from selfrep_cli.artefacts import cached
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.errors import UserError
@@ -26,8 +27,6 @@ from selfrep_cli.vision.features import FEATURE_NAMES
 from selfrep_cli.vision.pipeline import REGION_RULE, look
 from selfrep_cli.vision.scenes import CLASSES, GROUPS, Scene, SceneMaker
 from selfrep_cli.vision.segment import THRESHOLDS, Threshold
-
-ACCURACY_GOAL = 0.95  # module against the rest, held out
 
 
 @dataclass(frozen=True)
@@ -117,7 +116,7 @@ class TrainedVision:
             "accuracy_module_vs_rest": float(
                 np.mean([(a == "module") == (b == "module") for a, b in pairs])
             ),
-            "goal_module_vs_rest": ACCURACY_GOAL,
+            "goal_module_vs_rest": reference.VISION_GOAL,
             "bearing_error_deg": {
                 "median": float(np.median(errors)) if errors else None,
                 "p90": float(np.percentile(errors, 90)) if errors else None,

@@ -1,0 +1,152 @@
+"""Figures of a replication: states per organism, paths, distance per stage, the
+population against 2^g, and the lineage tree."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from selfrep_cli.analysis.figures.style import (
+    STATE_COLOURS,
+    plt,
+    save,
+    save_ground_plan,
+)
+
+if TYPE_CHECKING:  # tables come in as DataFrames; drawing one needs no pandas import
+    import pandas as pd
+
+
+def plot_timeline(
+    intervals: dict[str, list[tuple[float, float, str]]],
+    marks: list[tuple[str, float, str]],
+    title: str,
+    path: Path,
+) -> Path:
+    """One row per organism: its state over simulated time, and its docks and split."""
+    names = list(intervals)
+    fig, ax = plt.subplots(figsize=(10, 0.6 * len(names) + 1.6), constrained_layout=True)
+    for row, name in enumerate(names):
+        for start, end, state in intervals[name]:
+            ax.barh(row, end - start, left=start, color=STATE_COLOURS.get(state, "0.5"), height=0.6)
+    for name, t, label in marks:
+        row = names.index(name)
+        ax.plot(t, row, "kv" if label == "docked" else "k*", ms=8)
+    ax.set_yticks(range(len(names)), names)
+    ax.invert_yaxis()
+    ax.set_xlabel("simulated time (s)")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for c in STATE_COLOURS.values()]
+    handles += [
+        plt.Line2D([], [], marker="v", color="k", ls=""),
+        plt.Line2D([], [], marker="*", color="k", ls=""),
+    ]
+    ax.legend(
+        handles,
+        [*STATE_COLOURS, "docked", "split"],
+        fontsize="small",
+        ncol=7,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.25),
+    )
+    ax.set_title(title)
+    ax.grid(True, axis="x", alpha=0.3)
+    return save(fig, path)
+
+
+def plot_replication_paths(
+    paths: dict[str, np.ndarray],
+    colours: dict[str, tuple[float, float, float, float]],
+    dispensers: list[tuple[float, float]],
+    docks: list[tuple[float, float]],
+    title: str,
+    path: Path,
+) -> Path:
+    """Every organism's centre-of-mass path in the plane, the dispensers and the docks."""
+    fig, ax = plt.subplots(figsize=(7.5, 6.5), constrained_layout=True)
+    for name, xy in paths.items():
+        if len(xy):
+            ax.plot(xy[:, 0], xy[:, 1], color=colours[name][:3], lw=1.3, label=name)
+            ax.plot(*xy[0], "o", color=colours[name][:3], ms=4)
+    if dispensers:
+        d = np.array(dispensers)
+        ax.plot(d[:, 0], d[:, 1], "s", mfc="none", mec="k", ms=11, label="dispenser")
+    if docks:
+        k = np.array(docks)
+        ax.plot(k[:, 0], k[:, 1], "kx", ms=8, label="dock")
+    return save_ground_plan(fig, ax, title, path)
+
+
+def plot_stage_distance(
+    table: pd.DataFrame, thesis: dict[int, float], title: str, path: Path
+) -> Path:
+    """Forward distance per 100 iterations at each stage (the fig. 5.6 analogue), one line
+    per brain growth, with the thesis's values."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    for growth, rows in table.groupby("growth"):
+        ax.plot(
+            rows["stage"], rows["distance_per_100_iterations_m"], "o-", label=f"ours ({growth})"
+        )
+    stages = sorted(thesis)
+    ax.plot(stages, [thesis[s] for s in stages], "ks--", mfc="none", label="thesis (§5.2, §5.4)")
+    ax.set_xticks(sorted(table["stage"].unique()))
+    ax.set_xlabel("stage (modules − 2)")
+    ax.set_ylabel("forward distance per 100 iterations (m)")
+    ax.set_yscale("log")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize="small")
+    return save(fig, path)
+
+
+def plot_population(
+    times: np.ndarray, counts: np.ndarray, generations: int, title: str, path: Path
+) -> Path:
+    """Organisms alive over simulated time, against the 2^g of each generation g."""
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), constrained_layout=True)
+    for g in range(generations + 1):
+        ax.axhline(2**g, color="0.6", lw=0.8, ls=":")
+        ax.annotate(f"2^{g}", (0, 2**g), xytext=(2, 2), textcoords="offset points", fontsize=8)
+    ax.step(times, counts, where="post", color="tab:blue", label="organisms")
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("organisms")
+    ax.set_title(title)
+    ax.grid(True, alpha=0.3)
+    return save(fig, path)
+
+
+def plot_lineage(tree: dict[str, dict[str, Any]], title: str, path: Path) -> Path:
+    """The tree o1 → o1.1, o1.2 → …: each organism at its birth time, one row per leaf."""
+    rows: dict[str, float] = {}
+    leaves = [0]
+
+    def place(name: str) -> float:
+        children = tree[name]["children"]
+        if children:
+            rows[name] = sum(place(c) for c in children) / len(children)
+        else:
+            rows[name] = float(leaves[0])
+            leaves[0] += 1
+        return rows[name]
+
+    roots = [n for n, v in tree.items() if v["parent"] is None]
+    for root in roots:
+        place(root)
+    fig, ax = plt.subplots(figsize=(8, 0.45 * max(4, len(tree)) + 1), constrained_layout=True)
+    for name, node in tree.items():
+        if node["parent"] in tree:
+            parent = tree[node["parent"]]
+            ax.plot(
+                [parent["born_s"], node["born_s"], node["born_s"]],
+                [rows[node["parent"]], rows[node["parent"]], rows[name]],
+                color="0.5",
+                lw=1,
+            )
+        ax.plot(node["born_s"], rows[name], "o", color="tab:blue")
+        ax.annotate(name, (node["born_s"], rows[name]), xytext=(4, 4), textcoords="offset points")
+    ax.set_xlabel("born at (simulated s)")
+    ax.set_yticks([])
+    ax.set_title(title)
+    ax.grid(True, axis="x", alpha=0.3)
+    return save(fig, path)
