@@ -57,3 +57,30 @@ def test_every_number_in_the_readme_and_docs_comes_from_a_generated_file_or_a_se
 
 def test_the_readme_stays_short():
     assert len((ROOT / "README.md").read_text().splitlines()) <= 250
+
+
+DOCS = sorted(p for p in ROOT.glob("docs/*.md") if str(p.relative_to(ROOT)) not in GENERATED)
+# Measured shares and ratios written out in words, which a reader cannot scan and the check
+# above cannot see (two thirds, nine in ten, a twentieth, a hundredfold); quotes are kept.
+SPELLED = re.compile(
+    r"\b(?:a half|two thirds|a third|a quarter|three quarters|\w+ in (?:ten|twenty|"
+    r"a hundred)|fifths?|sixths?|sevenths?|eighths?|ninths?|tenths?|twentieths?|"
+    r"hundredths?|\w+fold|twice|thrice)\b",
+    re.IGNORECASE,
+)
+
+
+def test_docs_are_a_reference_of_at_most_150_lines_a_doc():
+    long = {p.name: n for p in DOCS if (n := len(p.read_text().splitlines())) > 150}
+    assert not long, f"docs over 150 lines (move history to docs/experiments.md): {long}"
+
+
+def test_no_measured_figure_is_spelled_in_words():
+    spelled = {}
+    for path in [ROOT / "README.md", *DOCS]:
+        text = re.sub(r"```.*?```", "", path.read_text(), flags=re.S)
+        text = re.sub(r'"[^"\n]*"|“[^”]*”', "", text)  # the thesis's own words, quoted
+        found = sorted({m.group(0) for m in SPELLED.finditer(text)})
+        if found:
+            spelled[path.name] = found
+    assert not spelled, f"figures written in words (write numerals): {spelled}"

@@ -1,0 +1,88 @@
+"""A table of replicate runs, one row each, from their summaries: what each colony came to.
+
+    .venv/bin/python -m bench.colony_table RUN [RUN ...]
+
+Each RUN is a replicate run directory (or a folder of them). A row: the seed and the
+generations asked, the organisms at the end and whether their genomes are one, the
+simulated and wall seconds, the eye among siblings in the trained range (the share of the
+views with another organism in them where it took that for a module, the share of those
+with a module in view where it saw it) and how many homings were given up. Printed as a
+Markdown table: what docs/experiments.md quotes, with the command that made it.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+from omegaconf import OmegaConf
+
+COLUMNS = (
+    "run",
+    "seed",
+    "generations",
+    "organisms",
+    "identical",
+    "simulated_s",
+    "wall_s",
+    "sibling_taken",
+    "recognised",
+    "gave_up",
+)
+
+
+def _share(value: float | None) -> str:
+    return "–" if value is None else f"{value:.3f}"
+
+
+def row(run: Path) -> dict[str, str]:
+    summary = json.loads((run / "summary.json").read_text())
+    cfg = OmegaConf.load(run / ".hydra" / "config.yaml")
+    eye = summary["snapshots"].get("in_trained_range", {})
+    timing = summary["timing"]
+    wall = sum(v for k, v in timing.items() if k.endswith("_s") and k != "simulated_s")
+    return {
+        "run": run.name,
+        "seed": str(cfg.seed),
+        "generations": str(summary["generations"]),
+        "organisms": str(summary["organisms"]["count"]),
+        "identical": "yes" if summary["organisms"]["identical_genomes"] else "no",
+        "simulated_s": f"{timing['simulated_s']:.0f}",
+        "wall_s": f"{wall:.0f}",
+        "sibling_taken": _share(eye.get("organism_taken_for_module")),
+        "recognised": _share(eye.get("detected_when_in_view")),
+        "gave_up": str(summary.get("homing_to_dock", {}).get("gave_up", "–")),
+    }
+
+
+def runs_in(paths: list[Path]) -> list[Path]:
+    found = []
+    for path in paths:
+        if (path / "summary.json").is_file():
+            found.append(path)
+        else:
+            found += sorted(p.parent for p in path.glob("*/summary.json"))
+    return found
+
+
+def table(runs: list[Path]) -> str:
+    lines = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
+    for run in runs:
+        r = row(run)
+        lines.append("| " + " | ".join(r[c] for c in COLUMNS) + " |")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = [Path(a) for a in (sys.argv[1:] if argv is None else argv)]
+    runs = runs_in(args)
+    if not runs:
+        print("error: no replicate run (a directory with summary.json) given", file=sys.stderr)
+        return 2
+    print(table(runs))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
