@@ -149,6 +149,22 @@ def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     assert (out / "classifier.json").is_file()
 
 
+def test_colonies_in_other_worlds_share_one_eye(selfrep, genomes, tmp_path):
+    """The eye's cache key holds what it is made from (its own `vision.seed`), not the
+    world's seed: a second world trains no eye of its own."""
+    cache = f"cache_dir={tmp_path / 'cache'}"
+    sources = []
+    for seed in (101, 102):
+        code, _, err, out = run(
+            selfrep, tmp_path, f"w{seed}", "--stages", "1", "--seed", str(seed),
+            "--genomes", str(genomes), "debug=replicate", cache,
+        )  # fmt: skip
+        assert code == 0, err
+        sources.append(summary(out)["artefacts"]["eye"])
+    assert [s["source"] for s in sources] == ["made", "reused"]
+    assert sources[0]["key"] == sources[1]["key"]
+
+
 def test_the_same_seed_gives_the_same_event_times(selfrep, genomes, tmp_path):
     times = []
     for k in range(2):
