@@ -379,6 +379,7 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
         "2",
         "factory=thesis",
         "eye_regions=1",
+        "eye=thesis",
         "--genomes",
         str(genomes),
     )

@@ -279,3 +279,103 @@ def test_a_classifier_records_the_height_its_scenes_were_rendered_from():
 
     with pytest.raises(UserError, match="was trained with camera="):
         check_made_with(Trained(), high, "classifier.json")
+
+
+# -- the sibling cue: the lamp on an organism's modules, read as a camera reads it --------
+
+
+def _spare(client: int, module, x: float, y: float, yaw: float) -> int:
+    from selfrep_cli.body.pybullet_quiet import pb
+
+    shape = pb.createVisualShape(
+        pb.GEOM_CYLINDER,
+        radius=module.radius,
+        length=module.length,
+        rgbaColor=list(module.colour),
+        visualFrameOrientation=pb.getQuaternionFromEuler([0.0, math.pi / 2, 0.0]),
+        physicsClientId=client,
+    )
+    orientation = pb.getQuaternionFromEuler([0.0, 0.0, yaw])
+    return pb.createMultiBody(
+        0, -1, shape, [x, y, module.radius], orientation, physicsClientId=client
+    )
+
+
+def _lamp_view(bodies, camera=None):
+    """Render from the lens at the origin, looking along +x, with `bodies`: (modules, lit,
+    x, y, yaw) chains; returns the picture and the body ids."""
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.vision.camera import lens_height, render
+    from selfrep_cli.vision.lamp import LampSpec
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+
+    camera, module = camera or CameraSpec(), ModuleGene()
+    lit = LampSpec().lit(module)
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        ids = []
+        for modules, on, x, y, yaw in bodies:
+            gene = lit if on else module
+            if modules == 1:  # a spare, held as the factory holds one
+                ids.append(_spare(world.client, gene, x, y, yaw))
+                continue
+            body = world.add_body(BodyGenotype.chain(modules, gene, ServoGene()), (x, y), yaw)
+            ids.append(body.body_id)
+        rgb, seg = render(world.client, camera, (0.0, 0.0, lens_height(module)), 0.0)
+    return rgb, seg, ids
+
+
+def test_a_lit_module_has_the_grey_of_an_unlit_one():
+    """The thesis's grey pipeline, and the classifier trained on it, sees the same picture
+    whether an organism carries the lamp or not: only hue tells them apart."""
+    lit, _, _ = _lamp_view([(3, True, 1.0, 0.1, math.pi / 2)])
+    plain, _, _ = _lamp_view([(3, False, 1.0, 0.1, math.pi / 2)])
+    assert np.abs(greyscale(lit).astype(int) - greyscale(plain).astype(int)).max() <= 1
+    assert not np.array_equal(lit, plain)
+
+
+def test_the_lamp_is_read_within_its_range_and_not_beyond():
+    from selfrep_cli.body import ModuleGene
+    from selfrep_cli.vision.camera import lens_height
+    from selfrep_cli.vision.lamp import LampSpec
+
+    lamp, camera, h = LampSpec(), CameraSpec(), lens_height(ModuleGene())
+    for distance, read in ((0.6, True), (2.0, True), (lamp.range_m + 1.0, False)):
+        rgb, seg, (chain,) = _lamp_view([(3, True, distance, 0.0, math.pi / 2)])
+        region = (seg == chain).astype(np.uint8)
+        assert region.sum() > 0, distance  # in view
+        assert lamp.reads_lit(region, lamp.lit_pixels(rgb), camera, h) == read, distance
+        unlit_rgb, _, _ = _lamp_view([(3, False, distance, 0.0, math.pi / 2)])
+        assert not lamp.lit_pixels(unlit_rgb).any()  # a spare's colour is no lamp
+
+
+def test_the_lamp_is_read_only_in_the_field_of_view_and_line_of_sight():
+    from selfrep_cli.vision.lamp import LampSpec
+
+    lamp = LampSpec()
+    behind, _, _ = _lamp_view([(3, True, -1.0, 0.0, math.pi / 2)])  # bearing 180°
+    aside, _, _ = _lamp_view([(3, True, 0.3, 1.0, 0.0)])  # bearing about 73°, out of view
+    assert not lamp.lit_pixels(behind).any() and not lamp.lit_pixels(aside).any()
+    # A lit chain straight behind an unlit one, end on: the near one hides it.
+    rgb, seg, (near, far) = _lamp_view([(3, False, 0.5, 0.0, 0.0), (3, True, 1.5, 0.0, 0.0)])
+    assert (seg == near).sum() > 0 and (seg == far).sum() == 0
+    assert not lamp.lit_pixels(rgb).any()
+
+
+def test_the_lamp_eye_passes_over_a_lit_sibling_for_the_spare_beside_it(maker):
+    """An organism nearer and larger in the picture than a spare: the eye that reads lamps
+    passes over it and calls the spare, whatever the thesis's eye does with the sibling."""
+    from selfrep_cli.body import ModuleGene
+    from selfrep_cli.vision.lamp import LampSpec
+    from selfrep_cli.vision.pipeline import Detector
+    from selfrep_cli.vision.training import VisionTraining, train_vision
+
+    camera, module = CameraSpec(), ModuleGene()
+    model = train_vision(camera, VisionTraining(scenes_per_class=60), 0, module).model
+    rgb, seg, (_, spare) = _lamp_view(
+        [(3, True, 0.7, 0.25, math.pi / 2 + 0.3), (1, False, 1.2, -0.2, math.pi / 2)]
+    )
+    eye = Detector.for_module(model, camera, module, 1.4, regions=3, lamp=LampSpec())
+    d = eye.detect(rgb)
+    assert d.lit >= 1
+    assert d.seen and d.region is not None
+    assert (seg[d.region.astype(bool)] == spare).mean() >= 0.5

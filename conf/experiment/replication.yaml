@@ -9,9 +9,10 @@ stages: 4
 brain:
   growth: compose
 genomes: null
-# The thesis's eye judges the largest region only (§3.2); the colony's judges three
-# (docs/physics.md, "Several regions").
+# The thesis's eye judges the largest region only (§3.2), and reads no lamp: the thesis's
+# robot carries none (the colony's eye judges three and reads the lamps, docs/physics.md).
 eye_regions: 1
+eye: thesis
 hydra:
   sweeper:
     params:

@@ -140,6 +140,7 @@ class CameraEye:
             d.posterior.get("module"),
             self.sensing,
             d.too_wide,
+            d.lit,
         )
         return view, flow, Frame(self.sensing, lens, yaw, camera.fov_deg, rgb, mask, d.region)
 

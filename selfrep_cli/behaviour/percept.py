@@ -54,6 +54,7 @@ class View:
     sensing: str = "camera"
     # The classifier said module, but the region was wider on the floor than one can be.
     too_wide: bool = False
+    lit: int = 0  # regions the lamp showed to be organisms (the sibling cue)
 
 
 @dataclass(frozen=True)

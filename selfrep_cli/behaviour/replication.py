@@ -15,7 +15,7 @@ through the scene.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -36,6 +36,7 @@ from selfrep_cli.behaviour.policy import (
 from selfrep_cli.behaviour.scene import Scene
 from selfrep_cli.body import BodyGenotype, BuiltBody, ModuleGene
 from selfrep_cli.brain import GenomeLibrary
+from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory, FactorySettings, Presented
 from selfrep_cli.world.supervisor import dock_at_head, split
@@ -59,8 +60,13 @@ class StageEntry:
 class Replication:
     """The rules of a replication scene: factory, supervisor, stage budget and ledger."""
 
-    def __init__(self, factory: Factory, settings: ReplicationSettings) -> None:
+    def __init__(
+        self, factory: Factory, settings: ReplicationSettings, docks: ModuleGene | None = None
+    ) -> None:
         self.factory, self.settings = factory, settings
+        # The module a dock adds to an organism: the spare as the organism carries it (lit,
+        # with the sibling cue's lamp), or the factory's own.
+        self.docks = docks or factory.module
         self.stages: dict[str, StageEntry] = {}
         self.finished: list[dict[str, Any]] = []  # every completed stage, all organisms
         self.failure: str | None = None
@@ -143,7 +149,7 @@ class Replication:
     def _dock(self, scene: Scene, organism: Organism, spare: Presented) -> None:
         scene.emit(organism.name, "touched", spare=spare.name)
         self.factory.take(spare)
-        body = dock_at_head(scene.world, organism.body, self.factory.module)
+        body = dock_at_head(scene.world, organism.body, self.docks)
         organism.body = body
         scene.deliver(organism, Happened(Change.docked, body.genotype.servo_count))
         head = body.module_poses()[0][0]
@@ -218,13 +224,19 @@ class ReplicationSetup:
     lag_periods: float | None = None
     blend_s: float = 0.5
     policy: Callable[[ReplicationSettings], Policy] = ReplicationPolicy
+    # Every module of an organism carries this lamp (the sibling cue); None: no lamp.
+    lamp: LampSpec | None = None
 
     def populate(self, scene: Scene, seed: int) -> None:
         """The factory, the rules, the eye and the first organism, in an empty world."""
         factory = Factory(scene.world, self.factory, self.module)
-        rules = Replication(factory, self.settings)
+        lit = self.lamp.lit(self.module) if self.lamp is not None else None
+        rules = Replication(factory, self.settings, lit)
         scene.rules, scene.eye = rules, self.eye(factory)
-        body = scene.world.add_body(self.start)
+        start = self.start
+        if lit is not None:
+            start = replace(start, modules=tuple(lit for _ in start.modules))
+        body = scene.world.add_body(start)
         policy = self.policy(self.settings)
         mind = replicating_mind(scene, body, self.library, policy, self.lag_periods, self.blend_s)
         rules.start(scene, Organism(lineage.FIRST, body, mind))

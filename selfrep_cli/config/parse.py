@@ -31,6 +31,7 @@ from selfrep_cli.record.writer import RecordSettings
 from selfrep_cli.signals import WaveSpec, fundamental_period
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.eye import EyeSettings
+from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 
@@ -142,12 +143,16 @@ def chain_genotype(cfg: DictConfig, modules: int) -> BodyGenotype:
 
 def parse_eye(cfg: DictConfig) -> EyeSettings:
     """The organisms' camera eye: camera, vision training, module, width test, regions."""
+    lamp = None  # a run logged before the sibling cue had the thesis's eye
+    if OmegaConf.select(cfg, "eye", default="thesis") == "lamp":
+        lamp = from_config(LampSpec, cfg.lamp)
     eye = EyeSettings(
         from_config(CameraSpec, cfg.camera),
         from_config(VisionTraining, cfg.vision),
         chain_genotype(cfg, 3).modules[0],
         cfg.width_margin,
         cfg.eye_regions,
+        lamp,
     )
     eye.validate()
     return eye

@@ -31,6 +31,7 @@ from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.record.writer import RecordSettings
 from selfrep_cli.signals import WaveSpec
 from selfrep_cli.vision.camera import CameraSpec
+from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 from selfrep_cli.world.factory import DispenserSpec, FactorySettings
@@ -76,6 +77,17 @@ WorldConfig = schema_of(
 )
 ControllerConfig = schema_of(ControllerSettings, "ControllerConfig")
 GyroConfig = schema_of(GyroSpec, "GyroConfig")
+LampConfig = schema_of(LampSpec, "LampConfig")
+
+
+class EyeKind(StrEnum):
+    """lamp: the camera eye reads the organisms' lamps before the thesis's grey pipeline
+    (the sibling cue); thesis: the thesis's eye alone, and organisms carry no lamp."""
+
+    lamp = "lamp"
+    thesis = "thesis"
+
+
 RecordConfig = schema_of(RecordSettings, "RecordConfig")
 CameraConfig = schema_of(CameraSpec, "CameraConfig")
 VisionSettings = schema_of(VisionTraining, "VisionSettings")
@@ -228,6 +240,10 @@ class ReplicateConfig(PhysicsConfig, LiveConfig):
     obstacle_cue: bool = True
     # The head's yaw-rate gyro the cue takes the head's turn from (behaviour/gyro.py).
     gyro: GyroConfig = field(default_factory=GyroConfig)
+    # How the eye tells a sibling from a spare (vision/lamp.py): by the lamp every module of
+    # an organism carries, or (thesis) by one picture's grey shapes alone.
+    eye: EyeKind = EyeKind.lamp
+    lamp: LampConfig = field(default_factory=LampConfig)
     # The eye calls no region a module that is wider, where it meets the floor, than this
     # many times the widest a lying module looks (its side's diagonal); null: shape alone.
     width_margin: float | None = 1.4

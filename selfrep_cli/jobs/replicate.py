@@ -162,6 +162,7 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
         make_eye,
         parts.lag_periods,
         settings.blend_s,
+        lamp=parts.eye.lamp,
     )
     with World(parts.physics, parts.friction) as world:
         scene = replication_scene(world, setup, parts.tick_steps, recorder.on_event)

@@ -268,6 +268,17 @@ class VisionSnapshot:
     truth_distance_m: float | None = None
     # Another organism covered at least a few pixels of the image (camera sensing only).
     truth_organism_in_view: bool = False
+    lit: int = 0  # regions the eye read as lit by an organism's lamp (the sibling cue)
+
+
+@dataclass(frozen=True)
+class LampReading:
+    """The sibling cue at one snapshot: how many of the regions judged the eye read as lit
+    by an organism's lamp (and so passed over), as the organism's eye read it."""
+
+    organism: str
+    time_s: float
+    lit: int
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from selfrep_cli.body.kinematics import heading_of
 from selfrep_cli.record.camera import TRUTH_LEVELS, CameraLog, truth_image
 from selfrep_cli.record.channels import (
     Joints,
+    LampReading,
     OrganismPose,
     ReplicationEvent,
     StageRollout,
@@ -44,6 +45,7 @@ from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.world.factory import Factory
 
 NOTES = "/colony/notes"
+LAMP = "/vision/lamp"  # the sibling cue, as each organism's eye read it
 STAGE_ROLLOUTS = "/replicate/stage_rollout"
 # A spare module counts as in view when it covers at least this many pixels.
 MIN_TRUE_PIXELS = 4
@@ -148,6 +150,7 @@ class ReplicationRecorder:
         for kind, topic in LIFECYCLE_TOPICS.items():
             log.json_channel(topic, kind)
         log.json_channel("/vision/snapshot", VisionSnapshot)
+        log.json_channel(LAMP, LampReading)
         self.cameras: dict[str, CameraLog] = {}
         self.camera_spec, self.module = camera, module
 
@@ -214,9 +217,11 @@ class ReplicationRecorder:
                 truth["truth_pixels"],
                 truth["truth_distance_m"],
                 truth["truth_organism_in_view"],
+                view.lit,
             )
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
+            self.log.log(LAMP, LampReading(organism.name, scene.time_s, view.lit), scene.time_s)
             if frame.image is not None:
                 self.cameras[organism.name].log_frame(frame.image, scene.time_s, pixels)
 

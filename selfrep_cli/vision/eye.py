@@ -16,6 +16,7 @@ from typing import Any
 from selfrep_cli.body import ModuleGene
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.classifier import GaussianBayes
+from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.vision.pipeline import Detector, check_eye_settings
 from selfrep_cli.vision.training import VisionTraining, made_with
 
@@ -30,11 +31,15 @@ class EyeSettings:
     width_margin: float | None = 1.4
     # How many of a snapshot's regions, largest first, are judged; 1: the thesis's rule.
     regions: int = 3
+    # The sibling cue read before the grey pipeline (vision/lamp.py); None: the thesis's eye.
+    lamp: LampSpec | None = None
 
     def validate(self) -> None:
         self.camera.validate()
         self.training.validate(self.camera)
         check_eye_settings(self.width_margin, self.regions)
+        if self.lamp is not None:
+            self.lamp.validate()
 
     @property
     def made_with(self) -> dict[str, Any]:
@@ -49,4 +54,5 @@ class EyeSettings:
             self.width_margin,
             self.training.threshold,
             self.regions,
+            self.lamp,
         )

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -19,6 +19,7 @@ from selfrep_cli.errors import UserError
 from selfrep_cli.vision.camera import CameraSpec, lens_height
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.features import EMPTY, region_features
+from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.vision.segment import Threshold, greyscale, largest_regions, segment
 
 
@@ -134,6 +135,7 @@ class Detection:
     area_share: float
     region: np.ndarray | None = None  # the region judged (uint8 0/1 mask), if any
     too_wide: bool = False  # a module by its shape, but wider on the floor than one can be
+    lit: int = 0  # regions judged that the lamp showed to be organisms (`lamp`)
 
 
 def check_eye_settings(width_margin: float | None, regions: int) -> None:
@@ -163,6 +165,9 @@ class Detector:
     # so a module beside a larger sibling the eye rejects is still seen. 1: the thesis's
     # largest region only.
     regions: int = 1
+    # The sibling cue: a region lit in the lamp's colour is an organism, whatever its shape
+    # (vision/lamp.py); None: the thesis's eye, which reads no lamp.
+    lamp: LampSpec | None = None
 
     @classmethod
     def for_module(
@@ -173,6 +178,7 @@ class Detector:
         width_margin: float | None,
         threshold: str = Threshold.below_background,
         regions: int = 1,
+        lamp: LampSpec | None = None,
     ) -> Detector:
         """The eye of an organism made of `module`s, with the width test sized to that
         module: the widest a lying module can look is its side's diagonal; the lens sits on
@@ -185,18 +191,36 @@ class Detector:
             max_width=None if width_margin is None else width_margin * widest,
             lens_height=lens_height(module),
             regions=regions,
+            lamp=lamp,
         )
 
     def detect(self, rgb: np.ndarray) -> Detection:
-        """The largest of the judged regions called a module, or else the largest."""
-        largest = None
+        """The largest of the judged regions called a module, or else the largest. With a
+        lamp, a region read as lit is an organism: it is passed over for the next."""
+        largest, lit, passed = None, None, 0
+        if self.lamp is not None:
+            lit = self.lamp.lit_pixels(rgb)
         for view in looks(rgb, self.camera, self.threshold, self.regions):
+            if self._lit(view, lit):
+                passed += 1
+                largest = largest or self._unseen(view)
+                continue
             judged = self._judge(view)
             if judged.seen:
-                return judged
+                return replace(judged, lit=passed)
             largest = largest or judged
-        assert largest is not None  # looks yields at least one view
-        return largest
+        if largest is None:  # every region was lit
+            largest = self._unseen(View(EMPTY.copy(), None, None, 0.0))
+        return replace(largest, lit=passed)
+
+    def _lit(self, view: View, lit: np.ndarray | None) -> bool:
+        if lit is None or view.region is None or self.lamp is None:
+            return False
+        return self.lamp.reads_lit(view.region, lit, self.camera, self.lens_height)
+
+    def _unseen(self, view: View) -> Detection:
+        """A region the eye does not call a module without asking the classifier."""
+        return Detection(False, {}, "organism", view.bearing, view.area_share, view.region)
 
     def _judge(self, view: View) -> Detection:
         posterior = self.classifier.posterior(view.features[None, :])[0]
