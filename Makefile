@@ -23,10 +23,13 @@ $(RAY): $(STAMP)
 
 # torch first, pinned to the CPU wheel on this machine's disk: a looser pin pulls a CUDA build.
 # Then the locked environment, then selfrep itself (its dependencies are all in the lock).
+# The Python the venv is made from: the range the dependencies publish wheels for
+# (selfrep_cli/python_check.py says what to do on another).
+PYTHON ?= python3
+
 $(STAMP): pyproject.toml requirements.lock
-	@python3 -c 'import sys; sys.exit(sys.version_info < (3, 11))' || \
-		{ echo "selfrep needs Python 3.11 or newer; python3 is $$(python3 --version 2>&1)"; exit 2; }
-	python3 -m venv $(VENV)
+	@$(PYTHON) selfrep_cli/python_check.py
+	$(PYTHON) -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 	$(PIP) install -q $(TORCH)
 	$(PIP) install -q -r requirements.lock
@@ -36,7 +39,7 @@ $(STAMP): pyproject.toml requirements.lock
 # Remake requirements.lock from a clean venv (after changing pyproject's dependencies).
 lock:
 	rm -rf .venv-lock
-	python3 -m venv .venv-lock
+	$(PYTHON) -m venv .venv-lock
 	.venv-lock/bin/pip install -q --upgrade pip
 	.venv-lock/bin/pip install -q $(TORCH)
 	.venv-lock/bin/pip install -q -e '.[dev,rl]'
