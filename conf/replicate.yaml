@@ -11,6 +11,8 @@ defaults:
   # and --generations, with stock for the whole colony; factory=thesis is the thesis's
   # hand-placed two-generation figure (experiment=replication uses it).
   - factory: ring
+  # what goes wrong in the world: conf/faults/ (none, dock, camera, servo)
+  - faults: none
   - _self_
   # one published setting in one file (conf/experiment/), e.g. experiment=fig5_6_length
   - experiment: null

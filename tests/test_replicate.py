@@ -114,6 +114,27 @@ def test_a_spare_close_by_is_docked_with_oracle_sensing(selfrep, genomes, tmp_pa
     assert s["sub_networks"] == {}  # nothing trained: every network came from --genomes
 
 
+@pytest.mark.parametrize("fault", ["faults.dock_failure=0.9", "faults=servo", "faults=camera"])
+def test_a_colony_docks_through_its_faults(selfrep, genomes, tmp_path, fault):
+    """A latch that fails nine touches in ten (the organism backs off and comes in again),
+    servos off their targets, noisy pictures: the spare ahead is still docked."""
+    sensing = "sensing=camera" if fault == "faults=camera" else "sensing=oracle"
+    code, _, err, out = run(
+        selfrep, tmp_path, "faulty", "--stages", "1", sensing, fault, "debug=replicate",
+        "--genomes", str(genomes),
+    )  # fmt: skip
+    assert code == 0, err
+    s = summary(out)
+    assert s["organisms"]["final"] == {"o1": 4}
+    notes = [m.data["event"] for m in read_messages(out / "log.mcap", ["/colony/notes"])]
+    if "dock_failure" in fault:
+        assert s["faults"]["latch_failures"] >= 1
+        assert notes.count("latch failed") == s["faults"]["latch_failures"]
+        assert "backs off to dock again" in notes
+    else:
+        assert s["faults"]["latch_failures"] == 0
+
+
 def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
     code, _, err, out = run(
         selfrep,

@@ -228,4 +228,5 @@ def replication_outcome(
         "doublings_s": history.doubling_times(),
         "snapshots": snapshot_agreement(snapshots, trained_from_m),
         "stages_table": history.stage_table(),
+        "thesis_forward_per_100_iterations_m": reference.FORWARD_BY_STAGE,
     }

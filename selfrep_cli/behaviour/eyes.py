@@ -30,6 +30,7 @@ from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory
+from selfrep_cli.world.faults import fault_rng, noisy_picture
 
 
 class Sensing(StrEnum):
@@ -92,6 +93,9 @@ class CameraEye:
     # The obstacle cue's two small cameras and the head's gyro, or None for no cue.
     rig: StereoRig | None = None
     head_gyro: Gyro | None = None
+    # Pixel noise (σ, grey levels) on every picture before it is judged (faults.camera_noise).
+    noise: float = 0.0
+    noise_rng: np.random.Generator | None = None
     _glances: dict[str, tuple[float, tuple[np.ndarray, ...]]] = field(default_factory=dict)
 
     @property
@@ -131,6 +135,8 @@ class CameraEye:
         lens, yaw = head_pose(body)
         flow = self._flow(world, who, lens, yaw)
         rgb, mask = render(world.client, camera, lens, yaw)
+        if self.noise and self.noise_rng is not None:
+            rgb = noisy_picture(rgb, self.noise, self.noise_rng)
         d = self.detector.detect(rgb)
         view = View(
             d.seen,
@@ -152,12 +158,16 @@ def build_eye(
     gyro: GyroSpec | None = None,
     dt: float = 1 / 240,
     seed: int = 0,
+    camera_noise: float = 0.0,
 ) -> CameraEye:
-    """The organisms' camera eye: the detector `settings` make with `classifier`, and the
-    stereo obstacle cue (two 64 px cameras, the head's gyro seeded by `seed`) if asked."""
+    """The organisms' camera eye: the detector `settings` make with `classifier`, the
+    stereo obstacle cue (two 64 px cameras, the head's gyro seeded by `seed`) if asked, and
+    pixel noise of σ `camera_noise` grey levels on its pictures (a fault; 0: none)."""
     rig = StereoRig(replace(settings.camera, width=64, height=64)) if obstacle_cue else None
     head_gyro = Gyro(gyro or GyroSpec(), dt, seed) if rig is not None else None
-    return CameraEye(settings.detector(classifier), rig=rig, head_gyro=head_gyro)
+    rng = fault_rng(seed, 3) if camera_noise else None
+    detector = settings.detector(classifier)
+    return CameraEye(detector, rig=rig, head_gyro=head_gyro, noise=camera_noise, noise_rng=rng)
 
 
 def oracle_for(settings: EyeSettings) -> Callable[[Factory], OracleEye]:

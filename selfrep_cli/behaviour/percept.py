@@ -73,6 +73,7 @@ class Change(StrEnum):
     front_half = "front half"  # fission: it is the half that kept the head
     rear_half = "rear half"  # fission: it is the other half, its head the old tail
     out_of_time = "out of time"  # its stage's time budget ran out
+    latch_failed = "latch failed"  # its head touched a spare and the latch did not hold
 
 
 @dataclass(frozen=True)

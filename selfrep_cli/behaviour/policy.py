@@ -83,6 +83,9 @@ class ReplicationSettings:
     # is inside the arc, and only backing off brings it ahead. It ends when the module is
     # ahead or lost, with no time limit (docs/physics.md, "Homing").
     back_off: bool = True
+    # After a latch that did not hold (faults.dock_failure), back off this long and come in
+    # again: the latch tries again only on a new touch.
+    retry_s: float = 1.5
     depart_s: float = 4.0
     split_tolerance: float = 0.03
     blend_s: float = 0.5
@@ -98,7 +101,7 @@ class ReplicationSettings:
             raise UserError(
                 "--generations > 1 needs --stages 4: only fission makes a new generation"
             )
-        for key in ("stage_budget_s", "look_s", "scan_turn_s", "depart_s"):
+        for key in ("stage_budget_s", "look_s", "scan_turn_s", "depart_s", "retry_s"):
             if not getattr(self, key) > 0:
                 raise UserError(f"replication.{key} must be positive seconds")
         if not 0 < self.split_tolerance <= 0.5:
@@ -257,6 +260,10 @@ class ReplicationPolicy:
         of the halves), its stage's time run out."""
         if happened.change == Change.docked:
             return self.docked(memory, happened.servos + 1)
+        if happened.change == Change.latch_failed:
+            d = Decision(replace(memory, manoeuvre="backward"), self.settings.retry_s)
+            d.event("backs off to dock again")
+            return d
         if happened.change == Change.out_of_time:
             d = Decision(replace(memory))
             self._rest(d, "its stage ran out of time")

@@ -39,6 +39,7 @@ from selfrep_cli.brain import GenomeLibrary
 from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.world import World
 from selfrep_cli.world.factory import Factory, FactorySettings, Presented
+from selfrep_cli.world.faults import Faults, ServoNoise, fault_rng
 from selfrep_cli.world.supervisor import dock_at_head, split
 
 __all__ = ["FINAL_MODULES", "Replication", "ReplicationSettings", "ReplicationSetup"]
@@ -61,9 +62,19 @@ class Replication:
     """The rules of a replication scene: factory, supervisor, stage budget and ledger."""
 
     def __init__(
-        self, factory: Factory, settings: ReplicationSettings, docks: ModuleGene | None = None
+        self,
+        factory: Factory,
+        settings: ReplicationSettings,
+        docks: ModuleGene | None = None,
+        dock_failure: float = 0.0,
+        seed: int = 0,
     ) -> None:
         self.factory, self.settings = factory, settings
+        # A touch that fails to latch (faults.dock_failure): the latch is tried again only
+        # once the head has lost contact and touches anew.
+        self.dock_failure, self._latch_rng = dock_failure, fault_rng(seed, 1)
+        self.unlatched: set[str] = set()
+        self.latch_failures = 0
         # The module a dock adds to an organism: the spare as the organism carries it (lit,
         # with the sibling cue's lamp), or the factory's own.
         self.docks = docks or factory.module
@@ -93,8 +104,13 @@ class Replication:
             if organism.intent not in (State.scan, State.home):
                 continue
             spare = self.factory.touched_by(organism.body)
-            if spare is not None:
-                self._dock(scene, organism, spare)
+            if spare is None:
+                self.unlatched.discard(organism.name)
+            elif organism.name not in self.unlatched:
+                if self.dock_failure and self._latch_rng.random() < self.dock_failure:
+                    self._latch_fails(scene, organism, spare)
+                else:
+                    self._dock(scene, organism, spare)
 
     def watch(self, scene: Scene, organism: Organism) -> None:
         state = organism.intent
@@ -145,6 +161,12 @@ class Replication:
         entry.counters = {"scan_turns": 0, "snapshots": 0, "seen": 0}
         entry.walked_m = 0.0
         entry.started_s = scene.time_s
+
+    def _latch_fails(self, scene: Scene, organism: Organism, spare: Presented) -> None:
+        self.latch_failures += 1
+        self.unlatched.add(organism.name)
+        scene.emit(organism.name, "latch failed", spare=spare.name)
+        scene.deliver(organism, Happened(Change.latch_failed, organism.servos))
 
     def _dock(self, scene: Scene, organism: Organism, spare: Presented) -> None:
         scene.emit(organism.name, "touched", spare=spare.name)
@@ -226,13 +248,18 @@ class ReplicationSetup:
     policy: Callable[[ReplicationSettings], Policy] = ReplicationPolicy
     # Every module of an organism carries this lamp (the sibling cue); None: no lamp.
     lamp: LampSpec | None = None
+    faults: Faults = field(default_factory=Faults)
 
     def populate(self, scene: Scene, seed: int) -> None:
         """The factory, the rules, the eye and the first organism, in an empty world."""
         factory = Factory(scene.world, self.factory, self.module)
         lit = self.lamp.lit(self.module) if self.lamp is not None else None
-        rules = Replication(factory, self.settings, lit)
+        dock_failure = self.faults.dock_failure
+        rules = Replication(factory, self.settings, lit, dock_failure, seed)
         scene.rules, scene.eye = rules, self.eye(factory)
+        if self.faults.servo_noise_rad:
+            noise = ServoNoise(self.faults.servo_noise_rad, scene.tick_steps, fault_rng(seed, 2))
+            scene.actuate = noise.apply
         start = self.start
         if lit is not None:
             start = replace(start, modules=tuple(lit for _ in start.modules))

@@ -74,6 +74,8 @@ class Scene:
         self.on_event, self.on_look = on_event, on_look
         self.organisms: list[Organism] = []
         self.everyone: dict[str, Organism] = {}  # every organism that lived, by name
+        # What the servos make of the targets (faults.servo_noise_rad); None: exactly them.
+        self.actuate: Callable[[str, list[float], int], list[float]] | None = None
         self._pending: dict[str, list[Happened]] = {}
 
     # -- the scene's contents ---------------------------------------------------------
@@ -113,6 +115,7 @@ class Scene:
         if self.world.steps or self.world.bodies:
             self.world.reset()
         self.organisms, self.everyone, self._pending = [], {}, {}
+        self.actuate = None
         if self.populate is not None:
             self.populate(self, seed)
 
@@ -159,7 +162,10 @@ class Scene:
                 self.publish(organism, action)
             if action.intent != intent:
                 self.emit(organism.name, "state", state=action.intent, reason=action.reason or "")
-            organism.body.drive(action.targets)
+            targets = action.targets
+            if self.actuate is not None:
+                targets = self.actuate(organism.name, targets, now)
+            organism.body.drive(targets)
         self.world.step()
 
     def publish(self, organism: Organism, action: Action) -> None:

@@ -35,6 +35,7 @@ from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.vision.training import VisionTraining
 from selfrep_cli.world import FrictionModel, PhysicsSettings
 from selfrep_cli.world.factory import DispenserSpec, FactorySettings
+from selfrep_cli.world.faults import Faults
 from selfrep_cli.world.layouts import LayoutRule
 
 
@@ -78,6 +79,7 @@ WorldConfig = schema_of(
 ControllerConfig = schema_of(ControllerSettings, "ControllerConfig")
 GyroConfig = schema_of(GyroSpec, "GyroConfig")
 LampConfig = schema_of(LampSpec, "LampConfig")
+FaultsConfig = schema_of(Faults, "FaultsConfig")
 
 
 class EyeKind(StrEnum):
@@ -244,6 +246,8 @@ class ReplicateConfig(PhysicsConfig, LiveConfig):
     # an organism carries, or (thesis) by one picture's grey shapes alone.
     eye: EyeKind = EyeKind.lamp
     lamp: LampConfig = field(default_factory=LampConfig)
+    # What goes wrong (world/faults.py, conf/faults/): latches, camera noise, servo error.
+    faults: FaultsConfig = field(default_factory=FaultsConfig)
     # The eye calls no region a module that is wider, where it meets the floor, than this
     # many times the widest a lying module looks (its side's diagonal); null: shape alone.
     width_margin: float | None = 1.4

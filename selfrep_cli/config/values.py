@@ -96,6 +96,13 @@ def from_config(cls: type[T], node: DictConfig, **given: Any) -> T:
     return cls(**{**kwargs, **given})
 
 
+def validated(cls: type[T], node: DictConfig) -> T:
+    """`from_config`, then the settings' own `validate()` (one that needs nothing else)."""
+    settings = from_config(cls, node)
+    settings.validate()  # type: ignore[attr-defined]
+    return settings
+
+
 def require_valid_numbers(cfg: DictConfig, prefix: str = "") -> None:
     """Refuse NaN or infinite numbers anywhere in a config, and seeds numpy cannot take,
     naming the key.

@@ -2,10 +2,9 @@
 modules and splits into two copies that carry its genome (thesis §4.2, stages 1–4).
 
 The job composes the rooms: it parses its config once into typed parts, trains (or loads)
-the classifier in the world the organisms live in and the sub-networks their brains are
-composed of, builds the replication scene, runs it until every organism rests, logs the
-whole run for Foxglove, and measures each stage's forward gait with the rollout manoeuvre
-uses (the fig. 5.6 analogue).
+the eye's classifier and the organisms' sub-networks, builds the replication scene, runs
+it until every organism rests, logs it for Foxglove, and measures each stage's forward
+gait with the rollout manoeuvre uses (the fig. 5.6 analogue).
 """
 
 from __future__ import annotations
@@ -17,7 +16,6 @@ from typing import Any
 
 from omegaconf import DictConfig
 
-from selfrep_cli import reference
 from selfrep_cli.analysis.replication import (
     print_replication_report,
     replication_figures,
@@ -44,7 +42,7 @@ from selfrep_cli.config.parse import (
     parse_world,
     refuse_what_the_behaviour_sets,
 )
-from selfrep_cli.config.values import from_config, require_valid_numbers
+from selfrep_cli.config.values import from_config, require_valid_numbers, validated
 from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
@@ -58,6 +56,7 @@ from selfrep_cli.vision.eye import EyeSettings
 from selfrep_cli.vision.training import trained_eye
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 from selfrep_cli.world.factory import FactorySettings
+from selfrep_cli.world.faults import Faults
 
 COMMAND = "replicate"
 
@@ -78,6 +77,7 @@ class ReplicateParts:
     eye: EyeSettings
     obstacle_cue: bool
     gyro: GyroSpec
+    faults: Faults
     classifier: GaussianBayes | None
     given: dict[str, Genome]
     recipes: dict[str, GenomeRecipe]
@@ -101,14 +101,11 @@ def parse(cfg: DictConfig) -> ReplicateParts:
     check_genome_attempts(cfg.genome_attempts)
     refuse_what_the_behaviour_sets(cfg.signal)
     chain = parse_chain(cfg)
-    start = chain.of(3)
-    physics, friction = parse_world(cfg)
+    start, (physics, friction) = chain.of(3), parse_world(cfg)
     controller, tick_steps = parse_controller(cfg, physics)
     eye = parse_eye(cfg)
-    factory = from_config(FactorySettings, cfg.factory)
-    factory.validate()
-    gyro = from_config(GyroSpec, cfg.gyro)
-    gyro.validate()
+    factory = validated(FactorySettings, cfg.factory)
+    gyro, faults = validated(GyroSpec, cfg.gyro), validated(Faults, cfg.faults)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
@@ -133,6 +130,7 @@ def parse(cfg: DictConfig) -> ReplicateParts:
         eye=eye,
         obstacle_cue=cfg.obstacle_cue,
         gyro=gyro,
+        faults=faults,
         classifier=classifier,
         given=given,
         recipes=recipes,
@@ -148,8 +146,8 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
     module, settings = parts.chain.module, parts.settings
 
     def camera_eye(factory):  # the camera needs no factory; the oracle reads it
-        cue, dt = parts.obstacle_cue, parts.physics.dt
-        return build_eye(parts.eye, classifier, cue, parts.gyro, dt, parts.seed)
+        cue, dt, noise = parts.obstacle_cue, parts.physics.dt, parts.faults.camera_noise
+        return build_eye(parts.eye, classifier, cue, parts.gyro, dt, parts.seed, noise)
 
     make_eye = camera_eye if parts.camera else oracle_for(parts.eye)
     recorder = ReplicationRecorder(log, module, parts.camera, parts.eye.camera)
@@ -163,9 +161,10 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
         parts.lag_periods,
         settings.blend_s,
         lamp=parts.eye.lamp,
+        faults=parts.faults,
     )
     with World(parts.physics, parts.friction) as world:
-        scene = replication_scene(world, setup, parts.tick_steps, recorder.on_event)
+        scene = replication_scene(world, setup, parts.tick_steps, recorder.on_event, parts.seed)
         scene.on_look = recorder.look_logger(scene)
         rules = scene.rules
         total = settings.stages * (2**settings.generations - 1)
@@ -218,14 +217,15 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         timing["stage_rollouts_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
     rules, digests = scene.rules, write_genomes(run_dir, scene.everyone)
-    history = recorder.history(simulated_s)
+    history = recorder.history(simulated_s)  # the colony's life, from its logged events
     rollouts = write_tables(run_dir, history, stage_rows)
     nearest = parts.eye.training.min_distance if parts.camera else None
-    factory = {"dispensers": [d.__dict__ for d in parts.factory.dispensers]}
-    factory["left"] = rules.factory.remaining
+    dispensers = [d.__dict__ for d in parts.factory.dispensers]
+    factory = {"dispensers": dispensers, "left": rules.factory.remaining}
+    faults = {**parts.faults.__dict__, "latch_failures": rules.latch_failures}
     outcome = replication_outcome(
         history, digests, factory, recorder.snapshots, str(parts.sensing), nearest, rules.failure
-    )
+    ) | {"faults": faults}
     summary = {
         "command": COMMAND,
         "stages": settings.stages,
@@ -235,7 +235,6 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         **outcome,
         "vision_training": vision_metrics,
         "stage_rollouts": stage_rows,
-        "thesis_forward_per_100_iterations_m": reference.FORWARD_BY_STAGE,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
         "artefacts": sources,  # which it made and which it reused (artefacts.py)
         "run_directory": str(run_dir),
