@@ -52,8 +52,9 @@ def _decoded(data: bytes, flags: int) -> np.ndarray:
 
 
 def logged_snapshots(log: Path) -> Iterator[Logged]:
-    """Each camera snapshot with its picture (RGB) and truth image, in log order. A
-    snapshot without both is an error: the figures would no longer be the run's."""
+    """Each camera snapshot that kept its picture (RGB) and truth image, in log order (a
+    large colony keeps one in several: `record.replication.pictures_for`). A snapshot
+    marked as pictured without both is an error: the figures would no longer be the run's."""
     counts = topic_counts(log)
     names = sorted({t.split("/")[2] for t in counts if t.startswith("/camera/")})
     if not any(counts.get(truth_topic(n)) for n in names):
@@ -68,6 +69,8 @@ def logged_snapshots(log: Path) -> Iterator[Logged]:
             _, _, name, kind = m.topic.split("/")
             pictures[(name, kind, m.log_time_ns)] = m.data.data
     for snapshot, time_ns in snapshots:
+        if not snapshot.pictured:  # a large colony logs one picture in several (pictures_for)
+            continue
         image = pictures.get((snapshot.organism, "image", time_ns))
         truth = pictures.get((snapshot.organism, "truth", time_ns))
         if image is None or truth is None:

@@ -254,7 +254,7 @@ def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tm
         (["--stages", "0"], "--stages must be 1 to 4"),
         (["--stages", "5"], "--stages must be 1 to 4"),
         (["--stages", "abc"], "Invalid value for '--stages'"),
-        (["--generations", "0"], "--generations must be 1 to 6"),
+        (["--generations", "0"], "--generations must be 1 to 7"),
         (["sensing=lidar"], "sensing: Invalid value 'lidar', expected one of [camera, oracle]"),
         (["brain.growth=graft"], "Invalid value 'graft', expected one of [compose, retrain]"),
         (["brain.growth=compose"], "genomes=evolved is the shipped library of one network"),

@@ -14,6 +14,7 @@ from selfrep_cli.record import read_messages
 
 SIZE = 720  # px, square
 MARGIN = 0.5  # m around everything that was ever in the scene
+LABELLED_UP_TO = 16  # organisms in a frame whose names are written beside their heads
 
 
 def _colour(name: str) -> tuple[int, int, int]:
@@ -66,10 +67,13 @@ def colony_video(log: Path, path: Path, fps: float = 2.0, playback: float = 10.0
                     cv2.polylines(image, [pts.reshape(-1, 1, 2)], False, colour, 6)
                 for p in pts:
                     cv2.circle(image, tuple(int(v) for v in p), 5, colour, -1)
-                if not name.startswith("spare"):
-                    head = tuple(int(v) for v in pts[0])
-                    cv2.putText(image, name, head, cv2.FONT_HERSHEY_SIMPLEX, 0.45, colour, 1)
             organisms = sum(not n.startswith("spare") for n in scene)
+            if organisms <= LABELLED_UP_TO:  # past that the names overlap: colours tell them
+                for name, centres in scene.items():
+                    if not name.startswith("spare"):
+                        head = tuple(int(v) for v in px(centres)[0])
+                        font = cv2.FONT_HERSHEY_SIMPLEX
+                        cv2.putText(image, name, head, font, 0.45, _colour(name), 1)
             label = f"t = {t:6.1f} s   organisms {organisms}"
             cv2.putText(image, label, (12, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.6, (20, 20, 20), 1)
             writer.write(image)

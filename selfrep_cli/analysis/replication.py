@@ -42,7 +42,18 @@ def _agreement(snapshots: list[VisionSnapshot]) -> dict[str, Any]:
         "false_detections_when_none_in_view": float(seen[~truth].mean())
         if (~truth).any()
         else None,
+        # Of the looks taken while homing (one a second: a share of the homing time), those
+        # whose "module" lay on another organism: homing time spent on siblings.
+        "homing_on_siblings": _homing_on_siblings(snapshots),
     }
+
+
+def _homing_on_siblings(snapshots: list[VisionSnapshot]) -> float | None:
+    homing = [s for s in snapshots if s.state == "home"]
+    if not homing:
+        return None
+    on = [s.seen and not s.region_on_module and s.truth_organism_in_view for s in homing]
+    return float(np.mean(on))
 
 
 def snapshot_agreement(

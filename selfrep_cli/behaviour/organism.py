@@ -26,6 +26,9 @@ class Organism:
     mind: Mind
     generation: int = 1
     action: Action | None = None  # the last one; None before its first step
+    # At rest (finished, its targets still): the scene skips its steps until the world
+    # tells it something (a rested organism costs the loop next to nothing).
+    resting: bool = False
 
     @property
     def servos(self) -> int:

@@ -36,6 +36,7 @@ from selfrep_cli.behaviour.percept import Change, Happened, Percept
 from selfrep_cli.errors import UserError
 
 FINAL_MODULES = 6  # stage 4: binary fission
+MAX_GENERATIONS = 7  # 128 organisms
 SPLIT_SERVO = 2  # the middle servo of five: two 3-module halves
 
 
@@ -95,8 +96,8 @@ class ReplicationSettings:
             raise UserError(
                 f"--stages must be 1 to 4 (stage 4 ends with fission), got {self.stages}"
             )
-        if not 1 <= self.generations <= 6:
-            raise UserError(f"--generations must be 1 to 6, got {self.generations}")
+        if not 1 <= self.generations <= MAX_GENERATIONS:
+            raise UserError(f"--generations must be 1 to {MAX_GENERATIONS}, got {self.generations}")
         if self.generations > 1 and self.stages < 4:
             raise UserError(
                 "--generations > 1 needs --stages 4: only fission makes a new generation"

@@ -34,6 +34,7 @@ from selfrep_cli.body.kinematics import body_heading_in_head_frame
 from selfrep_cli.world import World
 
 Event = dict[str, Any]
+REST = "done"  # the intent of an organism that has finished (the policy's State.done)
 
 
 class Rules(Protocol):
@@ -155,9 +156,17 @@ class Scene:
                 rules.watch(self, organism)
         pending = self._pending
         for organism in self.organisms:
+            if organism.resting and organism.name not in pending:
+                continue  # at rest: its targets hold in the servos, it has nothing to decide
             happened = tuple(pending.pop(organism.name)) if organism.name in pending else ()
             action = organism.mind.act(now, self.sense(organism, now, happened))
-            intent, organism.action = organism.intent, action
+            intent, previous, organism.action = organism.intent, organism.action, action
+            organism.resting = (
+                action.intent == REST
+                and previous is not None
+                and previous.targets == action.targets
+                and organism.body.holds_targets
+            )
             if action.events or action.tally is not NO_TALLY:
                 self.publish(organism, action)
             if action.intent != intent:

@@ -54,6 +54,12 @@ class BuiltBody:
     def module_count(self) -> int:
         return len(self.links)
 
+    @property
+    def holds_targets(self) -> bool:
+        """Whether Bullet's motors hold the last targets by themselves (the servo law runs
+        inside Bullet), so a body whose targets do not change needs no call per step."""
+        return self._in_bullet
+
     def joint_angles(self) -> list[float]:
         states = pb.getJointStates(self.body_id, self.joints, physicsClientId=self.client)
         return [s[0] for s in states]

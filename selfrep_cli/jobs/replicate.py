@@ -49,7 +49,7 @@ from selfrep_cli.record import RunLog
 from selfrep_cli.record.files import with_real_time, write_genomes, write_summary
 from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
-from selfrep_cli.record.replication import ReplicationRecorder, write_tables
+from selfrep_cli.record.replication import ReplicationRecorder, pictures_for, write_tables
 from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
 from selfrep_cli.vision.eye import EyeSettings
@@ -150,7 +150,8 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
         return build_eye(parts.eye, classifier, cue, parts.gyro, dt, parts.seed, noise)
 
     make_eye = camera_eye if parts.camera else oracle_for(parts.eye)
-    recorder = ReplicationRecorder(log, module, parts.camera, parts.eye.camera)
+    pictures = pictures_for(settings.generations)
+    recorder = ReplicationRecorder(log, module, parts.camera, parts.eye.camera, pictures)
     setup = ReplicationSetup(
         parts.factory,
         module,

@@ -269,6 +269,8 @@ class VisionSnapshot:
     # Another organism covered at least a few pixels of the image (camera sensing only).
     truth_organism_in_view: bool = False
     lit: int = 0  # regions the eye read as lit by an organism's lamp (the sibling cue)
+    pictured: bool = True  # its picture and truth image are in the log (pictures_for)
+    state: str = ""  # what the organism was doing when it looked (scan, home, …)
 
 
 @dataclass(frozen=True)

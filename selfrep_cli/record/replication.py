@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import colorsys
 import math
+from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -134,12 +135,21 @@ class ReplicationRecorder:
     """Everything replicate logs: scene, poses, joints, events and snapshots."""
 
     def __init__(
-        self, log: RunLog, module: ModuleGene, camera_log: bool, camera: CameraSpec
+        self,
+        log: RunLog,
+        module: ModuleGene,
+        camera_log: bool,
+        camera: CameraSpec,
+        picture_every: int = 1,
     ) -> None:
         self.log = log
+        # Every snapshot's verdict is logged; its picture and truth image for one snapshot
+        # in `picture_every` of each organism's (`pictures_for`: the colony's size).
+        self.picture_every, self._looks = picture_every, Counter()
         self.scene = PopulationScene(log)
         self.colours: dict[str, tuple[float, float, float, float]] = {}
         self.known: set[str] = set()
+        self.still: set[str] = set()  # resting organisms already sent as they rest
         self.paths: dict[str, list[tuple[float, float]]] = {}
         self.lifecycle: list[Lifecycle] = []
         self.snapshots: list[VisionSnapshot] = []
@@ -199,6 +209,7 @@ class ReplicationRecorder:
             factory = scene.rules.factory
             pixels = None if frame.mask is None else truth_of(scene, factory, organism, frame.mask)
             truth = observe(scene, factory, organism, percept, frame, pixels)
+            pictured = frame.image is not None and self._pictured(organism.name)
             record = VisionSnapshot(
                 organism.name,
                 view.seen,
@@ -218,19 +229,36 @@ class ReplicationRecorder:
                 truth["truth_distance_m"],
                 truth["truth_organism_in_view"],
                 view.lit,
+                pictured,
+                str(organism.intent or ""),
             )
             self.snapshots.append(record)
             self.log.log("/vision/snapshot", record, scene.time_s)
             self.log.log(LAMP, LampReading(organism.name, scene.time_s, view.lit), scene.time_s)
-            if frame.image is not None:
+            if pictured:
                 self.cameras[organism.name].log_frame(frame.image, scene.time_s, pixels)
 
         return on_look
 
+    def _pictured(self, name: str) -> bool:
+        self._looks[name] += 1
+        return (self._looks[name] - 1) % self.picture_every == 0
+
     def sample(self, scene: Scene) -> None:
+        """Every organism that moves, and what appeared or went since the last sample. An
+        entity Foxglove has been sent stays as it was until it is sent again or deleted,
+        so a resting organism and a presented spare are sent once: at 64 organisms most of
+        the colony rests, and the log stays a size a viewer opens."""
         t = scene.time_s
         entities, alive = [], set()
         for o in scene.organisms:
+            alive.add(o.name)
+            if o.resting and o.name in self.still:
+                continue
+            if o.resting:
+                self.still.add(o.name)
+            else:
+                self.still.discard(o.name)
             positions, orientations = o.body.module_poses()
             colour = self.colour(o.name)
             entities.append(
@@ -242,7 +270,6 @@ class ReplicationRecorder:
                     colour,
                 )
             )
-            alive.add(o.name)
             com = o.body.centre_of_mass()
             heading = heading_of(positions)
             self.paths.setdefault(o.name, []).append((float(com[0]), float(com[1])))
@@ -251,12 +278,22 @@ class ReplicationRecorder:
             joints = Joints(o.body.joint_angles(), o.targets)
             self.log.log(f"/organism/{o.name}/joints", joints, t)
         for spare in scene.rules.factory.presented.values():
+            alive.add(spare.name)
+            if spare.name in self.known:
+                continue  # held still by its dispenser: sent once
             orn = _yaw_quaternion(spare.yaw)
             entities.append(EntityPose(spare.name, self.spare_shape, [list(spare.position)], [orn]))
-            alive.add(spare.name)
         gone = sorted(self.known - alive)
         self.known = alive
-        self.scene.record(t, entities, gone)
+        self.still &= alive
+        if entities or gone:
+            self.scene.record(t, entities, gone)
+
+
+def pictures_for(generations: int) -> int:
+    """One picture in how many snapshots a colony of `generations` logs: all up to 16
+    organisms, then half as many with each doubling (the log's size stays flat)."""
+    return 2 ** max(0, generations - 4)
 
 
 def write_tables(run_dir: Path, history: ColonyHistory, stage_rows: list[dict]) -> pd.DataFrame:

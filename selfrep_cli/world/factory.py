@@ -151,19 +151,23 @@ class Factory:
         """Modules still to be handed out, presented ones included."""
         return sum(self.stock) + len(self.presented)
 
-    def _clear(self, spec: DispenserSpec, bodies: list[BuiltBody]) -> bool:
+    def _clear(self, spec: DispenserSpec, modules: np.ndarray) -> bool:
+        """No module of any organism (`modules`: every module's x, y) near the spot."""
+        if not len(modules):
+            return True
         spot = np.array([spec.x, spec.y])
-        for body in bodies:
-            positions, _ = body.module_poses()
-            if np.min(np.linalg.norm(positions[:, :2] - spot, axis=1)) < self.clearance:
-                return False
-        return True
+        return bool(np.min(np.linalg.norm(modules - spot, axis=1)) >= self.clearance)
 
     def restock(self, bodies: list[BuiltBody]) -> list[Presented]:
         """Present a module at every empty dispenser whose spot is clear; returns them."""
-        new = []
+        new, modules = [], None
         for i, spec in enumerate(self.specs):
-            if i in self.presented or self.stock[i] == 0 or not self._clear(spec, bodies):
+            if i in self.presented or self.stock[i] == 0:
+                continue
+            if modules is None:  # every body's modules, read once for every dispenser
+                poses = [body.module_poses()[0][:, :2] for body in bodies]
+                modules = np.concatenate(poses) if poses else np.zeros((0, 2))
+            if not self._clear(spec, modules):
                 continue
             position = (spec.x, spec.y, self.module.radius)
             body_id = pb.createMultiBody(
@@ -186,7 +190,15 @@ class Factory:
         c = self.world.client
         head_pos, head_orn = pb.getBasePositionAndOrientation(body.body_id, physicsClientId=c)
         axis = long_axis(head_orn)
+        # Only a spare within reach of the head can touch it: centres no farther apart than
+        # the two cylinders' half-diagonals and the tolerance (no contact query else).
+        head, spare_gene = body.genotype.modules[0], self.module
+        reach = math.hypot(head.length / 2, head.radius) + self.tolerance
+        reach += math.hypot(spare_gene.length / 2, spare_gene.radius)
         for spare in self.presented.values():
+            dx, dy = spare.position[0] - head_pos[0], spare.position[1] - head_pos[1]
+            if dx * dx + dy * dy > reach * reach:
+                continue
             points = pb.getClosestPoints(
                 body.body_id, spare.body_id, self.tolerance, -1, -1, physicsClientId=c
             )

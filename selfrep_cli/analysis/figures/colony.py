@@ -116,13 +116,19 @@ def plot_population(
     return save(fig, path)
 
 
+LABELLED_UP_TO = 16  # organisms; past that the names would overlap, and the tree says it
+
+
 def plot_lineage(tree: dict[str, dict[str, Any]], title: str, path: Path) -> Path:
-    """The tree o1 → o1.1, o1.2 → …: each organism at its birth time, one row per leaf."""
+    """The tree o1 → o1.1, o1.2 → …: each organism at its birth time (x), between its two
+    halves (y: one row per organism of the last generation, in lineage order), coloured by
+    generation, joined to its parent by an elbow. The same size at any colony; names are
+    written while there are at most `LABELLED_UP_TO`."""
     rows: dict[str, float] = {}
     leaves = [0]
 
     def place(name: str) -> float:
-        children = tree[name]["children"]
+        children = sorted(tree[name]["children"], key=_lineage_key)
         if children:
             rows[name] = sum(place(c) for c in children) / len(children)
         else:
@@ -130,23 +136,34 @@ def plot_lineage(tree: dict[str, dict[str, Any]], title: str, path: Path) -> Pat
             leaves[0] += 1
         return rows[name]
 
-    roots = [n for n, v in tree.items() if v["parent"] is None]
-    for root in roots:
+    for root in sorted((n for n, v in tree.items() if v["parent"] is None), key=_lineage_key):
         place(root)
-    fig, ax = plt.subplots(figsize=(8, 0.45 * max(4, len(tree)) + 1), constrained_layout=True)
+    generation = {name: name.count(".") + 1 for name in tree}
+    colours = plt.get_cmap("viridis", max(generation.values(), default=1) + 1)
+    fig, ax = plt.subplots(figsize=(9, 4.8), constrained_layout=True)
     for name, node in tree.items():
-        if node["parent"] in tree:
-            parent = tree[node["parent"]]
-            ax.plot(
-                [parent["born_s"], node["born_s"], node["born_s"]],
-                [rows[node["parent"]], rows[node["parent"]], rows[name]],
-                color="0.5",
-                lw=1,
+        parent = tree.get(node["parent"]) if node["parent"] else None
+        if parent is not None:
+            y0 = rows[node["parent"]]
+            ax.plot([parent["born_s"], node["born_s"], node["born_s"]], [y0, y0, rows[name]],
+                    color="0.65", lw=0.8)  # fmt: skip
+    dot = max(4.0, 40.0 / max(1, len(tree)) ** 0.5)
+    for g in sorted(set(generation.values())):
+        members = [n for n in tree if generation[n] == g]
+        xs, ys = [tree[n]["born_s"] for n in members], [rows[n] for n in members]
+        ax.scatter(xs, ys, s=dot, color=colours(g - 1), zorder=3, label=f"generation {g}")
+    if len(tree) <= LABELLED_UP_TO:
+        for name, node in tree.items():
+            ax.annotate(
+                name, (node["born_s"], rows[name]), xytext=(4, 3), textcoords="offset points"
             )
-        ax.plot(node["born_s"], rows[name], "o", color="tab:blue")
-        ax.annotate(name, (node["born_s"], rows[name]), xytext=(4, 4), textcoords="offset points")
     ax.set_xlabel("born at (simulated s)")
     ax.set_yticks([])
-    ax.set_title(title)
+    ax.set_title(f"{title} ({len(tree)} organisms)")
     ax.grid(True, axis="x", alpha=0.3)
+    ax.legend(fontsize="small", loc="lower left")
     return save(fig, path)
+
+
+def _lineage_key(name: str) -> tuple[int, ...]:
+    return tuple(int(part) for part in name[1:].split("."))
