@@ -728,6 +728,6 @@ def test_what_no_sensor_can_see_leaves_every_percept_as_it_was():
     assert not restocked, "a module presented in view would be a sensed difference"
     assert len(plain) == len(other) > 0
     looks = [p for _, p in plain if p.view is not None]
-    assert looks and any(p.flow is not None for p in looks), "camera and flow cue were read"
+    assert looks and any(p.view.seen for p in looks), "the camera was read and saw the spare"
     assert [s for s, _ in plain] == [s for s, _ in other]
     assert [p for _, p in plain] == [p for _, p in other]

@@ -133,11 +133,16 @@ class CameraEye:
     def look(self, world: World, body: BuiltBody, who: str) -> tuple[View, Flow | None, Frame]:
         camera: CameraSpec = self.detector.camera
         lens, yaw = head_pose(body)
-        flow = self._flow(world, who, lens, yaw)
         rgb, mask = render(world.client, camera, lens, yaw)
         if self.noise and self.noise_rng is not None:
             rgb = noisy_picture(rgb, self.noise, self.noise_rng)
         d = self.detector.detect(rgb)
+        # A module in view is steered to whatever is near: the cue is rendered only when no
+        # module is seen (the policy reads it only then, `decide`).
+        flow = None if d.seen else self._flow(world, who, lens, yaw)
+        self._glances.pop(who, None)
+        if self.head_gyro is not None:
+            self.head_gyro.turned(who)
         view = View(
             d.seen,
             d.bearing if d.seen else None,

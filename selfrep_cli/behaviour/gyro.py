@@ -20,6 +20,7 @@ its config and seed.
 
 from __future__ import annotations
 
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -49,22 +50,22 @@ class Gyro:
     spec: GyroSpec
     dt: float
     seed: int = 0
-    _rng: np.random.Generator = field(init=False)
+    # Each organism's gyro draws its own noise (from the seed and its name), so what one
+    # reads does not depend on when the others read theirs.
+    _rng: dict[str, np.random.Generator] = field(default_factory=dict)
     _bias: dict[str, float] = field(default_factory=dict)
     _turned: dict[str, float] = field(default_factory=dict)
 
-    def __post_init__(self) -> None:
-        self._rng = np.random.default_rng(self.seed)
-
     def start(self, who: str) -> None:
         if who not in self._bias:
-            self._bias[who] = float(self._rng.normal(0.0, self.spec.bias_rad_s))
+            self._rng[who] = np.random.default_rng([self.seed, zlib.crc32(who.encode())])
+            self._bias[who] = float(self._rng[who].normal(0.0, self.spec.bias_rad_s))
         self._turned[who] = 0.0
 
     def read(self, body: BuiltBody, who: str) -> None:
         """One reading, added to the turn since `start` (none is kept before a start)."""
         if who in self._turned:
-            noise = float(self._rng.normal(0.0, self.spec.noise_rad_s))
+            noise = float(self._rng[who].normal(0.0, self.spec.noise_rad_s))
             rate = body.head_yaw_rate() + self._bias[who] + noise
             self._turned[who] += rate * self.dt
 

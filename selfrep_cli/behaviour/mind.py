@@ -46,6 +46,10 @@ class Policy(Protocol):
         """Whether it takes snapshots in this memory's state."""
         ...
 
+    def uses_flow(self, memory: Memory) -> bool:
+        """Whether the obstacle cue could change its next decision (then it glances)."""
+        ...
+
     def offspring(self) -> Policy:
         """The policy a half takes after fission."""
         ...
@@ -101,7 +105,7 @@ class Mind:
         if self.policy is None or happened or not self.policy.sees(self.memory):
             return Wants(joints=True) if joints else NOTHING
         look = step >= self.next_look
-        lead = self.glance_lead
+        lead = self.glance_lead if self.policy.uses_flow(self.memory) else 0
         glance = bool(lead) and step == self.next_look - lead
         gyro = bool(lead) and self.next_look - lead < step <= self.next_look
         if not (look or glance or joints or gyro):

@@ -79,6 +79,9 @@ class OutsidePolicy:
     def sees(self, memory: Memory) -> bool:
         return memory.state in self.STATES
 
+    def uses_flow(self, memory: Memory) -> bool:
+        return False
+
     def offspring(self) -> OutsidePolicy:
         return OutsidePolicy(self.settings, self.look_s)
 

@@ -185,6 +185,11 @@ class ReplicationPolicy:
     def sees(self, memory: Memory) -> bool:
         return memory.state in (State.scan, State.home)
 
+    def uses_flow(self, memory: Memory) -> bool:
+        """The flow cue counts only while homing with others about (`decide`): only then
+        is it worth the glance and the stereo frames."""
+        return memory.state == State.home and memory.others_about
+
     def offspring(self) -> ReplicationPolicy:
         return self
 

@@ -167,6 +167,8 @@ class Scene:
                 and previous.targets == action.targets
                 and organism.body.holds_targets
             )
+            if organism.resting:
+                organism.body.rest()
             if action.events or action.tally is not NO_TALLY:
                 self.publish(organism, action)
             if action.intent != intent:

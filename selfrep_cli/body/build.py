@@ -49,6 +49,20 @@ class BuiltBody:
         self._in_bullet = self.servo_law.runs_in_bullet
         self._kp = [p * self.servo_law.dt for p in self.servo_law.p_gain]
         self._kd = [1.0] * len(self.joints)
+        self.resting = False
+
+    def rest(self) -> None:
+        """A body that will not move by itself again: Bullet may let it sleep once it is
+        still (and wakes it when something touches it), and the friction model leaves it
+        alone. At 64 organisms most of a colony rests, and each resting body awake cost a
+        step about as much as a moving one."""
+        self.resting = True
+        pb.changeDynamics(
+            self.body_id,
+            -1,
+            activationState=pb.ACTIVATION_STATE_ENABLE_SLEEPING,
+            physicsClientId=self.client,
+        )
 
     @property
     def module_count(self) -> int:

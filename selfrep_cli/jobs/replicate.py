@@ -167,8 +167,7 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
     with World(parts.physics, parts.friction) as world:
         scene = replication_scene(world, setup, parts.tick_steps, recorder.on_event, parts.seed)
         scene.on_look = recorder.look_logger(scene)
-        rules = scene.rules
-        total = settings.stages * (2**settings.generations - 1)
+        rules, total = scene.rules, settings.stages * (2**settings.generations - 1)
         with progress_bar(f"replicate ({settings.stages} stages)", total) as advance:
             shown = [0]
 
@@ -176,8 +175,9 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
                 advance(len(rules.finished) - shown[0])
                 shown[0] = len(rules.finished)
 
-            samplers = [Watcher(parts.sample_every, recorder.sample, final=True)]
-            scene.run(scene.done, [*samplers, Watcher(parts.tick_steps, progress)])
+            every = parts.sample_every * pictures  # past 16 organisms, sampled less often
+            sampler = Watcher(every, recorder.sample, final=True)
+            scene.run(scene.done, [sampler, Watcher(parts.tick_steps, progress)])
         return scene, recorder, world.time
 
 

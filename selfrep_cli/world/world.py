@@ -106,7 +106,8 @@ class World:
     def step(self) -> None:
         """Advance one physics step, the friction model applied to every body first."""
         for body in self.bodies:
-            self.friction.apply(body)
+            if not body.resting:  # a resting body is still: its lateral force is nil
+                self.friction.apply(body)
         pb.stepSimulation(physicsClientId=self.client)
         self.steps += 1
 
