@@ -117,3 +117,19 @@ def test_an_outside_policy_drives_the_colony_by_what_its_camera_sees():
             break
     env.close()
     assert seen_any and rewards >= 1.0, "the agent saw the module and docked it"
+
+
+def test_the_colony_lays_out_a_world_for_six_generations():
+    """Without a list of dispensers the env lays out the world replicate does for the
+    generations asked: stock for 63 replications, and a name for every one of the 127."""
+    from selfrep_cli.envs import colony_v0
+    from selfrep_cli.world.layouts import modules_needed
+
+    env = colony_v0.parallel_env(generations=6, max_steps=3, eye="oracle")
+    env.reset(seed=3)
+    factory = env.scene.rules.factory
+    assert len(env.possible_agents) == 127
+    assert factory.remaining >= modules_needed(6) == 3 * 63
+    while env.agents:
+        env.step({a: 1 for a in env.agents})
+    env.close()

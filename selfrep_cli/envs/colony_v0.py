@@ -11,10 +11,13 @@ its two copies appear as new agents in the same step). An organism that complete
 last generation rests (terminated). `possible_agents` is the whole lineage the
 generations asked can make: o1, o1.1, o1.2, o1.1.1, …
 
-The eye is the organisms' own: the head camera with the classifier `selfrep replicate`
-trains (`eye="camera"`, the default; trained once and kept in the artefact cache, or
-`classifier=` one you have), or the oracle (`eye="oracle"`: the true positions within the
-camera's range and field of view, a named fast option for tests).
+The world is the one `selfrep replicate` lays out by rule for the generations asked (a ring
+of dispensers with stock for the whole colony, placed from the reset's seed), or
+`dispensers=` a list of yours. The eye is the organisms' own: the head camera with the
+classifier `selfrep replicate` trains (`eye="camera"`, the default; trained once and kept
+in the artefact cache, or `classifier=` one you have) reading the organisms' lamps (the
+sibling cue; `lamp=False`: the thesis's eye alone), or the oracle (`eye="oracle"`: the
+true positions within the camera's range and field of view, a named fast option).
 
     from selfrep_cli.envs import colony_v0
     env = colony_v0.parallel_env(generations=2)  # eye="oracle": the fast named option
@@ -30,6 +33,7 @@ import functools
 import math
 import os
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -50,9 +54,11 @@ from selfrep_cli.brain.ideal import ideal_library
 from selfrep_cli.record.history import ColonyHistory, Lifecycle, lifecycle_event
 from selfrep_cli.vision.classifier import GaussianBayes
 from selfrep_cli.vision.eye import EyeSettings
+from selfrep_cli.vision.lamp import LampSpec
 from selfrep_cli.vision.training import trained_eye
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
+from selfrep_cli.world.layouts import Layout, LayoutRule
 
 MANOEUVRES = ("hold", "forward", "backward", "anticlockwise", "clockwise")
 MAX_SERVOS = 5
@@ -79,34 +85,41 @@ class ColonyEnv(ParallelEnv):
         start_modules: int = 3,
         eye: str = "camera",
         classifier: GaussianBayes | None = None,
+        lamp: bool = True,
     ) -> None:
         self.generations, self.look_s, self.max_steps = generations, look_s, max_steps
         self.possible_agents = lineage.names(generations)
         module, servo = ModuleGene(), ServoGene()
-        spares = dispensers or tuple(
-            DispenserSpec(0.45 + 0.5 * k, 0.0, yaw=math.pi / 2, stock=2) for k in range(4)
-        )
         settings = ReplicationSettings(
             stages=4, generations=generations, stage_budget_s=stage_budget_s
         )
+        settings.validate()
+        # A list of dispensers, or (None) the world `selfrep replicate` lays out by rule for
+        # the generations asked, placed from the seed at each reset.
+        ring = FactorySettings(rule=LayoutRule(kind=Layout.ring))
+        self.factory = FactorySettings(dispensers) if dispensers else ring
+        eye_settings = EyeSettings(lamp=LampSpec() if lamp else None)
         self.setup = ReplicationSetup(
-            FactorySettings(spares),
+            self.factory,
             module,
             BodyGenotype.chain(start_modules, module, servo),
             library or ideal_library(),
             settings,
-            self._eye(Sensing(eye), classifier),
+            self._eye(Sensing(eye), classifier, eye_settings),
             policy=lambda s: OutsidePolicy(s, look_s),
+            lamp=eye_settings.lamp,
         )
         self.world = World(PhysicsSettings(), FrictionModel())
         self.tick_steps = ControllerSettings().tick_steps(self.world.physics.dt)
         self.scene: Scene | None = None
 
     @staticmethod
-    def _eye(sensing: Sensing, classifier: GaussianBayes | None) -> Callable[[Factory], Eye]:
+    def _eye(
+        sensing: Sensing, classifier: GaussianBayes | None, settings: EyeSettings
+    ) -> Callable[[Factory], Eye]:
         """The head camera and its classifier (trained once, or read from the artefact
-        cache, as `selfrep replicate` trains it), or the oracle, a named fast option."""
-        settings = EyeSettings()
+        cache, as `selfrep replicate` trains it), with the organisms' lamp (the sibling
+        cue) unless `lamp=False`, or the oracle, a named fast option."""
         if sensing == Sensing.oracle:
             return oracle_for(settings)
         if classifier is None:
@@ -155,9 +168,9 @@ class ColonyEnv(ParallelEnv):
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         self._events: list[Lifecycle] = []
-        self.scene = replication_scene(
-            self.world, self.setup, self.tick_steps, self._note, seed=seed or 0
-        )
+        placed = self.factory.placed(seed or 0, self.generations)
+        setup = replace(self.setup, factory=placed)
+        self.scene = replication_scene(self.world, setup, self.tick_steps, self._note, seed or 0)
         self.scene.run(1)  # the first snapshot: the first observation
         self.steps = 0
         self._finished: set[str] = set()  # terminated or truncated: never an agent again
