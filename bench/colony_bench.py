@@ -1,13 +1,14 @@
-"""What a colony costs as it grows: 1, 4 and 16 three-module organisms in one world.
+"""What a colony costs as it grows: 1, 16 and 64 three-module organisms in one world.
 
 Each organism stands in a cell of its own (a square grid, `CELL_M` apart) facing a
 dispenser `AHEAD_M` ahead, so every organism has the same work at every colony size: it
 scans with its own camera, homes and docks, as in `selfrep replicate`. Whatever grows
-faster than the colony comes from sharing the world: every camera renders a scene holding
-every other organism (N²), the factory checks every body against every dispenser. The
-ratio is the wall time per simulated organism-second at 16 over that at 1 (the colony's
-goal: at most 2). The eye's classifier is trained once (or read from the artefact cache);
-the sub-networks are the ideal CPG's, so no network training enters the figure.
+faster than the colony comes from sharing the world: a camera renders only what can reach
+into its view (world/culling.py), but Bullet steps every body, and the factory checks the
+bodies against the dispensers. The ratio is the wall time per simulated organism-second at
+64 over that at 1 (the colony's goal: at most 1.5). The eye's classifier is trained once
+(or read from the artefact cache); the sub-networks are the ideal CPG's, so no network
+training enters the figure.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from selfrep_cli.vision.training import trained_eye
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
 from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
 
-SIZES = (1, 4, 16)
+SIZES = (1, 16, 64)
 SIMULATED_S = 20.0  # all still scanning or homing: the first docks at about 21 s
 REPEATS = 3  # the fastest of these counts (the others met other load on the machine)
 CELL_M = 2.5
@@ -89,12 +90,12 @@ def run() -> list[dict[str, Any]]:
     figures |= {f"snapshots_per_organism_{n}": m["looks"] / n for n, m in measured.items()}
     return [
         {
-            "name": "colony_1_4_16_organisms_camera_on",
+            "name": "colony_1_16_64_organisms_camera_on",
             "figures": figures,
             "ratio_name": (
-                "wall s per simulated organism-second, 16 organisms / 1 (colony goal ≤ 2)"
+                "wall s per simulated organism-second, 64 organisms / 1 (colony goal ≤ 1.5)"
             ),
-            "ratio": measured[16]["per_organism_s"] / measured[1]["per_organism_s"],
+            "ratio": measured[64]["per_organism_s"] / measured[1]["per_organism_s"],
         }
     ]
 

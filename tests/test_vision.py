@@ -379,3 +379,34 @@ def test_the_lamp_eye_passes_over_a_lit_sibling_for_the_spare_beside_it(maker):
     assert d.lit >= 1
     assert d.seen and d.region is not None
     assert (seg[d.region.astype(bool)] == spare).mean() >= 0.5
+
+
+def test_culling_what_a_camera_cannot_see_leaves_its_picture_as_it_was():
+    """A camera renders only what can reach into its view (world/culling.py): among 40
+    chains scattered round it, the picture and the mask are the same with the rest hidden,
+    from 20 random viewpoints, and every body is shown again afterwards."""
+    from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
+    from selfrep_cli.vision.camera import render
+    from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+    from selfrep_cli.world.culling import in_view, only_in_view
+
+    rng, camera = np.random.default_rng(1), CameraSpec(width=64, height=64)
+    with World(PhysicsSettings(), FrictionModel()) as world:
+        for _ in range(40):
+            modules = int(rng.integers(3, 7))
+            xy = (float(rng.uniform(-7, 7)), float(rng.uniform(-7, 7)))
+            world.add_body(BodyGenotype.chain(modules, ModuleGene(), ServoGene()), xy, 1.0)
+        hid = 0
+        for _ in range(20):
+            eye = (float(rng.uniform(-5, 5)), float(rng.uniform(-5, 5)), 0.06)
+            yaw = float(rng.uniform(-math.pi, math.pi))
+            plain = render(world.client, camera, eye, yaw)
+            with only_in_view(world.client, world.visuals(), eye, yaw, camera.fov_deg, camera.far):
+                culled = render(world.client, camera, eye, yaw)
+            assert np.array_equal(plain[0], culled[0]) and np.array_equal(plain[1], culled[1])
+            half = math.radians(camera.fov_deg) / 2
+            hid += sum(
+                not in_view(v.x, v.y, v.reach, eye, yaw, half, camera.far) for v in world.visuals()
+            )
+        assert np.array_equal(render(world.client, camera, eye, yaw)[0], plain[0])
+        assert hid > 20 * 10  # most of the chains were hidden from most viewpoints

@@ -29,6 +29,7 @@ from selfrep_cli.vision.eye import EyeSettings
 from selfrep_cli.vision.flow import StereoRig
 from selfrep_cli.vision.pipeline import Detector
 from selfrep_cli.world import World
+from selfrep_cli.world.culling import only_in_view
 from selfrep_cli.world.factory import Factory
 from selfrep_cli.world.faults import fault_rng, noisy_picture
 
@@ -111,9 +112,18 @@ class CameraEye:
         if self.rig is None:
             return
         lens, yaw = head_pose(body)
-        self._glances[who] = (world.time, self.rig.frames(world.client, lens[0], lens[1], yaw))
+        self._glances[who] = (world.time, self._stereo(world, lens, yaw))
         if self.head_gyro is not None:
             self.head_gyro.start(who)
+
+    def _stereo(self, world: World, lens: tuple[float, float, float], yaw: float):
+        """The rig's two frames, with what neither camera can see hidden while they render
+        (the two views together: splayed either side, a few degrees to spare)."""
+        rig = self.rig
+        assert rig is not None
+        fov = rig.camera.fov_deg + 2 * rig.splay_deg + 5.0
+        with only_in_view(world.client, world.visuals(), lens, yaw, fov, rig.camera.far):
+            return rig.frames(world.client, lens[0], lens[1], yaw)
 
     def _flow(
         self, world: World, who: str, lens: tuple[float, float, float], yaw: float
@@ -126,14 +136,15 @@ class CameraEye:
         if turned is None:
             return None
         previous = glance[1]
-        frames = self.rig.frames(world.client, lens[0], lens[1], yaw)
+        frames = self._stereo(world, lens, yaw)
         left, right = self.rig.parallaxes(previous, frames, turned)
         return Flow(self.rig.turn(left, right), (left, right), turned)
 
     def look(self, world: World, body: BuiltBody, who: str) -> tuple[View, Flow | None, Frame]:
         camera: CameraSpec = self.detector.camera
         lens, yaw = head_pose(body)
-        rgb, mask = render(world.client, camera, lens, yaw)
+        with only_in_view(world.client, world.visuals(), lens, yaw, camera.fov_deg, camera.far):
+            rgb, mask = render(world.client, camera, lens, yaw)
         if self.noise and self.noise_rng is not None:
             rgb = noisy_picture(rgb, self.noise, self.noise_rng)
         d = self.detector.detect(rgb)

@@ -50,6 +50,14 @@ class BuiltBody:
         self._kp = [p * self.servo_law.dt for p in self.servo_law.p_gain]
         self._kd = [1.0] * len(self.joints)
         self.resting = False
+        modules = self.genotype.modules
+        # How far the chain reaches from its head (the whole of it, straight, and a radius):
+        # a camera's culling bounds it by that (world/culling.py).
+        self.reach = sum(m.length for m in modules) + self.genotype.gap * len(modules)
+        self.reach += max(m.radius for m in modules)
+        self.link_colours = tuple(
+            (link, tuple(m.colour)) for link, m in zip(self.links, modules, strict=True)
+        )
 
     def rest(self) -> None:
         """A body that will not move by itself again: Bullet may let it sleep once it is

@@ -24,6 +24,7 @@ from selfrep_cli.body import BuiltBody, ModuleGene
 from selfrep_cli.body.kinematics import long_axis
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
+from selfrep_cli.world.culling import Prop
 from selfrep_cli.world.layouts import Layout, LayoutRule
 from selfrep_cli.world.world import World
 
@@ -182,6 +183,9 @@ class Factory:
             self.stock[i] -= 1
             self.handed_out[i] += 1
             self.presented[i] = Presented(i, self.handed_out[i], body_id, position, spec.yaw)
+            reach = math.hypot(self.module.length / 2, self.module.radius)
+            colours = ((-1, tuple(self.module.colour)),)
+            self.world.props[body_id] = Prop(body_id, spec.x, spec.y, reach, colours)
             new.append(self.presented[i])
         return new
 
@@ -209,4 +213,5 @@ class Factory:
 
     def take(self, spare: Presented) -> None:
         pb.removeBody(spare.body_id, physicsClientId=self.world.client)
+        self.world.props.pop(spare.body_id, None)
         del self.presented[spare.dispenser]

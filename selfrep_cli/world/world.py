@@ -13,6 +13,7 @@ from types import TracebackType
 from selfrep_cli.body import BodyGenotype, BuiltBody, build_body
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.errors import UserError
+from selfrep_cli.world.culling import Prop
 from selfrep_cli.world.friction import GRAVITY, FrictionModel
 
 FLOOR_RGBA = (0.72, 0.72, 0.68, 1.0)
@@ -71,6 +72,7 @@ class World:
         self.ground = pb.createMultiBody(0, plane, floor, physicsClientId=self.client)
         pb.changeDynamics(self.ground, -1, lateralFriction=1.0, physicsClientId=self.client)
         self.bodies: list[BuiltBody] = []
+        self.props: dict[int, Prop] = {}  # visuals besides the bodies (presented spares)
         self.steps = 0
 
     def reset(self) -> None:
@@ -102,6 +104,17 @@ class World:
         """Take a body out of the world (Bullet recycles its id: keep your own ids)."""
         pb.removeBody(body.body_id, physicsClientId=self.client)
         self.bodies.remove(body)
+
+    def visuals(self) -> list[Prop]:
+        """Every body and prop as a circle that bounds it, for a camera's culling
+        (world/culling.py): a chain from its head, as far as it is long."""
+        visuals = list(self.props.values())
+        for body in self.bodies:
+            (x, y, _), _ = pb.getBasePositionAndOrientation(
+                body.body_id, physicsClientId=self.client
+            )
+            visuals.append(Prop(body.body_id, x, y, body.reach, body.link_colours))
+        return visuals
 
     def step(self) -> None:
         """Advance one physics step, the friction model applied to every body first."""
