@@ -27,6 +27,10 @@ class PhysicsSettings:
     dt: float = 1.0 / 240.0
     solver_iterations: int = 10
     gui: bool = False
+    # Bullet's cone friction for contacts (its default); false: the pyramid, which steps a
+    # colony of 64 three-module chains at under half the cost per body (the cone's solver
+    # grows faster than the bodies), measured side by side in docs/experiments.md.
+    cone_friction: bool = True
 
     def validate(self) -> None:
         if not 0 < self.dt <= 0.05:
@@ -55,6 +59,7 @@ class World:
             fixedTimeStep=physics.dt,
             numSubSteps=0,
             numSolverIterations=physics.solver_iterations,
+            enableConeFriction=int(physics.cone_friction),
             physicsClientId=self.client,
         )
         pb.setGravity(0, 0, -GRAVITY, physicsClientId=self.client)
