@@ -14,11 +14,15 @@ TORCH := torch==2.13.0 $(if $(TORCH_INDEX),--index-url $(TORCH_INDEX),)
 
 setup: $(STAMP)
 
-# The optional Ray extra (evolve.backend=ray); the tests run the Ray back-end too.
+# The optional Ray extra (evolve.backend=ray, and Hydra sweeps on Ray: hydra/launcher=ray);
+# the tests run both. The official Hydra Ray launcher goes in without its dependencies: it
+# pins cloudpickle<3, which joblib 1.6 (the joblib launcher's) refuses, and boto3, which only
+# its AWS launcher uses; its local launcher runs on the Ray and Hydra here (tested).
 setup-ray: $(RAY)
 
 $(RAY): $(STAMP)
 	$(PIP) install -q -c requirements.lock -e '.[ray]'
+	$(PIP) install -q --no-deps hydra-ray-launcher==1.2.2
 	touch $(RAY)
 
 # torch first, pinned to the CPU wheel on this machine's disk: a looser pin pulls a CUDA build.

@@ -731,3 +731,36 @@ def test_what_no_sensor_can_see_leaves_every_percept_as_it_was():
     assert looks and any(p.view.seen for p in looks), "the camera was read and saw the spare"
     assert [s for s, _ in plain] == [s for s, _ in other]
     assert [p for _, p in plain] == [p for _, p in other]
+
+
+def test_a_sweep_of_colonies_runs_on_a_local_ray_cluster(selfrep, genomes, tmp_path):
+    """Two small colonies swept with the official Hydra Ray launcher, on a Ray cluster of
+    its own (`ray start`, as a second machine would join it; `hydra/launcher=ray_cluster`):
+    both runs complete, each in its own directory, and give what the same run gives alone."""
+    pytest.importorskip("hydra_plugins.hydra_ray_launcher", reason="make setup-ray installs it")
+    ray = Path(sys.executable).with_name("ray")
+    port = _free_port()
+    env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
+    head = [
+        str(ray),
+        "start",
+        "--head",
+        f"--port={port}",
+        "--num-cpus=2",
+        "--include-dashboard=false",
+    ]
+    subprocess.run(head, check=True, capture_output=True, env=env, timeout=120)
+    try:
+        common = ("--stages", "1", "sensing=oracle", "--genomes", str(genomes))
+        code, _, err = selfrep(
+            "replicate", "-m", *common, "seed=0,1", "hydra/launcher=ray_cluster",
+            f"hydra.launcher.ray.init.address=127.0.0.1:{port}", "--out", str(tmp_path / "ray"),
+        )  # fmt: skip
+    finally:
+        subprocess.run([str(ray), "stop", "--force"], capture_output=True, env=env, timeout=120)
+    assert code == 0, err
+    swept = [summary(tmp_path / "ray" / str(seed)) for seed in (0, 1)]
+    assert [s["organisms"]["final"] for s in swept] == [{"o1": 4}, {"o1": 4}]
+    code, _, err, alone = run(selfrep, tmp_path, "alone", *common, "--seed", "1")
+    assert code == 0, err  # the same run as the cluster's second, alone: the same stages
+    assert swept[1]["stages_table"] == summary(alone)["stages_table"]
