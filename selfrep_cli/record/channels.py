@@ -305,13 +305,15 @@ _JSON_TYPES = {int: "integer", float: "number", str: "string", bool: "boolean"}
 
 
 def _schema_of_type(kind: Any) -> dict[str, Any]:
+    """One JSON type per field, as every viewer's parser takes (Lichtblick's drops a whole
+    channel at a type array such as ["number", "null"]): an optional field has its value's
+    type, and a message leaves the field out when it has no value (`to_message`)."""
     origin, args = typing.get_origin(kind), typing.get_args(kind)
     if origin in (typing.Union, types.UnionType):
         inner = [a for a in args if a is not type(None)]
-        schema = _schema_of_type(inner[0]) if len(inner) == 1 else {}
-        if type(None) in args and "type" in schema:
-            schema = {**schema, "type": [schema["type"], "null"]}
-        return schema
+        if len(inner) != 1:
+            raise TypeError(f"a channel field has one type (or none): {kind}")
+        return _schema_of_type(inner[0])
     if origin is list:
         return {"type": "array", "items": _schema_of_type(args[0]) if args else {}}
     if origin is dict or kind is dict:
@@ -367,10 +369,10 @@ def _plain(value: Any) -> Any:
 
 
 def to_message(record: Any) -> dict[str, Any]:
-    """The JSON message of a channel's dataclass instance."""
-    if hasattr(record, "to_message"):
-        return record.to_message()
-    return _plain(record)
+    """The JSON message of a channel's dataclass instance; a field without a value (None)
+    is left out, and reads back as its default (`from_message`)."""
+    message = record.to_message() if hasattr(record, "to_message") else _plain(record)
+    return {k: v for k, v in message.items() if v is not None}
 
 
 def from_message(cls: type[T], message: dict[str, Any]) -> T:
