@@ -10,7 +10,7 @@ the first changed verdict, so a rule that looks better here still has to be run
 (docs/physics.md, "The eye among siblings").
 
     .venv/bin/python -m bench.rejudge RUN [--eye-regions N] [--width-margin M|none]
-                                          [--confidence P]
+                                          [--confidence P] [--lamp-range M]
 
 `--eye-regions` and `--width-margin` default to the run's settings, `--confidence` to the
 eye's (a run does not change it). With all three so, every verdict must come out as
@@ -143,6 +143,12 @@ def _eye(run: Path, args: argparse.Namespace) -> tuple[Detector, bool, float]:
     changed = judged != eye
     if args.confidence is not RUNS_OWN and args.confidence != detector.confidence:
         detector, changed = replace(detector, confidence=args.confidence), True
+    if args.lamp_range is not RUNS_OWN:
+        if detector.lamp is None:
+            raise UserError(f"{run} had the thesis's eye (eye=thesis): it read no lamp")
+        lamp = replace(detector.lamp, range_m=args.lamp_range)
+        changed |= lamp != detector.lamp
+        detector = replace(detector, lamp=lamp)
     return detector, changed, eye.training.min_distance
 
 
@@ -152,6 +158,13 @@ def _regions(text: str) -> int:
 
 def _margin(text: str) -> float | None:
     return None if text.lower() in ("none", "null") else float(text)
+
+
+def _range(text: str) -> float:
+    metres = float(text)
+    if not metres > 0:  # also NaN
+        raise ValueError(text)
+    return metres
 
 
 def _confidence(text: str) -> float:
@@ -194,6 +207,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument(
         "--confidence", type=_confidence, default=RUNS_OWN, help="posterior of 'module' needed"
+    )
+    parser.add_argument(
+        "--lamp-range", type=_range, default=RUNS_OWN, help="how far a lamp is read (m)"
     )
     args = parser.parse_args(argv)
     try:

@@ -338,8 +338,9 @@ def test_the_lamp_is_read_within_its_range_and_not_beyond():
     from selfrep_cli.vision.camera import lens_height
     from selfrep_cli.vision.lamp import LampSpec
 
-    lamp, camera, h = LampSpec(), CameraSpec(), lens_height(ModuleGene())
-    for distance, read in ((0.6, True), (2.0, True), (lamp.range_m + 1.0, False)):
+    # A lamp of 2.5 m range (the default reaches past the camera's far plane).
+    lamp, camera, h = LampSpec(range_m=2.5), CameraSpec(), lens_height(ModuleGene())
+    for distance, read in ((0.6, True), (2.0, True), (3.5, False)):
         rgb, seg, (chain,) = _lamp_view([(3, True, distance, 0.0, math.pi / 2)])
         region = (seg == chain).astype(np.uint8)
         assert region.sum() > 0, distance  # in view

@@ -10,7 +10,8 @@ it, sees the same picture lit or not: only hue and saturation tell. The eye read
 as a camera would, with its limits:
 
 - **range**: past `range_m` (the region's distance from where it meets the floor) a lamp
-  is too faint to read, and a lit region counts as unlit;
+  is too faint to read, and a lit region counts as unlit (at 3 m, the classifier's own
+  range, organisms 4 m off were taken for modules: docs/experiments.md, 2026-12-21);
 - **size**: a region is lit when at least `min_share` of its pixels are the lamp's hue
   (within `hue_tolerance_deg`) and saturated (at least `min_saturation`); a sibling seen
   by a few pixels at the picture's edge may not be;
@@ -48,7 +49,10 @@ class LampSpec:
     hue_tolerance_deg: float = 20.0
     min_saturation: float = 0.3
     min_share: float = 0.2  # of a region's pixels
-    range_m: float = 3.0
+    # An LED is read across a room: past the camera's far plane (5 m), where a region met
+    # one row below the horizon reads 6.65 m away from the lens's height. Nearer than this,
+    # the range limits nothing the camera sees; a longer-sighted camera would meet it.
+    range_m: float = 8.0
 
     def validate(self) -> None:
         if len(self.colour) != 3 or not all(0 <= c <= 1 for c in self.colour):
