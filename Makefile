@@ -85,6 +85,8 @@ reproduce-figures: setup
 	$(SELFREP) train-cpg -m experiment=fig5_2_mixture $(PARALLEL) --out $(REPRO)/runs/train-cpg-mixture
 	$(SELFREP) manoeuvre -m experiment=fig5_4_manoeuvres $(PARALLEL) --out $(REPRO)/runs/manoeuvres
 	$(SELFREP) manoeuvre -m experiment=fig5_6_length $(PARALLEL) --out $(REPRO)/runs/length
+	$(SELFREP) manoeuvre -m experiment=fig5_6_length_fixed_step $(PARALLEL) --out $(REPRO)/runs/length-fixed-step
+	$(SELFREP) manoeuvre -m experiment=turn_thesis_reading $(PARALLEL) --out $(REPRO)/runs/turn-thesis-reading
 	$(SELFREP) manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3 camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/pulse-servo
 	$(SELFREP) manoeuvre -m world=lateral,anisotropic,isotropic camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/friction
 	$(SELFREP) manoeuvre -m controller.feedback=commanded,measured camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/feedback

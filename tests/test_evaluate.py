@@ -27,12 +27,17 @@ world: {{friction: {{model: lateral}}}}
 """
 
 
-def manoeuvre_log(run: Path, behaviour: str, dx: float, turn_deg: float, seed: int = 0) -> Path:
+def manoeuvre_log(
+    run: Path, behaviour: str, dx: float, turn_deg: float, seed: int = 0, modules: int = 4
+) -> Path:
     """A 10 s manoeuvre at 30 Hz that moves the centre of mass `dx` along x and turns."""
     run.mkdir(parents=True)
+    config = MANOEUVRE_CONFIG.format(behaviour=behaviour).replace(
+        "modules: 4", f"modules: {modules}"
+    )
     meta = {
         "run": {"command": "manoeuvre", "seed": str(seed)},
-        "config": {"yaml": MANOEUVRE_CONFIG.format(behaviour=behaviour) + f"seed: {seed}\n"},
+        "config": {"yaml": config + f"seed: {seed}\n"},
     }
     with RunLog(run / "log.mcap", meta) as log:
         log.json_channel("/organism/o1/pose", OrganismPose)
@@ -106,12 +111,16 @@ def test_the_same_experiment_twice_counts_once(selfrep, tmp_path):
 
 
 def test_verdicts_follow_the_numbers(selfrep, tmp_path):
-    near = manoeuvre_log(tmp_path / "near", "forward", dx=0.05, turn_deg=0.0)
-    far = manoeuvre_log(tmp_path / "far", "forward", dx=0.3, turn_deg=0.0)
-    _, _, at_thesis = evaluate(selfrep, tmp_path / "r1", near)
+    """p. 48's 0.05 m is the stage-1 (3-module) body's; p. 54 reads it as stage 2's."""
+    near = manoeuvre_log(tmp_path / "near", "forward", dx=0.05, turn_deg=0.0, modules=3)
+    far = manoeuvre_log(tmp_path / "far", "forward", dx=0.3, turn_deg=0.0, modules=3)
+    four = manoeuvre_log(tmp_path / "four", "forward", dx=0.05, turn_deg=0.0, modules=4)
+    _, _, at_thesis = evaluate(selfrep, tmp_path / "r1", near, four)
     _, _, six_times = evaluate(selfrep, tmp_path / "r2", far)
     assert claim(at_thesis, "forward")["verdict"] == "reproduced"
+    assert claim(at_thesis, "forward_stage2")["verdict"] == "reproduced"
     assert claim(six_times, "forward")["verdict"] == "not reproduced"
+    assert claim(six_times, "forward_stage2")["verdict"] == "not evaluated"  # no 4-module run
     assert "6.00×" in claim(six_times, "forward")["reason"]
     # A claim with no runs is listed, never dropped.
     assert claim(six_times, "generations")["verdict"] == "not evaluated"
@@ -168,9 +177,9 @@ def test_the_report_reads_the_real_runs_of_other_commands(tiny_run):
     contents = read_log(tiny_run / "log.mcap")
     rows = EXTRACTORS["train-cpg"]["train_cpg"](contents, tiny_run)
     assert rows[0]["epochs"] == 5 and rows[0]["final_mse"] < rows[0]["initial_mse"]
-    assert judge_claims({"train_cpg": pd.DataFrame(rows)}).set_index("claim").loc[
-        "mse", "verdict"
-    ] in ("reproduced", "not reproduced")
+    mse = judge_claims({"train_cpg": pd.DataFrame(rows)}).set_index("claim").loc["mse"]
+    assert mse["verdict"] == "thesis gives no number"  # a curve: judged on our criterion
+    assert mse["reason"].startswith(("meets our criterion", "misses our criterion"))
 
 
 def test_the_results_file_holds_the_reports_claims_table(selfrep, tmp_path):
@@ -184,3 +193,55 @@ def test_the_results_file_holds_the_reports_claims_table(selfrep, tmp_path):
 
     assert rows(results) == rows(tmp_path / "r" / "REPRODUCTION.md")
     assert "revision" in results.read_text()
+
+
+def _verdict(tables: dict, key: str) -> tuple[str, str]:
+    row = judge_claims({k: pd.DataFrame(v) for k, v in tables.items()}).set_index("claim").loc[key]
+    return row["verdict"], row["reason"]
+
+
+def test_every_verdict_word_follows_from_its_rows():
+    """A small table in, the verdict out: each verdict word from the rows that give it."""
+    from selfrep_cli.analysis.verdicts import VERDICTS
+
+    ours = {"friction": "lateral", "given_genome": False, "feedback": "commanded",
+            "lag_periods": "1/N", "trained_lag": 0.0, "behaviour": "forward",
+            "modules": 3}  # fmt: skip
+
+    def forward(metres: list[float]) -> dict:
+        rows = [
+            {**ours, "run": f"r{k}", "displacement_per_100_iterations_m": m}
+            for k, m in enumerate(metres)
+        ]
+        return {"manoeuvre": rows}
+
+    seen = {
+        _verdict(forward([0.05, 0.055, 0.048]), "forward")[0],  # within ±25 %
+        _verdict(forward([0.08, 0.09, 0.085]), "forward")[0],  # within 2×
+        _verdict(forward([0.5, 0.6, 0.4]), "forward")[0],  # 10×
+    }
+    assert seen == {"reproduced", "partly", "not reproduced"}
+    vision = {"vision": [{"run": "v", "width_px": 128, "threshold": "below_background",
+                          "accuracy_module_vs_rest": 0.99}]}  # fmt: skip
+    verdict, reason = _verdict(vision, "vision")
+    assert verdict == "thesis gives no number" and reason.startswith("meets our criterion")
+    vision["vision"][0]["accuracy_module_vs_rest"] = 0.5
+    assert _verdict(vision, "vision")[1].startswith("misses our criterion")
+    colony = {"replicate": [{"run": f"c{k}", "stages": 4, "generations": 3, "organisms_at_end": 8,
+               "all_three_modules": True, "identical_genomes": True, "doublings_s": "1, 2, 3",
+               "organism_taken_for_module": 0.0, "homing_longest_s": 10.0, "homing_gave_up": 0}
+              for k in range(2)]}  # fmt: skip
+    verdict, reason = _verdict(colony, "colony")
+    assert verdict == "beyond the thesis" and "meets our criterion" in reason
+    evolve = {"evolve": [{"run": "e", "behaviour": "forward",
+                          "evolved_progress_per_100_iterations_m": 0.3,
+                          "start_progress_per_100_iterations_m": 0.1}]}  # fmt: skip
+    verdict, reason = _verdict(evolve, "evolution")
+    assert verdict == "in-sample" and "evolved on" in reason
+    assert _verdict({}, "evolution")[0] == "not evaluated"
+    mlp = {"compare": [{"run": "m", "network": "mlp", "dataset": "mixture",
+                        "verdict": "fixed_point", "fixed_at_limit": False}]}  # fmt: skip
+    verdict, reason = _verdict(mlp, "mlp")
+    assert verdict == "partly" and "linear" in reason
+    assert set(VERDICTS) == seen | {"thesis gives no number", "beyond the thesis", "in-sample",
+                                    "not evaluated"}  # fmt: skip

@@ -9,17 +9,19 @@ import pandas as pd
 
 from selfrep_cli import reference
 from selfrep_cli.analysis import judges
-from selfrep_cli.analysis.verdicts import MISSING, Claim, number_claim, share_claim
+from selfrep_cli.analysis.verdicts import MISSING, Claim, Judgement, number_claim
 
 STAGE2_M = reference.STAGE2_FORWARD.value
 FIXED_M = reference.FIXED_CENTRE_M
 TURN_DEG = reference.SHARP_TURN.value
+# The dispatch lag of conf/experiment/fig5_6_length_fixed_step.yaml, as its runs record it.
+FIXED_STEP = "0.33333333"
 
 CLAIMS: list[Claim] = [
     Claim(
         "mse",
-        "§5.2, fig. 5.1",
-        "Levenberg–Marquardt drives the FTDNN's MSE down fast (200 epochs)",
+        "§5.2, p. 48, fig. 5.1",
+        "the FTDNN's training is fast (200 epochs)",
         "a curve, no number",
         judges.mse_falls,
     ),
@@ -32,96 +34,109 @@ CLAIMS: list[Claim] = [
     ),
     Claim(
         "wave_mixture",
-        "§5.2, fig. 5.2",
+        "§5.2, p. 49, fig. 5.2",
         "… and the eq. 5.1 mixture",
         "by eye",
         judges.held_wave("mixture"),
     ),
     Claim(
         "mlp",
-        "§5.2",
-        "an MLP settles at the limits ±1 and stops oscillating",
+        "§5.2, p. 50",
+        "on the same data set (the eq. 5.1 mixture) an MLP settles at the limits ±1",
         "by eye",
-        share_claim("compare", "fixed_at_limit", "settle at ±1", network="mlp"),
+        judges.mlp_on_the_mixture,
     ),
     Claim(
         "lrn",
-        "§5.2, fig. 5.3",
+        "§5.2, p. 50, fig. 5.3",
         "a layered recurrent network oscillates at first, then settles",
         "by eye",
         judges.lrn_settles,
     ),
     Claim(
         "forward",
-        "§5.2",
-        f"the stage-2 (4-module) body covers {STAGE2_M:g} m in 100 iterations",
+        "§5.2, p. 48",
+        f"the stage-1 (3-module) body moves {STAGE2_M:g} m in 100 iterations",
         f"{STAGE2_M:g} m",
         number_claim(
             "manoeuvre",
             "displacement_per_100_iterations_m",
-            reference.STAGE2_FORWARD.value,
+            STAGE2_M,
+            "m",
+            behaviour="forward",
+            modules=3,
+            **judges.OURS,
+        ),
+    ),
+    Claim(
+        "forward_stage2",
+        "§5.4, p. 54",
+        f"… read from p. 54 (stage 4's 0.1 m doubles stage 2's): 4 modules, {STAGE2_M:g} m",
+        f"{STAGE2_M:g} m",
+        number_claim(
+            "manoeuvre",
+            "displacement_per_100_iterations_m",
+            STAGE2_M,
             "m",
             behaviour="forward",
             modules=4,
-            friction="lateral",
-            given_genome=False,
+            **judges.OURS,
         ),
     ),
     Claim(
         "straight",
-        "§5.2",
-        f"forward motion is dead straight (drift under {reference.STRAIGHT_DRIFT_SHARE:.0%} of it)",
+        "§5.2, p. 48–49",
+        f"the locomotion is dead straight (drift under {reference.STRAIGHT_DRIFT_SHARE:.0%} of it)",
         "dead straight",
         judges.straight,
     ),
     Claim(
         "turn",
-        "§5.3",
-        f"anticlockwise turns about {reference.SHARP_TURN.value:g}° in 100 iterations",
-        f"{reference.SHARP_TURN.value:g}°",
+        "§5.3, p. 53",
+        f"a sharp {TURN_DEG:g}° anticlockwise turn in 100 iterations (ours: head pulse, in phase)",
+        f"{TURN_DEG:g}°",
         number_claim(
             "manoeuvre",
             "turn_per_100_iterations_deg",
-            reference.SHARP_TURN.value,
+            TURN_DEG,
             "°",
             behaviour="anticlockwise",
-            modules=4,
-            friction="lateral",
-            given_genome=False,
             pulse_servo=3,
+            **judges.TRAINED_4,
         ),
+    ),
+    Claim(
+        "turn_thesis_reading",
+        "§5.3, p. 53",
+        "… read as written: pulse on servo 1, out-of-phase waves, dispatched 2 → 1 → 3",
+        f"{TURN_DEG:g}°",
+        judges.turn_thesis_reading,
     ),
     Claim(
         "turn_evolved",
-        "§4.2 (turn by evolution)",
-        f"an evolved anticlockwise turn, about {reference.SHARP_TURN.value:g}°",
-        f"{reference.SHARP_TURN.value:g}°",
-        number_claim(
-            "evolve",
-            "evolved_turn_per_100_iterations_deg",
-            reference.SHARP_TURN.value,
-            "°",
-            behaviour="anticlockwise",
-        ),
+        "§5.3, p. 52",
+        "the clockwise turn by evolution (limit the network, freeze its weights)",
+        "no number",
+        judges.evolved_clockwise,
     ),
     Claim(
         "turn_com",
-        "§5.3",
-        f"the centre of mass stays nearly fixed while turning (under {FIXED_M:g} m)",
-        "nearly fixed",
+        "§5.3, p. 53",
+        f"the centre of mass stays at the same point while turning (under {FIXED_M:g} m)",
+        "the same point",
         judges.turn_com,
     ),
     Claim(
         "mirror",
-        "§5.3",
+        "§5.3, p. 52",
         "backward and clockwise are the mirror manoeuvres of forward and anticlockwise",
         "described",
         judges.mirror_manoeuvres,
     ),
     Claim(
         "length",
-        "§5.4, fig. 5.6",
-        "stage 4 (6 modules) covers about twice stage 2 (4 modules)",
+        "§5.4, p. 54, fig. 5.6",
+        "stage 4 (6 modules) covers almost double stage 2 (4 modules); ours: lag 1/N period",
         f"{reference.LENGTH_RATIO.value:g}×",
         judges.length_ratio(
             "manoeuvre",
@@ -130,8 +145,22 @@ CLAIMS: list[Claim] = [
             4,
             6,
             behaviour="forward",
-            friction="lateral",
-            given_genome=False,
+            **judges.OURS,
+        ),
+    ),
+    Claim(
+        "length_fixed_step",
+        "§5.4, p. 54, fig. 5.6",
+        "… at a fixed phase step (every body dispatched 1/3 of a period apart)",
+        f"{reference.LENGTH_RATIO.value:g}×",
+        judges.length_ratio(
+            "manoeuvre",
+            "displacement_per_100_iterations_m",
+            "modules",
+            4,
+            6,
+            behaviour="forward",
+            **{**judges.OURS, "lag_periods": FIXED_STEP},
         ),
     ),
     Claim(
@@ -173,9 +202,9 @@ CLAIMS: list[Claim] = [
     ),
     Claim(
         "colony",
-        "abstract",
-        "self-replication leads to exponential growth: 1 → 2 → 4 → 8 in a world laid out by rule",
-        "described",
+        "abstract, p. 2",
+        "self-replication leads to exponential growth (a vision): 1 → 8 in a world laid by rule",
+        "envisioned",
         judges.colony(3),
     ),
 ]
@@ -184,7 +213,10 @@ CLAIMS: list[Claim] = [
 def judge_claims(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
     rows = []
     for claim in CLAIMS:
-        j = claim.judge(tables)
+        try:
+            j = claim.judge(tables)
+        except KeyError as missing:  # runs of its kind, logged without a column it reads
+            j = Judgement("—", MISSING, f"its runs' tables hold no {missing}", [], [])
         rows.append(
             {
                 "claim": claim.key,

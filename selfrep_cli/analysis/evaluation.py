@@ -144,6 +144,9 @@ def manoeuvre_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "friction": OmegaConf.select(cfg, "world.friction.model"),
             "feedback": OmegaConf.select(cfg, "controller.feedback") or "commanded",
             "pulse_servo": OmegaConf.select(cfg, "pulse_servo"),
+            "trained_lag": float(OmegaConf.select(cfg, "trained_lag") or 0.0),
+            # The dispatch lag between servos, in periods; "1/N" when it follows the body.
+            "lag_periods": str(OmegaConf.select(cfg, "controller.lag_periods") or "1/N"),
             "given_genome": OmegaConf.select(cfg, "genome") is not None,
             "displacement_per_100_iterations_m": m["displacement_per_100_iterations_m"],
             "progress_per_100_iterations_m": m["progress_per_100_iterations_m"],

@@ -12,10 +12,14 @@ import pandas as pd
 
 from selfrep_cli import reference
 from selfrep_cli.analysis.verdicts import (
+    BEYOND,
+    IN_SAMPLE,
+    NO_NUMBER,
     NOT,
     PARTLY,
     REPRODUCED,
     Judgement,
+    judge_criterion,
     judge_number,
     judge_share,
     rows_of,
@@ -51,15 +55,40 @@ def mse_falls(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     values = rows["mse_reduction"].dropna().astype(float).tolist()
     finals = rows["final_mse"].dropna().astype(float).tolist()
     fast = float(np.median(values)) >= reference.MSE_FALL
+    verdict, reason = judge_criterion(
+        NO_NUMBER, fast, f"the MSE falls {reference.MSE_FALL:g}× or more in its epochs (median)"
+    )
     return Judgement(
         f"MSE falls {spread(values, '×', 2)}; final {np.median(finals):.2g} (scaled units)",
-        REPRODUCED if fast else NOT,
-        f"the MSE falls by {reference.MSE_FALL:g}× or more in its epochs"
-        if fast
-        else f"the MSE falls by less than {reference.MSE_FALL:g}×",
+        verdict,
+        reason,
         sorted(rows["run"]),
         values,
     )
+
+
+def mlp_on_the_mixture(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+    """p. 50: on "the same data set" (the eq. 5.1 mixture) the MLP's output "settles to the
+    maximum limits of -1 or +1". Reproduced when it settles at ±1; partly when it stops
+    oscillating elsewhere; not reproduced when it keeps oscillating."""
+    rows = rows_of(tables, "compare", network="mlp", dataset="mixture")
+    if rows is None:
+        return None
+    stops = float((rows["verdict"] != "sustained").mean())
+    at_limit = float(rows["fixed_at_limit"].fillna(False).astype(bool).mean())
+    ours = f"{stops:.0%} stop oscillating, {at_limit:.0%} at ±1, of {runs_text(len(rows))}"
+    if at_limit >= reference.SHARE_REPRODUCED:
+        verdict, reason = REPRODUCED, f"{at_limit:.0%} of the runs settle at ±1"
+    elif stops >= reference.SHARE_REPRODUCED:
+        verdict = PARTLY
+        reason = (
+            f"{stops:.0%} stop oscillating, but at an interior fixed point, not at ±1: our "
+            "MLP's output layer is linear (the FTDNN's, without its delay line), where a "
+            "saturating (tansig) output would pin a settled network at ±1, the likely cause"
+        )
+    else:
+        verdict, reason = NOT, f"only {stops:.0%} of the runs stop oscillating"
+    return Judgement(ours, verdict, reason, sorted(set(rows["run"])), [stops, at_limit])
 
 
 def lrn_settles(tables: dict[str, pd.DataFrame]) -> Judgement | None:
@@ -78,7 +107,16 @@ def lrn_settles(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     )
 
 
-TRAINED_4 = {"modules": 4, "friction": "lateral", "given_genome": False, "feedback": "commanded"}
+# The project's own runs: a genome trained here, on the lateral-friction world, commanded
+# feedback, the dispatch lag that follows the body, trained in phase.
+OURS = {
+    "friction": "lateral",
+    "given_genome": False,
+    "feedback": "commanded",
+    "lag_periods": "1/N",
+    "trained_lag": 0.0,
+}
+TRAINED_4 = {"modules": 4, **OURS}
 
 
 def mirror_manoeuvres(tables: dict[str, pd.DataFrame]) -> Judgement | None:
@@ -145,14 +183,39 @@ def evolution_improves(tables: dict[str, pd.DataFrame]) -> Judgement | None:
         .tolist()
     )
     better = float(np.mean([r > 1 for r in ratios]))
-    verdict, reason = judge_share(better, "go further after evolution than before")
+    _, share = judge_share(better, "go further after evolution than before")
+    reason = (
+        f"{share}, but scored on the rollout each genome was evolved on, keeping the best "
+        "from the trained start: more than the start is nearly given (no out-of-sample "
+        "rollout measured yet)"
+    )
     return Judgement(
         f"evolved / trained distance {spread(ratios, '×', 3)}",
-        verdict,
+        IN_SAMPLE,
         reason,
         sorted(rows["run"]),
         ratios,
     )
+
+
+def evolved_clockwise(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+    """p. 52: the clockwise turn "by evolution" (limit the network, freeze the weights),
+    dispensed 2 → 1 → 3; the thesis gives no number. Our criterion: the evolve goal."""
+    rows = rows_of(tables, "evolve", behaviour="clockwise")
+    if rows is None:
+        return None
+    turns = rows["evolved_turn_per_100_iterations_deg"].astype(float)
+    travel = rows["evolved_com_travel_m"].astype(float)
+    goal_deg, goal_m = reference.EVOLVED_TURN_DEG, reference.EVOLVED_TURN_TRAVEL_M
+    met = (turns.abs() >= goal_deg) & (travel < goal_m)
+    verdict, reason = judge_criterion(
+        NO_NUMBER,
+        float(met.mean()) >= reference.SHARE_REPRODUCED,
+        f"{goal_deg:g}° per 100 iterations with the centre of mass moving under {goal_m:g} m, "
+        f"in {reference.SHARE_REPRODUCED:.0%} of the runs (met in {met.mean():.0%}; in-sample)",
+    )
+    ours = f"turn {spread(turns.tolist(), '°', 3)}, travel {spread(travel.tolist(), 'm', 2)}"
+    return Judgement(ours, verdict, reason, sorted(rows["run"]), turns.tolist())
 
 
 def replication(generations: int, organisms: int):
@@ -200,11 +263,13 @@ def colony(generations: int):
             if len(longest)
             else ""
         )
+        met = verdict.values[0] >= reference.SHARE_REPRODUCED
+        _, reason = judge_criterion(BEYOND, met, verdict.reason)
         return Judgement(
             f"{verdict.ours}; 2, 4, 8 organisms first at {doublings} s simulated; "
             f"a sibling taken for a module in {eye}{homing}",
-            verdict.verdict,
-            verdict.reason,
+            BEYOND,
+            f"the thesis envisions it (abstract, p. 2) and shows one fission; {reason}",
             verdict.runs,
             verdict.values,
         )
@@ -213,14 +278,7 @@ def colony(generations: int):
 
 
 def straight(tables: dict[str, pd.DataFrame]) -> Judgement | None:
-    rows = rows_of(
-        tables,
-        "manoeuvre",
-        behaviour="forward",
-        friction="lateral",
-        given_genome=False,
-        feedback="commanded",
-    )
+    rows = rows_of(tables, "manoeuvre", behaviour="forward", **OURS)
     if rows is None:
         return None
     share = reference.STRAIGHT_DRIFT_SHARE
@@ -240,16 +298,7 @@ def straight(tables: dict[str, pd.DataFrame]) -> Judgement | None:
 def turn_com(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     """Reproduced when the turns keep the centre of mass within 5 cm (medians): partly when
     only the evolved turn does."""
-    trained = rows_of(
-        tables,
-        "manoeuvre",
-        behaviour="anticlockwise",
-        modules=4,
-        given_genome=False,
-        pulse_servo=3,
-        friction="lateral",
-        feedback="commanded",
-    )
+    trained = rows_of(tables, "manoeuvre", behaviour="anticlockwise", pulse_servo=3, **TRAINED_4)
     evolved = rows_of(tables, "evolve", behaviour="anticlockwise")
     if trained is None and evolved is None:
         return None
@@ -282,12 +331,27 @@ def vision(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     values = rows["accuracy_module_vs_rest"].astype(float).tolist()
     goal = reference.VISION_GOAL
     good = float(np.median(values)) >= goal
-    return Judgement(
-        f"held-out accuracy {spread(values, '', 3)}",
-        REPRODUCED if good else NOT,
-        f"at least the {goal:g} the project set (the thesis gives no number)"
-        if good
-        else f"under the {goal:g} the project set",
-        sorted(rows["run"]),
-        values,
+    verdict, reason = judge_criterion(
+        NO_NUMBER, good, f"a held-out accuracy of {goal:g} or more, module against the rest"
     )
+    return Judgement(
+        f"held-out accuracy {spread(values, '', 3)}", verdict, reason, sorted(rows["run"]), values
+    )
+
+
+def turn_thesis_reading(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+    """p. 53 read as written (conf/experiment/turn_thesis_reading.yaml): the pulse on the
+    first servo, the network trained on out-of-phase waves, dispatched 2 → 1 → 3 a tick
+    apart. Judged as ours: its turn against the thesis's 30°, its centre-of-mass travel."""
+    rows = rows_of(tables, "manoeuvre", behaviour="anticlockwise", pulse_servo=1, modules=4)
+    if rows is None or "trained_lag" not in rows:
+        return None
+    rows = rows[rows["trained_lag"].astype(float) > 0]
+    if rows.empty:
+        return None
+    turns = rows["turn_per_100_iterations_deg"].astype(float)
+    travel = rows["com_travel_m"].astype(float)
+    verdict, reason = judge_number(float(turns.median()), reference.SHARP_TURN.value)
+    travels = spread(travel.tolist(), "m", 2)
+    ours = f"turn {spread(turns.tolist(), '°', 3)}, centre of mass travels {travels}"
+    return Judgement(ours, verdict, reason, sorted(rows["run"]), turns.tolist())

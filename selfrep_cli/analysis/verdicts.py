@@ -6,6 +6,13 @@ claim of their kind (analysis/claims.py holds the claims).
 - a share of runs that should do something (hold a wave, settle at ±1): **reproduced** at
   80 % or more of the runs, **partly** when some do, **not reproduced** when none do;
 - a yes/no outcome: reproduced or not;
+- **thesis gives no number**: the thesis shows it (a curve, a figure) without a figure to
+  compare with; ours is judged against a criterion of ours, named in the reason, met or not;
+- **beyond the thesis**: the thesis envisions it and does not show it; ours shows it (the
+  reason says what was shown, and whether our criterion was met);
+- **in-sample**: the figure is scored on what was optimised (an evolved genome replayed on
+  the rollout it was evolved on), so "more than the start" is nearly given; the reason says
+  so, beside any out-of-sample figure;
 - a claim whose runs are missing: **not evaluated**, never dropped.
 """
 
@@ -20,6 +27,8 @@ import pandas as pd
 from selfrep_cli import reference
 
 REPRODUCED, PARTLY, NOT, MISSING = "reproduced", "partly", "not reproduced", "not evaluated"
+NO_NUMBER, BEYOND, IN_SAMPLE = "thesis gives no number", "beyond the thesis", "in-sample"
+VERDICTS = (REPRODUCED, PARTLY, NOT, NO_NUMBER, BEYOND, IN_SAMPLE, MISSING)
 NUMBER_TOLERANCE = reference.WITHIN_SHARE
 SHARE_REPRODUCED = reference.SHARE_REPRODUCED
 
@@ -61,6 +70,12 @@ def judge_number(ours: float, thesis: float) -> tuple[str, str]:
     if 0.5 <= ratio <= 2 and ratio > 0:
         return PARTLY, f"ours is {ratio:.2f}× the thesis's: within a factor of two"
     return NOT, f"ours is {ratio:.2f}× the thesis's"
+
+
+def judge_criterion(verdict: str, met: bool, criterion: str) -> tuple[str, str]:
+    """A claim the thesis gives no number for (`NO_NUMBER`) or only envisions (`BEYOND`),
+    judged against a criterion of ours: the verdict says which, the reason whether it met."""
+    return verdict, f"{'meets' if met else 'misses'} our criterion: {criterion}"
 
 
 def judge_share(share: float, what: str) -> tuple[str, str]:

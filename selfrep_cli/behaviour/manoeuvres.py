@@ -121,7 +121,9 @@ def _written(thesis: tuple[int, ...]) -> str:
     return " → ".join(str(k) for k in thesis)
 
 
-def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
+def check_genome_fits(
+    genome: Genome, plan: ManoeuvrePlan, path: str, trained_lag: float = 0.0
+) -> None:
     """Refuse a genome whose training wave contradicts the manoeuvre's dispatch.
 
     The dispatch makes the travelling wave, so a genome trained with its own lag would get
@@ -138,10 +140,11 @@ def check_genome_fits(genome: Genome, plan: ManoeuvrePlan, path: str) -> None:
             f"genome {path}: its signal has {wave.servos} servos, its network "
             f"{genome.topology.servos}"
         )
-    if wave.lag != 0:
+    if wave.lag != trained_lag:
         raise UserError(
             f"genome {path} was trained on a wave with lag {wave.lag:g}; manoeuvres dispatch "
-            f"the lag themselves, so train one with signal.lag=0 (as manoeuvre does)"
+            f"the lag themselves, so train one with signal.lag=0 (as manoeuvre does), or say "
+            f"trained_lag={wave.lag:g} (the thesis's reading of the turn)"
         )
     if tuple(sorted(wave.pulse_servos)) != tuple(sorted(plan.pulse_servos)) or (
         plan.pulse_servos and math.copysign(1.0, wave.held_level) != plan.pulse_sign

@@ -212,6 +212,8 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
             f"iterations × controller.tick asks for more than {MAX_PHYSICS_STEPS} physics steps"
         )
     check_genome_attempts(cfg.genome_attempts)
+    if not 0 <= cfg.trained_lag <= 1000:
+        raise UserError(f"trained_lag must be 0 to 1000 ticks, got {cfg.trained_lag}")
     if not -genotype.edges[0].servo.upper <= cfg.pulse_level <= genotype.edges[0].servo.upper:
         raise UserError(f"pulse_level must lie inside the servo range, got {cfg.pulse_level}")
     refuse_what_the_behaviour_sets(cfg.signal)
@@ -239,7 +241,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
                 f"genome {cfg.genome} drives {genome.topology.servos} servos, but a "
                 f"{cfg.modules}-module body has {servos}"
             )
-        check_genome_fits(genome, plan, cfg.genome)
+        check_genome_fits(genome, plan, cfg.genome, cfg.trained_lag)
         check_made_for(genome, made_for(genotype, controller.tick), cfg.genome)
         return RolloutParts(spec, cfg.seed, genome, None, cfg.genome_attempts)
 
@@ -248,6 +250,7 @@ def parse_rollout(cfg: DictConfig) -> RolloutParts:
     trained.signal.pulse_servos = list(plan.pulse_servos)
     trained.signal.pulse_level = plan.pulse_sign * cfg.pulse_level
     trained.signal.name = f"{plan.behaviour}-{servos}-servo"
+    trained.signal.lag = cfg.trained_lag  # 0: in phase (the dispatch makes the lag)
     trained.train.seed = cfg.seed
     recipe = replace(parse_recipe(trained), made_for=made_for(genotype, controller.tick))
     return RolloutParts(spec, cfg.seed, None, recipe, cfg.genome_attempts)

@@ -174,6 +174,12 @@ class RolloutConfig(PhysicsConfig):
     # servo 1 is the tail joint in this numbering and does not steer (behaviour/manoeuvres.py).
     pulse_level: float = 0.3
     pulse_servo: int = 3
+    # Ticks between consecutive servos of the wave the genome is trained on. 0 (ours): in
+    # phase, the dispatch makes the travelling wave. The thesis's reading of its turn (§5.3:
+    # "two out of phase CPG signals", dispensed 2 → 1 → 3 through the robot server's
+    # latency) trains out of phase and dispatches a tick apart
+    # (conf/experiment/turn_thesis_reading.yaml).
+    trained_lag: float = 0.0
 
 
 @dataclass

@@ -26,6 +26,7 @@ from selfrep_cli.analysis.figures import (
     plot_report_mse,
     plot_report_networks,
 )
+from selfrep_cli.analysis.judges import OURS
 from selfrep_cli.analysis.report import write_report, write_results
 from selfrep_cli.errors import UserError
 from selfrep_cli.jobs.run import discard_unstarted_run, start_run
@@ -126,11 +127,11 @@ def _figures(out: Path, tables: dict[str, pd.DataFrame]) -> list[str]:
 
     if not (curves := table("mse_curves")).empty:
         made.append(plot_report_mse(curves, figures / "fig5_1_mse.png").name)
-    moves = table("manoeuvre", modules=4, friction="lateral", given_genome=False)
+    moves = table("manoeuvre", modules=4, **OURS)  # ours: not the other readings' runs
     if not moves.empty:
         moves = moves[(moves.behaviour.isin(["forward", "backward"])) | (moves.pulse_servo == 3)]
         made.append(plot_report_manoeuvres(moves, figures / "fig5_4_manoeuvres.png").name)
-    length = table("manoeuvre", behaviour="forward", friction="lateral", given_genome=False)
+    length = table("manoeuvre", behaviour="forward", **OURS)
     stages = table("stage_rollouts", growth="compose")
     if not length.empty or not stages.empty:
         made.append(plot_report_length(length, stages, figures / "fig5_6_length.png").name)
