@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -245,3 +246,24 @@ def test_every_verdict_word_follows_from_its_rows():
     assert verdict == "partly" and "linear" in reason
     assert set(VERDICTS) == seen | {"thesis gives no number", "beyond the thesis", "in-sample",
                                     "not evaluated"}  # fmt: skip
+
+
+ABSOLUTE = re.compile(r"(?<![\w.~])/(?:work|home|tmp|root|usr|var|opt|mnt|Users)/")
+
+
+def test_no_report_or_doc_names_a_directory_of_the_machine(selfrep, tmp_path, monkeypatch):
+    """REPRODUCTION.md names its runs relative to itself (a reproduction keeps its runs
+    beside it), docs/results.md its report relative to the repository; and nothing the
+    repository ships names a path of the machine that wrote it."""
+    monkeypatch.chdir(tmp_path)
+    report = tmp_path / "runs" / "reproduction" / "r"
+    run = manoeuvre_log(report / "runs" / "fwd", "forward", dx=0.05, turn_deg=0.0, modules=3)
+    code, _, err = selfrep("evaluate", str(run), "--report", str(report), "results=results.md")
+    assert code == 0, err
+    written = (report / "REPRODUCTION.md").read_text() + (tmp_path / "results.md").read_text()
+    assert not ABSOLUTE.search(written), ABSOLUTE.search(written)
+    assert "`runs/fwd`" in written and "runs/reproduction/r/REPRODUCTION.md" in written
+    root = Path(__file__).resolve().parents[1]
+    shipped = [root / "README.md", *root.glob("docs/*.md"), *root.glob("bench/*.md")]
+    named = {p.name: m.group(0) for p in shipped if (m := ABSOLUTE.search(p.read_text()))}
+    assert not named, f"paths of a machine in shipped files: {named}"

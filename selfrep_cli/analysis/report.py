@@ -13,8 +13,24 @@ from selfrep_cli.analysis.verdicts import NUMBER_TOLERANCE
 from selfrep_cli.record.metadata import environment, git_revision
 
 
+def relative(path: str | Path, *bases: Path) -> str:
+    """`path` relative to the first of `bases` it lies in (the reproduction's directory, the
+    repository), so that a report names no directory of the machine that wrote it; a path in
+    none of them is named by its last two parts."""
+    target = Path(path).resolve()
+    for base in bases:
+        try:
+            return target.relative_to(base.resolve()).as_posix() or "."
+        except ValueError:
+            continue
+    return "…/" + "/".join(target.parts[-2:])
+
+
 def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> None:
+    """REPRODUCTION.md: every run named relative to the report's directory (where a
+    reproduction keeps its runs) or the repository."""
     counts = Counter(claims["verdict"])
+    bases = (path.parent, Path.cwd())
     lines = [
         "# Reproduction of Dutta (2007), *Reconfigurable Self-Replicating Robotics*",
         "",
@@ -31,7 +47,7 @@ def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFram
     ]
     lines += ["", "## Runs behind each claim", ""]
     for r in claims.itertuples():
-        runs = ", ".join(f"`{run}`" for run in r.runs) if r.runs else "none"
+        runs = ", ".join(f"`{relative(run, *bases)}`" for run in r.runs) if r.runs else "none"
         lines.append(f"- **{r.claim}** ({r.section}): {runs}")
     lines += ["", "## Tables", ""]
     for name, table in tables.items():
@@ -59,7 +75,7 @@ def write_results(path: Path, claims: pd.DataFrame, report: Path) -> None:
         "# Results (generated: do not edit)",
         "",
         f"Written by `selfrep evaluate` on {datetime.now(UTC):%Y-%m-%d %H:%M} UTC from "
-        f"`{report}`, revision {git_revision()}; "
+        f"`{relative(report, Path.cwd())}`, revision {git_revision()}; "
         + ", ".join(f"{k} {v}" for k, v in env.items())
         + ". `make reproduce-figures` rewrites it.",
         "",
