@@ -451,3 +451,21 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
 def test_bad_library_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
     code, _, err = selfrep("evolve", "--library", *args, "--out", str(tmp_path / "x"))
     assert code == 2 and message in err and "Traceback" not in err, err
+
+
+def test_evolved_genomes_are_also_scored_on_rollouts_they_were_not_evolved_on(serial_run: Path):
+    """Evolution keeps the best on one noise-free rollout; the summary and the log also
+    score both genomes with servo noise at other seeds, which evaluate's evolution claim
+    judges (in-sample beside)."""
+    import json
+
+    from selfrep_cli.analysis.evaluation import EXTRACTORS
+    from selfrep_cli.record import read_log
+
+    summary = json.loads((serial_run / "summary.json").read_text())
+    unseen = summary["out_of_sample"]
+    assert unseen["servo_noise_rad"] > 0 and len(unseen["seeds"]) >= 3
+    evolved = unseen["evolved"]["progress_per_100_iterations_m"]
+    assert evolved != summary["evolved"]["progress_per_100_iterations_m"]  # another rollout
+    rows = EXTRACTORS["evolve"]["evolve"](read_log(serial_run / "log.mcap"), serial_run)
+    assert rows[0]["unseen_evolved_progress_per_100_iterations_m"] == evolved

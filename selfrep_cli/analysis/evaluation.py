@@ -209,8 +209,24 @@ def evolve_rows(log: LogContents, run_dir: Path) -> list[Row]:
             "evolved_drift_share": abs(evolved["lateral_drift_m"])
             / max(evolved["displacement_m"], 1e-9),
             "evolved_free_run": r.evolved_free_run,
+            **_unseen(r.out_of_sample),
         }
     ]
+
+
+def _unseen(scored: dict[str, Any]) -> Row:
+    """Both genomes on rollouts they were not evolved on (empty for a run logged before)."""
+    if not scored:
+        return {}
+    start, evolved = scored["start"], scored["evolved"]
+    return {
+        "unseen_start_progress_per_100_iterations_m": start["progress_per_100_iterations_m"],
+        "unseen_evolved_progress_per_100_iterations_m": evolved["progress_per_100_iterations_m"],
+        "unseen_evolved_turn_per_100_iterations_deg": evolved[
+            "heading_change_per_100_iterations_deg"
+        ],
+        "unseen_evolved_com_travel_m": evolved["displacement_m"],
+    }
 
 
 def evolve_curve_rows(log: LogContents, run_dir: Path) -> list[Row]:

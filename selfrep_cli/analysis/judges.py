@@ -184,17 +184,24 @@ def evolution_improves(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     )
     better = float(np.mean([r > 1 for r in ratios]))
     _, share = judge_share(better, "go further after evolution than before")
-    reason = (
-        f"{share}, but scored on the rollout each genome was evolved on, keeping the best "
-        "from the trained start: more than the start is nearly given (no out-of-sample "
-        "rollout measured yet)"
+    ours = f"evolved / trained distance {spread(ratios, '×', 3)} in-sample"
+    unseen = "unseen_evolved_progress_per_100_iterations_m"
+    if unseen not in rows or rows[unseen].isna().all():
+        reason = (
+            f"{share}, but scored on the rollout each genome was evolved on, keeping the best "
+            "from the trained start: more than the start is nearly given (no out-of-sample "
+            "rollout in these runs)"
+        )
+        return Judgement(ours, IN_SAMPLE, reason, sorted(rows["run"]), ratios)
+    # The same on rollouts neither genome was evolved on (servo noise: evolution/goals.py).
+    unseen_ratios = (rows[unseen] / rows["unseen_start_progress_per_100_iterations_m"]).tolist()
+    verdict, reason = judge_share(
+        float(np.mean([r > 1 for r in unseen_ratios])),
+        "go further after evolution on rollouts they were not evolved on (servo noise)",
     )
+    ours += f"; {spread(unseen_ratios, '×', 3)} out-of-sample"
     return Judgement(
-        f"evolved / trained distance {spread(ratios, '×', 3)}",
-        IN_SAMPLE,
-        reason,
-        sorted(rows["run"]),
-        ratios,
+        ours, verdict, f"{reason}; in-sample: {share}", sorted(rows["run"]), unseen_ratios
     )
 
 

@@ -22,6 +22,7 @@ from selfrep_cli.body import BodyGenotype
 from selfrep_cli.body.kinematics import centre_of_mass, heading_of
 from selfrep_cli.brain import Brain, GenomeLibrary
 from selfrep_cli.world import FrictionModel, PhysicsSettings, World
+from selfrep_cli.world.faults import ServoNoise, fault_rng
 
 
 @dataclass(frozen=True)
@@ -37,6 +38,10 @@ class RolloutSpec:
     iterations: int
     feedback: Feedback = Feedback.commanded
     sample_every: int = 8  # physics steps between samples of the body (30 Hz at 1/240 s)
+    # A servo position error drawn every control tick (world/faults.py), from `noise_seed`:
+    # a rollout a genome was not evolved on (0: the servos hold their targets).
+    servo_noise_rad: float = 0.0
+    noise_seed: int = 0
 
     @property
     def steps(self) -> int:
@@ -109,6 +114,9 @@ def rollout_scene(spec: RolloutSpec, genome: Brain, world: World) -> Scene:
 
     def populate(scene: Scene, seed: int) -> None:
         scene.add(rollout_organism(spec, genome, scene.world))
+        if spec.servo_noise_rad:
+            rng = fault_rng(spec.noise_seed, 2)
+            scene.actuate = ServoNoise(spec.servo_noise_rad, spec.tick_steps, rng).apply
 
     return Scene(world, spec.tick_steps, populate=populate)
 

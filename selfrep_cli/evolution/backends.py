@@ -194,8 +194,11 @@ class RayPoolEvaluator:
         self._ray = ray
         self._started_here = not ray.is_initialized()
         if self._started_here:
+            # With no address (evolve.ray_address, or RAY_ADDRESS) a Ray of its own, even
+            # when another cluster runs on the machine: Ray would join that one unasked.
+            address = address or os.environ.get("RAY_ADDRESS")
             ray.init(
-                address=address,
+                address=address or "local",
                 include_dashboard=False,
                 log_to_driver=False,
                 configure_logging=False,

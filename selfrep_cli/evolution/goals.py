@@ -89,3 +89,31 @@ def goal(fitness: Fitness, start: dict[str, float], best: dict[str, float]) -> d
             and drift_share < reference.EVOLVED_WALK_DRIFT_SHARE
         ),
     }
+
+
+# Rollouts an evolved genome was not evolved on: the servos off their targets by this much
+# (σ, rad, drawn every control tick; world/faults.py), at these noise seeds.
+UNSEEN_SERVO_NOISE_RAD = 0.01
+UNSEEN_SEEDS = (1, 2, 3)
+
+
+def out_of_sample(spec: Any, start: Genome, evolved: Genome) -> dict[str, Any]:
+    """Both genomes on rollouts they were not evolved on (evolution scores, and keeps, the
+    best on one noise-free rollout, so beating the start there is nearly given): the median
+    of each metric over `UNSEEN_SEEDS` with servo noise."""
+    from dataclasses import replace
+    from statistics import median
+
+    from selfrep_cli.behaviour import rollout
+
+    scored: dict[str, Any] = {
+        "servo_noise_rad": UNSEEN_SERVO_NOISE_RAD,
+        "seeds": list(UNSEEN_SEEDS),
+    }
+    for name, genome in (("start", start), ("evolved", evolved)):
+        runs = [
+            rollout(replace(spec, servo_noise_rad=UNSEEN_SERVO_NOISE_RAD, noise_seed=seed), genome)
+            for seed in UNSEEN_SEEDS
+        ]
+        scored[name] = {k: median(r.metrics[k] for r in runs) for k in METRICS}
+    return scored

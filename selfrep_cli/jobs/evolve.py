@@ -32,7 +32,7 @@ from selfrep_cli.evolution.checkpoint import (
     resumed_state,
 )
 from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
-from selfrep_cli.evolution.goals import UNITS, evolved_genome, goal, metrics_row
+from selfrep_cli.evolution.goals import UNITS, evolved_genome, goal, metrics_row, out_of_sample
 from selfrep_cli.evolution.loop import evolve
 from selfrep_cli.evolution.settings import EvolveSettings, Start
 from selfrep_cli.evolution.strategy import CmaStrategy
@@ -131,6 +131,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         start_replay, start_s = _replay(parts, state.start, None)
         best_replay, best_s = _replay(parts, best, log)
         verdict, judged = free_run_verdict(best)
+        unseen = out_of_sample(parts.rollout.spec, state.start, best)
         log.json_channel("/evolve/result", EvolveResult)
         result = EvolveResult(
             parts.rollout.spec.plan.behaviour,
@@ -139,6 +140,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             parts.fitness.kind,
             state.generation,
             verdict["in_words"],
+            unseen,
         )
         log.log("/evolve/result", result, best_replay.simulated_s)
     # pandas and matplotlib only now: a bad option or an early error is reported at once
@@ -150,6 +152,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     table.to_csv(run_dir / "generations.csv", index=False)
     summary = _summary(parts, state, run_dir, start_replay, best_replay, verdict)
     summary["resumed"] = {"interrupted_log": interrupted_log} if parts.resume else None
+    summary["out_of_sample"] = unseen
     replays = {"starting": start_replay, "evolved": best_replay}
     evolve_figures(run_dir / "figures", table, summary, replays, best.signal, judged)
     spec, evolution_s = parts.rollout.spec, state.wall_s["evolution_s"]

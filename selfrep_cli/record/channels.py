@@ -132,6 +132,8 @@ class EvolveResult:
     fitness_kind: str | None = None
     generations: int | None = None
     evolved_free_run: str | None = None
+    # Both genomes on rollouts they were not evolved on (servo noise, other seeds): medians.
+    out_of_sample: dict[str, Any] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
