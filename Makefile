@@ -54,11 +54,11 @@ lock:
 # Everything, over both cores (what CI runs): a few minutes.
 test: setup setup-ray
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/pytest -n 2
+	$(VENV)/bin/pytest -n 2 --dist loadgroup
 
 # The everyday tier: no test over a few seconds, about a minute in all.
 test-fast: setup
-	$(VENV)/bin/pytest -n 2 -m "not slow"
+	$(VENV)/bin/pytest -n 2 --dist loadgroup -m "not slow"
 
 # The property-based suite at 100 examples a test (CI runs 12): tens of minutes.
 fuzz: setup

@@ -155,6 +155,7 @@ def test_a_local_pool_gives_the_serial_result(selfrep, serial_run: Path, tmp_pat
     assert summary(out)["evolved"]["fitness"] == summary(serial_run)["evolved"]["fitness"]
 
 
+@pytest.mark.xdist_group("ray")  # one worker runs every Ray test: `ray stop` ends them all
 def test_ray_gives_the_local_result(selfrep, serial_run: Path, tmp_path):
     pytest.importorskip("ray", reason="make test installs the [ray] extra")
     out = tmp_path / "ray"

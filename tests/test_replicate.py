@@ -733,6 +733,7 @@ def test_what_no_sensor_can_see_leaves_every_percept_as_it_was():
     assert [p for _, p in plain] == [p for _, p in other]
 
 
+@pytest.mark.xdist_group("ray")  # one worker runs every Ray test: `ray stop` ends them all
 def test_a_sweep_of_colonies_runs_on_a_local_ray_cluster(selfrep, genomes, tmp_path):
     """Two small colonies swept with the official Hydra Ray launcher, on a Ray cluster of
     its own (`ray start`, as a second machine would join it; `hydra/launcher=ray_cluster`):
