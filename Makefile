@@ -5,7 +5,7 @@ PIP    := $(VENV)/bin/pip
 STAMP  := $(VENV)/.installed
 RAY    := $(VENV)/.installed-ray
 
-.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures lock clean
+.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures reproduce-quick lock clean
 
 # Elsewhere than this machine, point pip at a CPU-only index for torch, e.g.
 #   make setup TORCH_INDEX=https://download.pytorch.org/whl/cpu
@@ -77,7 +77,14 @@ bench: setup
 # REPRODUCTION.md, figures/, tables/, and the runs themselves under runs/.
 REPRO    := runs/reproduction/$(shell date +%Y-%m-%d_%H-%M-%S)
 SELFREP  := $(VENV)/bin/selfrep
+# Where each sweep's runs go: joblib on this machine's cores, or LAUNCHER=ray: the official
+# Hydra Ray launcher on the cluster RAY_ADDRESS names (or a local Ray; make setup-ray).
+LAUNCHER ?= joblib
+ifeq ($(LAUNCHER),ray)
+PARALLEL := hydra/launcher=ray_cluster
+else
 PARALLEL := hydra/launcher=joblib hydra.launcher.n_jobs=2
+endif
 
 reproduce-figures: setup
 	mkdir -p $(REPRO)/runs
@@ -99,10 +106,32 @@ reproduce-figures: setup
 	-$(SELFREP) replicate -m experiment=replication $(PARALLEL) --out $(REPRO)/runs/replicate
 	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library brain.growth=retrain $(PARALLEL) --out $(REPRO)/runs/replicate-evolved
 	-$(SELFREP) replicate -m experiment=replication generations=2 $(PARALLEL) --out $(REPRO)/runs/replicate-generations
-	-$(SELFREP) replicate -m experiment=colony --genomes $(REPRO)/runs/library/library $(PARALLEL) --out $(REPRO)/runs/colony
+	-$(SELFREP) replicate -m experiment=colony seed=0,1,2,3,4 --genomes $(REPRO)/runs/library/library $(PARALLEL) --out $(REPRO)/runs/colony
 	-$(SELFREP) replicate --stages 4 genomes=null --out $(REPRO)/runs/replicate-retrain
 	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) results=docs/results.md
 	@echo "reproduction report: $(REPRO)/REPRODUCTION.md (and docs/results.md)"
+
+# A first look: every claim of the report from one seed each (the colony at three
+# generations, seed 0; the shipped replication library instead of one evolved here; the
+# networks compared at one seed), the same REPRODUCTION.md with a header that says so and
+# which claims it cannot judge over seeds.
+ONE := seed=0
+reproduce-quick: setup
+	mkdir -p $(REPRO)/runs
+	$(SELFREP) train-cpg -m experiment=fig5_1_travelling train.seed=0 --out $(REPRO)/runs/train-cpg-travelling
+	$(SELFREP) train-cpg -m experiment=fig5_2_mixture train.seed=0 --out $(REPRO)/runs/train-cpg-mixture
+	$(SELFREP) manoeuvre -m experiment=fig5_4_manoeuvres $(ONE) $(PARALLEL) --out $(REPRO)/runs/manoeuvres
+	$(SELFREP) manoeuvre -m experiment=fig5_6_length $(ONE) $(PARALLEL) --out $(REPRO)/runs/length
+	$(SELFREP) manoeuvre -m experiment=fig5_6_length_fixed_step $(ONE) $(PARALLEL) --out $(REPRO)/runs/length-fixed-step
+	$(SELFREP) manoeuvre -m experiment=turn_thesis_reading $(ONE) $(PARALLEL) --out $(REPRO)/runs/turn-thesis-reading
+	$(SELFREP) compare-lrn-mlp experiment=fig5_3_networks compare.seeds=1 --out $(REPRO)/runs/compare
+	$(SELFREP) train-vision -m experiment=fig3_4_vision $(ONE) --out $(REPRO)/runs/vision
+	$(SELFREP) evolve -m experiment=evolution behaviour=forward,clockwise,anticlockwise $(ONE) --out $(REPRO)/runs/evolve
+	-$(SELFREP) replicate -m experiment=replication $(ONE) $(PARALLEL) --out $(REPRO)/runs/replicate
+	-$(SELFREP) replicate -m experiment=replication generations=2 $(ONE) $(PARALLEL) --out $(REPRO)/runs/replicate-generations
+	-$(SELFREP) replicate -m experiment=colony $(ONE) $(PARALLEL) --out $(REPRO)/runs/colony
+	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) quick=true
+	@echo "quick reproduction report: $(REPRO)/REPRODUCTION.md (docs/results.md is left as it is)"
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache

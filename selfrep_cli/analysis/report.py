@@ -26,14 +26,17 @@ def relative(path: str | Path, *bases: Path) -> str:
     return "…/" + "/".join(target.parts[-2:])
 
 
-def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame]) -> None:
+def write_report(
+    path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame], quick: bool = False
+) -> None:
     """REPRODUCTION.md: every run named relative to the report's directory (where a
-    reproduction keeps its runs) or the repository."""
+    reproduction keeps its runs) or the repository; the quick form says so first."""
     counts = Counter(claims["verdict"])
     bases = (path.parent, Path.cwd())
     lines = [
         "# Reproduction of Dutta (2007), *Reconfigurable Self-Replicating Robotics*",
         "",
+        *(_quick_header(claims) if quick else []),
         "Every number below was recomputed by `selfrep evaluate` from the runs' logs",
         "(`log.mcap`), not copied from their summaries or from the thesis. Each claim lists the",
         "runs it came from; `tables/` holds the numbers per run.",
@@ -53,6 +56,20 @@ def write_report(path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFram
     for name, table in tables.items():
         lines.append(f"- `tables/{name}.csv`: {len(table)} rows")
     path.write_text("\n".join(lines) + "\n")
+
+
+def _quick_header(claims: pd.DataFrame) -> list[str]:
+    """What the quick form (`make reproduce-quick`) cannot judge: a claim from one run has
+    no spread, and a share of one run is 0 % or 100 %."""
+    single = [r.claim for r in claims.itertuples() if len(r.runs) == 1]
+    return [
+        "**The quick form** (`make reproduce-quick`): one seed each, the colony at three",
+        "generations at seed 0, the shipped replication library. These claims rest on a single",
+        "run and cannot be judged over seeds here: "
+        + (", ".join(f"`{c}`" for c in single) or "none")
+        + ". `make reproduce-figures` judges every claim over its seeds.",
+        "",
+    ]
 
 
 def _claims_table(claims: pd.DataFrame) -> list[str]:

@@ -317,6 +317,8 @@ class EvaluateConfig:
     runs: list[str] = field(default_factory=list)
     # Also write the verdicts here (make reproduce-figures: docs/results.md); null: not.
     results: str | None = None
+    # The quick form (make reproduce-quick): one seed each, said in the report's header.
+    quick: bool = False
 
 
 # conf/<config>.yaml → the schema its defaults list names.

@@ -170,7 +170,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         table.to_csv(out / "tables" / f"{name}.csv", index=False)
     claims = judge_claims(tables)
     claims.to_csv(out / "tables" / "claims.csv", index=False)
-    write_report(out / "REPRODUCTION.md", claims, tables)
+    write_report(out / "REPRODUCTION.md", claims, tables, quick=cfg.quick)
     if cfg.results:  # the repository's copy (docs/results.md), from this report
         write_results(Path(cfg.results), claims, out / "REPRODUCTION.md")
     figures = _figures(out, tables)
