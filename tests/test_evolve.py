@@ -470,3 +470,17 @@ def test_evolved_genomes_are_also_scored_on_rollouts_they_were_not_evolved_on(se
     assert evolved != summary["evolved"]["progress_per_100_iterations_m"]  # another rollout
     rows = EXTRACTORS["evolve"]["evolve"](read_log(serial_run / "log.mcap"), serial_run)
     assert rows[0]["unseen_evolved_progress_per_100_iterations_m"] == evolved
+
+
+def test_a_checkpoint_stays_the_same_size_as_the_run_goes_on(serial_run: Path):
+    """Each generation's record is appended to history.jsonl; the checkpoint holds the
+    state and the count of records, so it does not grow with the history."""
+    import json
+
+    import numpy as np
+
+    with np.load(serial_run / "checkpoint.npz", allow_pickle=False) as saved:
+        meta = json.loads(str(saved["meta"]))
+    lines = (serial_run / "history.jsonl").read_text().splitlines()
+    assert "history" not in meta and meta["history_records"] == len(lines) > 1
+    assert [json.loads(line)["generation"] for line in lines] == list(range(1, len(lines) + 1))

@@ -3,9 +3,13 @@
 Written after every generation to a temporary file and then renamed over the old one
 (an atomic replace on POSIX), so a `kill -9` at any moment leaves either the previous
 generation's checkpoint or this one's, never half a file: a resumed run loses at most the
-generation that was running. It is data, not a pickle: one `.npz` of arrays with the rest as
-JSON inside it, and the CMA-ES rebuilt from its settings with its state laid back on
-(evolution/state_data.py), so resuming a run directory from anyone runs no code from it.
+generation that was running. The generations' records are not in it: each is appended to
+`history.jsonl` (and synced) before the checkpoint that counts it, so a checkpoint's size and
+its writing time stay flat however long the run; a record appended after the last
+checkpoint (a kill between the two) is dropped on resume. It is data, not a pickle: one
+`.npz` of arrays with the rest as JSON inside it, and the CMA-ES rebuilt from its settings
+with its state laid back on (evolution/state_data.py), so resuming a run directory from
+anyone runs no code from it.
 """
 
 from __future__ import annotations
@@ -28,8 +32,9 @@ from selfrep_cli.evolution.settings import StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
 FORMAT = "selfrep-evolve-checkpoint"
-VERSION = 2
+VERSION = 3
 FILE_NAME = "checkpoint.npz"
+HISTORY_NAME = "history.jsonl"
 
 
 @dataclass
@@ -58,6 +63,8 @@ class EvolutionState:
     earlier_generations: int = 0  # done by the strategies before this one
     # The best of each phase, each under its own fitness (the last is `best`).
     phase_best: list[dict[str, Any]] = field(default_factory=list)
+    # How many of `history` are in history.jsonl (this process's count; None: not read yet).
+    history_written: int | None = None
 
     @property
     def generation(self) -> int:
@@ -73,7 +80,30 @@ def _best_from(doc: dict[str, Any], key: str, arrays: dict[str, np.ndarray]) -> 
     return Best(arrays[key], float(doc["fitness"]), dict(doc["metrics"]), int(doc["generation"]))
 
 
+def _append_history(state: EvolutionState, run_dir: Path) -> None:
+    """The records not yet in `history.jsonl`, appended and synced (one line each); the
+    file is read once per process (a resumed run's stale tail is cut then)."""
+    path = run_dir / HISTORY_NAME
+    if state.history_written is None:
+        kept = _history_lines(path)[: len(state.history)]
+        path.write_text("".join(line + "\n" for line in kept))
+        state.history_written = len(kept)
+    with open(path, "a") as f:
+        for record in state.history[state.history_written :]:
+            f.write(json.dumps(record) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+    state.history_written = len(state.history)
+
+
+def _history_lines(path: Path) -> list[str]:
+    if not path.is_file():
+        return []
+    return [line for line in path.read_text().splitlines() if line.strip()]
+
+
 def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
+    _append_history(state, run_dir)
     arrays: dict[str, np.ndarray] = {"strategy_x0": state.strategy.x0}
     meta = {
         "format": FORMAT,
@@ -83,7 +113,7 @@ def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
         "start_attempts": state.start_attempts,
         "start_evaluation": _best(state.start_evaluation, "start_weights", arrays),
         "best": _best(state.best, "best_weights", arrays),
-        "history": state.history,
+        "history_records": len(state.history),  # in history.jsonl
         "evaluations": state.evaluations,
         "wall_s": state.wall_s,
         "phase": state.phase,
@@ -125,6 +155,11 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
         strategy = CmaStrategy.rebuilt(
             arrays[s["x0"]], settings, int(s["seed"]), s["state"], arrays
         )
+        # After the strategy, so a forged state is refused before any other file is read.
+        lines = _history_lines(run_dir / HISTORY_NAME)
+        if len(lines) < meta["history_records"]:
+            raise ValueError(f"{HISTORY_NAME} holds fewer generations than the checkpoint")
+        history = [json.loads(line) for line in lines[: meta["history_records"]]]
         return EvolutionState(
             meta["config_yaml"],
             start,
@@ -132,7 +167,7 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
             _best_from(meta["start_evaluation"], "start_weights", arrays),
             strategy,
             _best_from(meta["best"], "best_weights", arrays),
-            meta["history"],
+            history,
             int(meta["evaluations"]),
             dict(meta["wall_s"]),
             int(meta["phase"]),

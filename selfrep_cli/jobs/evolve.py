@@ -241,6 +241,7 @@ def _summary(
             "genome": "genome.json",
             "start_genome": "start_genome.json",
             "checkpoint": "checkpoint.npz",
+            "history": "history.jsonl",
             "generations": "generations.csv",
             "log": "log.mcap",
             "figures": ["figures/fitness.png", "figures/paths.png", "figures/freerun.png"],

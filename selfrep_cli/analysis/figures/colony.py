@@ -93,7 +93,9 @@ def plot_stage_distance(
     ax.set_xticks(sorted(table["stage"].unique()))
     ax.set_xlabel("stage (modules − 2)")
     ax.set_ylabel("forward distance per 100 iterations (m)")
-    ax.set_yscale("log")
+    # Symmetric log: the stages span decades, and a stage that went backwards (a negative
+    # distance) must still show rather than drop off a plain log axis.
+    ax.set_yscale("symlog", linthresh=1e-3)
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
