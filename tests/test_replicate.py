@@ -758,6 +758,12 @@ def test_a_sweep_of_colonies_runs_on_a_local_ray_cluster(selfrep, genomes, tmp_p
             f"hydra.launcher.ray.init.address=127.0.0.1:{port}", "--out", str(tmp_path / "ray"),
         )  # fmt: skip
     finally:
+        # The launcher made this test process a Ray driver; a driver whose cluster is gone
+        # exits the whole process a minute later (Ray's GCS reconnect timeout), which took
+        # the test worker, and whatever test it was running, with it. Disconnect first.
+        import ray as ray_api
+
+        ray_api.shutdown()
         subprocess.run([str(ray), "stop", "--force"], capture_output=True, env=env, timeout=120)
     assert code == 0, err
     swept = [summary(tmp_path / "ray" / str(seed)) for seed in (0, 1)]
