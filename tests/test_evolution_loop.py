@@ -1,12 +1,14 @@
 """The evolution loop on a made-up fitness: where every exploring step breaks the start
-(scores below it), refining searches around the start with a smaller step; where exploring
-finds better, refining keeps its own step."""
+(scores below it), the next exploring run takes a smaller step (and, in the older form,
+refining does); where exploring finds better, every run keeps its own step."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
+import pytest
 
 from selfrep_cli.evolution.backends import Evaluation
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState
@@ -67,19 +69,44 @@ SETTINGS = EvolveSettings(
 )
 
 
-def test_a_start_that_every_exploring_step_breaks_is_refined_with_a_smaller_step():
+def test_a_stalled_exploring_run_is_followed_by_one_with_a_smaller_step():
     # Six weights at σ 0.1: a candidate lies about 0.25 from the start, past the edge;
-    # at σ 0.01, about 0.025, within it.
+    # at σ 0.02 (the stall factor 0.2), about 0.05, within it often enough.
     state = _evolve(0.05, SETTINGS)
+    first, second = state.runs[0], state.runs[1]
+    assert first["sigma0"] == SETTINGS.sigma0 and second["why"] == "after a stall"
+    assert second["sigma0"] == pytest.approx(SETTINGS.sigma0 * SETTINGS.stall_sigma_factor)
+    assert second["first_generation"] == SETTINGS.restart_every + 1
+    assert 0 < state.phase_best[0]["generation"] <= SETTINGS.generations, "exploring beat it"
+    assert state.best_run >= 1, "a run after the stall found the best"
+    assert [r["phase"] for r in state.runs] == ["explore"] * SETTINGS.restarts + ["refine"]
+
+
+def test_a_stall_starts_the_next_run_before_its_turn():
+    settings = replace(SETTINGS, generations=12, restarts=2, stall_generations=3)
+    state = _evolve(0.05, settings)
+    assert settings.restart_every == 6
+    assert state.runs[1]["first_generation"] == 4, "three generations without a gain"
+    assert state.runs[1]["why"] == "after a stall"
+
+
+def test_without_the_stall_rule_refining_searches_the_start_with_a_smaller_step():
+    old = replace(SETTINGS, stall_generations=0, stall_sigma_factor=1.0)
+    state = _evolve(0.05, old)
     sigmas = [r["sigma"] for r in state.history]
-    exploring, refining = sigmas[: SETTINGS.generations], sigmas[SETTINGS.generations :]
+    exploring, refining = sigmas[: old.generations], sigmas[old.generations :]
     assert all(r["best_so_far"] == state.start_evaluation.fitness for r in state.history[:6])
     assert min(exploring) > 0.05, "exploring keeps its step"
-    assert max(refining) < 0.2 * SETTINGS.refine_sigma0
-    assert state.best.generation > SETTINGS.generations, "the smaller step beat the start"
+    assert max(refining) < 0.2 * old.refine_sigma0
+    assert state.best.generation > old.generations, "the smaller step beat the start"
+    assert state.best_run == len(state.runs) - 1 and state.runs[-1]["why"] == "refine the start"
 
 
-def test_a_start_that_exploring_improves_is_refined_at_the_refining_step():
+def test_a_start_that_exploring_improves_keeps_every_step():
     state = _evolve(10.0, SETTINGS)  # no edge within reach: exploring improves
     refining = [r["sigma"] for r in state.history[SETTINGS.generations :]]
     assert min(refining) > 0.5 * SETTINGS.refine_sigma0
+    explore = [r for r in state.runs if r["phase"] == "explore"]
+    assert {r["sigma0"] for r in explore} == {SETTINGS.sigma0}
+    assert [r["why"] for r in explore] == ["first", "scheduled", "scheduled"]
+    assert [r["first_generation"] for r in explore] == [1, 3, 5]

@@ -32,7 +32,7 @@ from selfrep_cli.evolution.settings import StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
 FORMAT = "selfrep-evolve-checkpoint"
-VERSION = 3
+VERSION = 4  # 4: the runs (restarts) and which found the best
 FILE_NAME = "checkpoint.npz"
 HISTORY_NAME = "history.jsonl"
 
@@ -63,6 +63,9 @@ class EvolutionState:
     earlier_generations: int = 0  # done by the strategies before this one
     # The best of each phase, each under its own fitness (the last is `best`).
     phase_best: list[dict[str, Any]] = field(default_factory=list)
+    # Each CMA-ES run (loop.run_record) and the index of the one that found `best`.
+    runs: list[dict[str, Any]] = field(default_factory=list)
+    best_run: int = 0
     # How many of `history` are in history.jsonl (this process's count; None: not read yet).
     history_written: int | None = None
 
@@ -119,6 +122,8 @@ def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
         "phase": state.phase,
         "earlier_generations": state.earlier_generations,
         "phase_best": state.phase_best,
+        "runs": state.runs,
+        "best_run": state.best_run,
         "strategy": {
             "population": state.strategy.settings.population,
             "sigma0": state.strategy.settings.sigma0,
@@ -173,6 +178,8 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
             int(meta["phase"]),
             int(meta["earlier_generations"]),
             list(meta["phase_best"]),
+            list(meta["runs"]),
+            int(meta["best_run"]),
         )
     except (OSError, EOFError, ValueError, KeyError, TypeError, AttributeError) as exc:
         raise UserError(f"checkpoint {path} is unreadable: {exc}") from None

@@ -14,7 +14,7 @@ import numpy as np
 
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
-from selfrep_cli.evolution.settings import EvolveSettings
+from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.terminal import progress_bar
 
@@ -62,6 +62,7 @@ def run_generations(
         state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
         state.best = state.start_evaluation
         state.evaluations += 1
+        state.runs = [run_record(state, "first")]
         after_each(None)
     while state.generation < settings.total_generations:
         if state.phase == 0 and state.generation >= settings.generations:
@@ -78,6 +79,7 @@ def run_generations(
         for x, e in zip(candidates, evaluations, strict=True):
             if math.isfinite(e.fitness) and not e.fitness <= state.best.fitness:
                 state.best = Best(x, e.fitness, e.metrics, state.generation)
+                state.best_run = len(state.runs) - 1
         record = generation_record(
             state.generation,
             evaluations,
@@ -91,24 +93,50 @@ def run_generations(
 
 
 def _restart_due(state: EvolutionState, settings: EvolveSettings) -> bool:
-    """A new exploring strategy is due at each `restart_every` generations, but the last."""
-    done = state.generation
-    return (
-        done > 0
-        and done % settings.restart_every == 0
-        and done // settings.restart_every < settings.restarts
-        and state.strategy.generation > 0
-    )
+    """A new exploring run is due when the present one has run its share of the exploring
+    generations, or has stalled at the start, and runs are left (the last takes what is
+    left over)."""
+    ran = state.strategy.generation
+    if ran == 0 or len(state.runs) >= settings.restarts:
+        return False
+    stalled = settings.stall_generations and ran >= settings.stall_generations and _stalled(state)
+    return ran >= settings.restart_every or bool(stalled)
+
+
+def _stalled(state: EvolutionState) -> bool:
+    """No candidate of any run so far has beaten the start."""
+    return state.best.generation == 0
 
 
 RESTART_SEED_STEP = 7919  # a prime: restarts of nearby seeds draw apart
 
 
 def _restart(state: EvolutionState, settings: EvolveSettings) -> None:
-    """Explore again from the starting genome, with a seed of its own; the best is kept."""
+    """Explore again from the starting genome, with a seed of its own (the best is kept):
+    after a run that never beat the start, with a smaller step (and, if asked, a larger
+    population) than that run's; otherwise at the settings' own."""
     state.earlier_generations = state.generation
     seed = state.strategy.seed + RESTART_SEED_STEP
-    state.strategy = CmaStrategy(state.start.flat_weights(), settings, seed)
+    stalled, last = _stalled(state), state.strategy.settings
+    strategy = StrategySettings(settings.population, settings.sigma0, settings.generations)
+    if stalled:
+        population = round(last.population * settings.stall_population_factor)
+        sigma0 = last.sigma0 * settings.stall_sigma_factor
+        strategy = StrategySettings(population, sigma0, settings.generations)
+    state.strategy = CmaStrategy(state.start.flat_weights(), strategy, seed)
+    state.runs.append(run_record(state, "after a stall" if stalled else "scheduled"))
+
+
+def run_record(state: EvolutionState, why: str) -> dict[str, Any]:
+    """What a CMA-ES run of the evolution started from, for the summary."""
+    return {
+        "phase": "refine" if state.phase else "explore",
+        "first_generation": state.generation + 1,
+        "sigma0": state.strategy.settings.sigma0,
+        "population": state.strategy.settings.population,
+        "seed": state.strategy.seed,
+        "why": why,
+    }
 
 
 def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
@@ -123,6 +151,7 @@ def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: Evolv
     seed = state.strategy.seed + 1
     state.strategy = CmaStrategy(state.best.weights, settings.refine(stuck), seed)
     state.phase = 1
+    state.runs.append(run_record(state, "refine the start" if stuck else "refine the best"))
 
 
 def evolve(

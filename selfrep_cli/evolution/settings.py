@@ -42,6 +42,18 @@ class EvolveSettings(StrategySettings):
     # The exploring generations are split between this many CMA-ES runs, each from the
     # starting genome with a seed of its own: the best of them is refined.
     restarts: int = 3
+    # An exploring run none of whose candidates has beaten the start after this many
+    # generations has stalled at its start: the next run begins at once (0: only on the
+    # schedule above). pycma's own stopping tests (tolfun, tolx, stagnation) judge
+    # convergence and none fires in a run this short, so this test is ours.
+    stall_generations: int = 3
+    # The run after a stalled one (by this test or on the schedule) takes its σ0 times
+    # `stall_sigma_factor` and its population times `stall_population_factor`: BIPOP's
+    # small-step regime by default (docs/evolution.md, "A start on a knife edge"); IPOP's
+    # larger population is `stall_population_factor=2`. A run after one that beat the
+    # start takes σ0 and the population again.
+    stall_sigma_factor: float = 0.2
+    stall_population_factor: float = 1.0
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
@@ -83,6 +95,21 @@ class EvolveSettings(StrategySettings):
             raise UserError(
                 f"evolve.restarts must be 1 to evolve.generations ({self.generations}), "
                 f"got {self.restarts}"
+            )
+        if not 0 <= self.stall_generations <= 100_000:
+            raise UserError(
+                f"evolve.stall_generations must be 0 to 100000, got {self.stall_generations}"
+            )
+        if not (math.isfinite(self.stall_sigma_factor) and 0 < self.stall_sigma_factor <= 1):
+            raise UserError(
+                f"evolve.stall_sigma_factor must be in (0, 1], got {self.stall_sigma_factor}"
+            )
+        if not (
+            math.isfinite(self.stall_population_factor) and 1 <= self.stall_population_factor <= 10
+        ):
+            raise UserError(
+                "evolve.stall_population_factor must be 1 to 10, "
+                f"got {self.stall_population_factor}"
             )
         if not (math.isfinite(self.stuck_shrink) and 0 < self.stuck_shrink <= 1):
             raise UserError(f"evolve.stuck_shrink must be in (0, 1], got {self.stuck_shrink}")

@@ -214,6 +214,10 @@ def _summary(
             "start": str(settings.start),
             "weights": int(state.start.flat_weights().size),
             "final_sigma": state.strategy.sigma,
+            # Every CMA-ES run (the first, each restart and why, the refining one) and
+            # the one whose candidate is the evolved genome (0: the first run).
+            "runs": state.runs,
+            "best_found_by_run": state.best_run,
         },
         "backend": {
             "name": str(settings.backend),
