@@ -5,7 +5,7 @@ PIP    := $(VENV)/bin/pip
 STAMP  := $(VENV)/.installed
 RAY    := $(VENV)/.installed-ray
 
-.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures reproduce-quick lock clean
+.PHONY: setup setup-ray test test-fast fuzz lint bench reproduce-figures reproduce-quick reproduction lock clean
 
 # Elsewhere than this machine, point pip at a CPU-only index for torch, e.g.
 #   make setup TORCH_INDEX=https://download.pytorch.org/whl/cpu
@@ -86,51 +86,79 @@ else
 PARALLEL := hydra/launcher=joblib hydra.launcher.n_jobs=2
 endif
 
+# Each job of a reproduction is a target of its own (its runs under $(REPRO)/runs/<job>/, a
+# stamp $(REPRO)/done/<job> when it has run), so `make -j` runs the jobs that do not
+# depend on each other at once and nothing waits for a job it does not need: only the
+# colonies that replicate with the freshly evolved library wait for it. JOBS=1 (the default)
+# runs one job at a time, its sweep over both cores; JOBS=2 or more lets a single-run job
+# fill a core a sweep leaves idle, and on a Ray cluster (LAUNCHER=ray) spreads more at once.
+JOBS ?= 1
+LIBRARY = $(REPRO)/runs/library/library
+FULL := train-cpg-travelling train-cpg-mixture manoeuvres length length-fixed-step \
+	turn-thesis-reading pulse-servo friction feedback compare vision evolve library \
+	replicate replicate-evolved replicate-generations colony replicate-retrain
+QUICK := train-cpg-travelling train-cpg-mixture manoeuvres length length-fixed-step \
+	turn-thesis-reading compare vision evolve replicate replicate-generations colony
+
+# The full form: every job at defaults over its seeds.
+FULL_train-cpg-travelling := train-cpg -m experiment=fig5_1_travelling $(PARALLEL)
+FULL_train-cpg-mixture := train-cpg -m experiment=fig5_2_mixture $(PARALLEL)
+FULL_manoeuvres := manoeuvre -m experiment=fig5_4_manoeuvres $(PARALLEL)
+FULL_length := manoeuvre -m experiment=fig5_6_length $(PARALLEL)
+FULL_length-fixed-step := manoeuvre -m experiment=fig5_6_length_fixed_step $(PARALLEL)
+FULL_turn-thesis-reading := manoeuvre -m experiment=turn_thesis_reading $(PARALLEL)
+FULL_pulse-servo := manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3 camera_rate_hz=0 $(PARALLEL)
+FULL_friction := manoeuvre -m world=lateral,anisotropic,isotropic camera_rate_hz=0 $(PARALLEL)
+FULL_feedback := manoeuvre -m controller.feedback=commanded,measured camera_rate_hz=0 $(PARALLEL)
+FULL_compare := compare-lrn-mlp experiment=fig5_3_networks
+FULL_vision := train-vision -m experiment=fig3_4_vision $(PARALLEL)
+FULL_evolve := evolve -m experiment=evolution
+FULL_library := evolve --library
+FULL_replicate := replicate -m experiment=replication $(PARALLEL)
+FULL_replicate-evolved := replicate -m experiment=replication --genomes $(LIBRARY) brain.growth=retrain $(PARALLEL)
+FULL_replicate-generations := replicate -m experiment=replication generations=2 $(PARALLEL)
+FULL_colony := replicate -m experiment=colony seed=0,1,2,3,4 --genomes $(LIBRARY) $(PARALLEL)
+FULL_replicate-retrain := replicate --stages 4 genomes=null
+
+# The quick form: one seed each (the colony at three generations, seed 0; the shipped
+# replication library instead of one evolved here; the networks compared at one seed).
+ONE := seed=0
+QUICK_train-cpg-travelling := train-cpg -m experiment=fig5_1_travelling train.seed=0
+QUICK_train-cpg-mixture := train-cpg -m experiment=fig5_2_mixture train.seed=0
+QUICK_manoeuvres := manoeuvre -m experiment=fig5_4_manoeuvres $(ONE) $(PARALLEL)
+QUICK_length := manoeuvre -m experiment=fig5_6_length $(ONE) $(PARALLEL)
+QUICK_length-fixed-step := manoeuvre -m experiment=fig5_6_length_fixed_step $(ONE) $(PARALLEL)
+QUICK_turn-thesis-reading := manoeuvre -m experiment=turn_thesis_reading $(ONE) $(PARALLEL)
+QUICK_compare := compare-lrn-mlp experiment=fig5_3_networks compare.seeds=1
+QUICK_vision := train-vision -m experiment=fig3_4_vision $(ONE)
+QUICK_evolve := evolve -m experiment=evolution behaviour=forward,clockwise,anticlockwise $(ONE)
+QUICK_replicate := replicate -m experiment=replication $(ONE) $(PARALLEL)
+QUICK_replicate-generations := replicate -m experiment=replication generations=2 $(ONE) $(PARALLEL)
+QUICK_colony := replicate -m experiment=colony $(ONE) $(PARALLEL)
+
+# A replication that runs out of time exits 1 with its report; it is a result, so its sweep
+# runs the other seeds, the reproduction goes on, and evaluate counts it.
+MAY_RUN_OUT := replicate replicate-evolved replicate-generations colony replicate-retrain
+
+$(REPRO)/done/%:
+	@mkdir -p $(REPRO)/runs $(REPRO)/done
+	$(SELFREP) $($(FORM)_$*) --out $(REPRO)/runs/$* $(if $(filter $*,$(MAY_RUN_OUT)),|| [ $$? -eq 1 ])
+	@touch $@
+
+$(REPRO)/done/replicate-evolved $(REPRO)/done/colony: $(if $(filter FULL,$(FORM)),$(REPRO)/done/library)
+
+# The jobs of a form (FORM=FULL or QUICK), then the report over their logs.
+reproduction: $(foreach job,$($(FORM)),$(REPRO)/done/$(job))
+	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) $(EVALUATE)
+
 reproduce-figures: setup
-	mkdir -p $(REPRO)/runs
-	$(SELFREP) train-cpg -m experiment=fig5_1_travelling $(PARALLEL) --out $(REPRO)/runs/train-cpg-travelling
-	$(SELFREP) train-cpg -m experiment=fig5_2_mixture $(PARALLEL) --out $(REPRO)/runs/train-cpg-mixture
-	$(SELFREP) manoeuvre -m experiment=fig5_4_manoeuvres $(PARALLEL) --out $(REPRO)/runs/manoeuvres
-	$(SELFREP) manoeuvre -m experiment=fig5_6_length $(PARALLEL) --out $(REPRO)/runs/length
-	$(SELFREP) manoeuvre -m experiment=fig5_6_length_fixed_step $(PARALLEL) --out $(REPRO)/runs/length-fixed-step
-	$(SELFREP) manoeuvre -m experiment=turn_thesis_reading $(PARALLEL) --out $(REPRO)/runs/turn-thesis-reading
-	$(SELFREP) manoeuvre -m behaviour=clockwise,anticlockwise pulse_servo=1,2,3 camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/pulse-servo
-	$(SELFREP) manoeuvre -m world=lateral,anisotropic,isotropic camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/friction
-	$(SELFREP) manoeuvre -m controller.feedback=commanded,measured camera_rate_hz=0 $(PARALLEL) --out $(REPRO)/runs/feedback
-	$(SELFREP) compare-lrn-mlp experiment=fig5_3_networks --out $(REPRO)/runs/compare
-	$(SELFREP) train-vision -m experiment=fig3_4_vision $(PARALLEL) --out $(REPRO)/runs/vision
-	$(SELFREP) evolve -m experiment=evolution --out $(REPRO)/runs/evolve
-	$(SELFREP) evolve --library --out $(REPRO)/runs/library
-	@# A replication that runs out of time exits 1 with its report; it is a result, so its
-	@# sweep runs the other seeds, the reproduction goes on, and evaluate counts it.
-	-$(SELFREP) replicate -m experiment=replication $(PARALLEL) --out $(REPRO)/runs/replicate
-	-$(SELFREP) replicate -m experiment=replication --genomes $(REPRO)/runs/library/library brain.growth=retrain $(PARALLEL) --out $(REPRO)/runs/replicate-evolved
-	-$(SELFREP) replicate -m experiment=replication generations=2 $(PARALLEL) --out $(REPRO)/runs/replicate-generations
-	-$(SELFREP) replicate -m experiment=colony seed=0,1,2,3,4 --genomes $(REPRO)/runs/library/library $(PARALLEL) --out $(REPRO)/runs/colony
-	-$(SELFREP) replicate --stages 4 genomes=null --out $(REPRO)/runs/replicate-retrain
-	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) results=docs/results.md
+	$(MAKE) --no-print-directory -j$(JOBS) reproduction FORM=FULL REPRO=$(REPRO) EVALUATE=results=docs/results.md
 	@echo "reproduction report: $(REPRO)/REPRODUCTION.md (and docs/results.md)"
 
-# A first look: every claim of the report from one seed each (the colony at three
-# generations, seed 0; the shipped replication library instead of one evolved here; the
-# networks compared at one seed), the same REPRODUCTION.md with a header that says so and
-# which claims it cannot judge over seeds.
-ONE := seed=0
+# A first look: every claim of the report from one seed each, the same REPRODUCTION.md with
+# a header that says so and which claims it cannot judge over seeds.
 reproduce-quick: setup
-	mkdir -p $(REPRO)/runs
-	$(SELFREP) train-cpg -m experiment=fig5_1_travelling train.seed=0 --out $(REPRO)/runs/train-cpg-travelling
-	$(SELFREP) train-cpg -m experiment=fig5_2_mixture train.seed=0 --out $(REPRO)/runs/train-cpg-mixture
-	$(SELFREP) manoeuvre -m experiment=fig5_4_manoeuvres $(ONE) $(PARALLEL) --out $(REPRO)/runs/manoeuvres
-	$(SELFREP) manoeuvre -m experiment=fig5_6_length $(ONE) $(PARALLEL) --out $(REPRO)/runs/length
-	$(SELFREP) manoeuvre -m experiment=fig5_6_length_fixed_step $(ONE) $(PARALLEL) --out $(REPRO)/runs/length-fixed-step
-	$(SELFREP) manoeuvre -m experiment=turn_thesis_reading $(ONE) $(PARALLEL) --out $(REPRO)/runs/turn-thesis-reading
-	$(SELFREP) compare-lrn-mlp experiment=fig5_3_networks compare.seeds=1 --out $(REPRO)/runs/compare
-	$(SELFREP) train-vision -m experiment=fig3_4_vision $(ONE) --out $(REPRO)/runs/vision
-	$(SELFREP) evolve -m experiment=evolution behaviour=forward,clockwise,anticlockwise $(ONE) --out $(REPRO)/runs/evolve
-	-$(SELFREP) replicate -m experiment=replication $(ONE) $(PARALLEL) --out $(REPRO)/runs/replicate
-	-$(SELFREP) replicate -m experiment=replication generations=2 $(ONE) $(PARALLEL) --out $(REPRO)/runs/replicate-generations
-	-$(SELFREP) replicate -m experiment=colony $(ONE) $(PARALLEL) --out $(REPRO)/runs/colony
-	$(SELFREP) evaluate $(REPRO)/runs --report $(REPRO) quick=true
+	$(MAKE) --no-print-directory -j$(JOBS) reproduction FORM=QUICK REPRO=$(REPRO) EVALUATE=quick=true
 	@echo "quick reproduction report: $(REPRO)/REPRODUCTION.md (docs/results.md is left as it is)"
 
 clean:
