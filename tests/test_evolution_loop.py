@@ -12,7 +12,7 @@ import pytest
 
 from selfrep_cli.evolution.backends import Evaluation
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState
-from selfrep_cli.evolution.loop import run_generations
+from selfrep_cli.evolution.loop import RESTART_SEED_STEP, run_generations
 from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
@@ -69,25 +69,38 @@ SETTINGS = EvolveSettings(
 )
 
 
-def test_a_stalled_exploring_run_is_followed_by_one_with_a_smaller_step():
+# Two shares of six generations: a stall (three generations without a gain) leaves three,
+# searched at a tenth of the step.
+SHARES = replace(SETTINGS, generations=12, restarts=2, stall_generations=3, stall_sigma_factor=0.1)
+
+
+def test_a_stalled_run_gives_the_rest_of_its_share_to_a_smaller_step():
     # Six weights at σ 0.1: a candidate lies about 0.25 from the start, past the edge;
-    # at σ 0.02 (the stall factor 0.2), about 0.05, within it often enough.
-    state = _evolve(0.05, SETTINGS)
-    first, second = state.runs[0], state.runs[1]
-    assert first["sigma0"] == SETTINGS.sigma0 and second["why"] == "after a stall"
-    assert second["sigma0"] == pytest.approx(SETTINGS.sigma0 * SETTINGS.stall_sigma_factor)
-    assert second["first_generation"] == SETTINGS.restart_every + 1
-    assert 0 < state.phase_best[0]["generation"] <= SETTINGS.generations, "exploring beat it"
-    assert state.best_run >= 1, "a run after the stall found the best"
-    assert [r["phase"] for r in state.runs] == ["explore"] * SETTINGS.restarts + ["refine"]
+    # at σ 0.01, about 0.025, within it.
+    state = _evolve(0.05, SHARES)
+    first, small, second = state.runs[:3]
+    assert first["sigma0"] == SHARES.sigma0 and first["why"] == "first"
+    assert small["why"] == "after a stall" and small["first_generation"] == 4
+    assert small["sigma0"] == pytest.approx(SHARES.sigma0 * SHARES.stall_sigma_factor)
+    assert second["why"] == "scheduled" and second["first_generation"] == 7
+    assert second["sigma0"] == SHARES.sigma0
+    assert 0 < state.phase_best[0]["generation"] <= SHARES.generations, "exploring beat it"
+    assert state.runs[state.best_run]["why"] == "after a stall", "the smaller step found it"
+    assert [r["phase"] for r in state.runs] == ["explore"] * 3 + ["refine"]
 
 
-def test_a_stall_starts_the_next_run_before_its_turn():
-    settings = replace(SETTINGS, generations=12, restarts=2, stall_generations=3)
-    state = _evolve(0.05, settings)
-    assert settings.restart_every == 6
-    assert state.runs[1]["first_generation"] == 4, "three generations without a gain"
-    assert state.runs[1]["why"] == "after a stall"
+def test_a_share_begins_as_it_would_without_the_stall_rule():
+    """The run that begins the second share draws the same candidates whether or not a
+    smaller step ran in the first: a seed whose gain a later share finds keeps it."""
+    with_rule = _evolve(0.05, SHARES)
+    without = _evolve(0.05, replace(SHARES, stall_generations=0))
+    assert [r["why"] for r in without.runs] == ["first", "scheduled", "refine the start"]
+    assert with_rule.runs[2]["seed"] == without.runs[1]["seed"]
+    second_share = slice(6, 12)
+    keys = ("best", "mean", "worst", "sigma")
+    assert [[r[k] for k in keys] for r in with_rule.history[second_share]] == [
+        [r[k] for k in keys] for r in without.history[second_share]
+    ]
 
 
 def test_without_the_stall_rule_refining_searches_the_start_with_a_smaller_step():
@@ -110,3 +123,5 @@ def test_a_start_that_exploring_improves_keeps_every_step():
     assert {r["sigma0"] for r in explore} == {SETTINGS.sigma0}
     assert [r["why"] for r in explore] == ["first", "scheduled", "scheduled"]
     assert [r["first_generation"] for r in explore] == [1, 3, 5]
+    seeds = [r["seed"] for r in explore]
+    assert seeds == [seeds[0] + k * RESTART_SEED_STEP for k in range(3)], "as before the rule"

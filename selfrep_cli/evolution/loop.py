@@ -68,8 +68,8 @@ def run_generations(
         if state.phase == 0 and state.generation >= settings.generations:
             _start_refining(state, evaluator, settings)
             after_each(None)
-        elif state.phase == 0 and _restart_due(state, settings):
-            _restart(state, settings)
+        elif state.phase == 0 and (why := _restart_due(state, settings)):
+            _restart(state, settings, why)
             after_each(None)
         began = time.perf_counter()
         candidates = state.strategy.ask()
@@ -92,15 +92,29 @@ def run_generations(
         after_each(record)
 
 
-def _restart_due(state: EvolutionState, settings: EvolveSettings) -> bool:
-    """A new exploring run is due when the present one has run its share of the exploring
-    generations, or has stalled at the start, and runs are left (the last takes what is
-    left over)."""
-    ran = state.strategy.generation
-    if ran == 0 or len(state.runs) >= settings.restarts:
-        return False
-    stalled = settings.stall_generations and ran >= settings.stall_generations and _stalled(state)
-    return ran >= settings.restart_every or bool(stalled)
+def _restart_due(state: EvolutionState, settings: EvolveSettings) -> str | None:
+    """Why a new exploring run starts now, or None. The exploring generations are split
+    into `restarts` shares (the last takes what is left over), each begun by a run at the
+    settings' own step; a run that has stalled at the start gives the rest of its share,
+    if at least `stall_generations` are left, to a run with a smaller step."""
+    ran, done = state.strategy.generation, state.generation
+    if ran == 0:
+        return None
+    share = done // settings.restart_every
+    if done % settings.restart_every == 0 and share < settings.restarts:
+        return "scheduled"
+    share_end = (
+        settings.generations
+        if share >= settings.restarts - 1
+        else (share + 1) * settings.restart_every
+    )
+    stalled = (
+        settings.stall_generations
+        and ran >= settings.stall_generations
+        and share_end - done >= settings.stall_generations
+        and _stalled(state)
+    )
+    return "after a stall" if stalled else None
 
 
 def _stalled(state: EvolutionState) -> bool:
@@ -111,20 +125,24 @@ def _stalled(state: EvolutionState) -> bool:
 RESTART_SEED_STEP = 7919  # a prime: restarts of nearby seeds draw apart
 
 
-def _restart(state: EvolutionState, settings: EvolveSettings) -> None:
-    """Explore again from the starting genome, with a seed of its own (the best is kept):
-    after a run that never beat the start, with a smaller step (and, if asked, a larger
-    population) than that run's; otherwise at the settings' own."""
-    state.earlier_generations = state.generation
-    seed = state.strategy.seed + RESTART_SEED_STEP
-    stalled, last = _stalled(state), state.strategy.settings
+def _restart(state: EvolutionState, settings: EvolveSettings, why: str) -> None:
+    """Explore again from the starting genome (the best is kept). A scheduled run draws
+    with its share's own seed at the settings' step, so it draws exactly what it would
+    without any stall before it; a run after a stall takes the stalled run's step times
+    `stall_sigma_factor` (and population times `stall_population_factor`)."""
+    done = state.generation
+    share = done // settings.restart_every
+    seed = state.runs[0]["seed"] + min(share, settings.restarts - 1) * RESTART_SEED_STEP
     strategy = StrategySettings(settings.population, settings.sigma0, settings.generations)
-    if stalled:
+    if why == "after a stall":
+        last = state.strategy.settings
         population = round(last.population * settings.stall_population_factor)
         sigma0 = last.sigma0 * settings.stall_sigma_factor
         strategy = StrategySettings(population, sigma0, settings.generations)
+        seed = state.strategy.seed + 1
+    state.earlier_generations = done
     state.strategy = CmaStrategy(state.start.flat_weights(), strategy, seed)
-    state.runs.append(run_record(state, "after a stall" if stalled else "scheduled"))
+    state.runs.append(run_record(state, why))
 
 
 def run_record(state: EvolutionState, why: str) -> dict[str, Any]:

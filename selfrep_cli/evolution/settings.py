@@ -43,15 +43,16 @@ class EvolveSettings(StrategySettings):
     # starting genome with a seed of its own: the best of them is refined.
     restarts: int = 3
     # An exploring run none of whose candidates has beaten the start after this many
-    # generations has stalled at its start: the next run begins at once (0: only on the
-    # schedule above). pycma's own stopping tests (tolfun, tolx, stagnation) judge
-    # convergence and none fires in a run this short, so this test is ours.
+    # generations has stalled at its start: the rest of its share of the generations goes
+    # to a run with a smaller step (0: never). The runs that begin each share keep their
+    # seeds and step, so a seed that never stalls evolves as it did without this rule.
+    # pycma's own stopping tests (tolfun, tolx, stagnation) judge convergence and none
+    # fires in a run this short, so this test is ours.
     stall_generations: int = 3
-    # The run after a stalled one (by this test or on the schedule) takes its σ0 times
-    # `stall_sigma_factor` and its population times `stall_population_factor`: BIPOP's
-    # small-step regime by default (docs/evolution.md, "A start on a knife edge"); IPOP's
-    # larger population is `stall_population_factor=2`. A run after one that beat the
-    # start takes σ0 and the population again.
+    # A run after a stalled one takes its σ0 times `stall_sigma_factor` and its population
+    # times `stall_population_factor`: BIPOP's small-step regime by default
+    # (docs/evolution.md, "A start on a knife edge"); IPOP's larger population is
+    # `stall_population_factor=2`.
     stall_sigma_factor: float = 0.2
     stall_population_factor: float = 1.0
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
