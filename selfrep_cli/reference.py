@@ -57,3 +57,6 @@ EVOLVED_TURN_DEG = 90.0  # ° per 100 iterations
 EVOLVED_TURN_TRAVEL_M = 0.05  # centre-of-mass travel per 100 iterations while turning
 EVOLVED_WALK_RATIO = 3.0  # × the starting genome's distance per 100 iterations
 EVOLVED_WALK_DRIFT_SHARE = 0.05  # drift as a share of the distance
+# The goal of `selfrep evolve --library`: a full look round (360°) on every stage body within
+# this many simulated seconds, turning on the spot (EVOLVED_TURN_TRAVEL_M).
+LIBRARY_SCAN_S = 60.0

@@ -91,6 +91,25 @@ def goal(fitness: Fitness, start: dict[str, float], best: dict[str, float]) -> d
     }
 
 
+def library_goal(stages: list[dict[str, Any]]) -> dict[str, Any]:
+    """`selfrep evolve --library`'s goal over its stage bodies (each `trained` and
+    `evolved`): a scan within `LIBRARY_SCAN_S` on the spot, and no walk shorter."""
+    scan, travel = reference.LIBRARY_SCAN_S, reference.EVOLVED_TURN_TRAVEL_M
+    return {
+        "goal": f"every stage body turns 360° in ≤ {scan:g} s simulated with its centre of "
+        f"mass moving < {travel * 100:g} cm per 100 iterations, and walks at least as far as "
+        "with the trained library",
+        "met": all(
+            s["evolved"]["scan_360_s"] is not None
+            and s["evolved"]["scan_360_s"] <= scan
+            and s["evolved"]["turn_com_travel_per_100_iterations_m"] < travel
+            and s["evolved"]["forward_per_100_iterations_m"]
+            >= s["trained"]["forward_per_100_iterations_m"]
+            for s in stages
+        ),
+    }
+
+
 # Rollouts an evolved genome was not evolved on: the servos off their targets by this much
 # (σ, rad, drawn every control tick; world/faults.py), at these noise seeds.
 UNSEEN_SERVO_NOISE_RAD = 0.01

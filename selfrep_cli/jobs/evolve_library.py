@@ -36,6 +36,7 @@ from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.checkpoint import fresh_state
 from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
+from selfrep_cli.evolution.goals import library_goal
 from selfrep_cli.evolution.library import SubnetTask, Trial, evolution_order
 from selfrep_cli.evolution.loop import evolve
 from selfrep_cli.evolution.settings import EvolveSettings
@@ -203,18 +204,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         {"modules": b["modules"], "trained": b, "evolved": a}
         for b, a in zip(before, after, strict=True)
     ]
-    goal = {
-        "goal": "every stage body turns 360° in ≤ 60 s simulated with its centre of mass moving "
-        "< 5 cm per 100 iterations, and walks at least as far as with the trained library",
-        "met": all(
-            s["evolved"]["scan_360_s"] is not None
-            and s["evolved"]["scan_360_s"] <= 60
-            and s["evolved"]["turn_com_travel_per_100_iterations_m"] < 0.05
-            and s["evolved"]["forward_per_100_iterations_m"]
-            >= s["trained"]["forward_per_100_iterations_m"]
-            for s in stages
-        ),
-    }
+    goal = library_goal(stages)
     summary = {
         "command": COMMAND,
         "library": str(folder),
