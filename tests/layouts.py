@@ -35,6 +35,9 @@ def check_format(layout: dict) -> None:
     assert sorted(panels) == sorted(layout["configById"]), "every panel placed, once"
     for panel in panels:
         assert panel.split("!")[0] in PANEL_TYPES, panel
+        config = layout["configById"][panel]
+        titles = {config.get(k) for k in ("foxglovePanelTitle", "lichtblickPanelTitle")}
+        assert len(titles) == 1, f"{panel}: a title both viewers show, or none"
         for series in layout["configById"][panel].get("paths", []):
             assert series.get("enabled") is True, f"{panel}: a series without enabled is skipped"
 

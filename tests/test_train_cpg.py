@@ -196,3 +196,9 @@ def test_a_launcher_from_a_missing_extra_names_the_extra(selfrep, tmp_path):
     )
     assert code == 2 and len(err.strip().splitlines()) == 1, err
     assert "needs the [cluster] extra: pip install -e '.[cluster]'" in err
+
+
+def test_the_shipped_layout_names_only_what_the_log_holds(tiny_run: Path):
+    from layouts import check_layout
+
+    check_layout("train-cpg", tiny_run / "log.mcap")

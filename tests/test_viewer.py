@@ -73,5 +73,10 @@ def test_the_layout_files_are_what_the_importer_takes(command):
     layout = json.loads((ROOT / "foxglove" / f"{command}.json").read_text())
     check_format(layout)
     assert "version" not in layout and "content" not in layout  # not foxglove-sdk's wrapper
+    if command == "train-cpg":  # no bodies: a training run logs no scene
+        assert not any(panel.startswith("3D!") for panel in layout["configById"])
+        return
     three_d = layout["configById"]["3D!scene"]
     assert three_d["topics"]["/scene"]["visible"] is True and three_d["followTf"] == "o1/module0"
+    # Near enough that a 10 cm module is seen (the viewer's own 20 m made it a speck).
+    assert three_d["cameraState"]["distance"] <= 2.0

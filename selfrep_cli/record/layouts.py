@@ -16,7 +16,15 @@ Variables panel to follow another):
 - `foxglove/manoeuvre.json`: the 3D scene following o1's head, o1's camera with the scene
   drawn over it, o1's joint angles against their targets, and the event log;
 - `foxglove/replicate.json`: the same, its camera's truth image beside the picture, its
-  heading, and the chosen organism's snapshots: their verdicts, and the latest in full.
+  heading, and the chosen organism's snapshots: their verdicts, and the latest in full;
+- `foxglove/train-cpg.json`: the training loss per epoch, and each servo's target wave
+  against the trained network's free run.
+
+Looked at once in Lichtblick's web app (built from its source, a replicate and a train-cpg
+log opened in headless Chromium): every channel showed, none was dropped. What that look
+changed: the 3D panel's camera starts 1.5 m from the chain (the viewer's 20 m made a
+4-module chain a speck) over a 1 m grid, and a panel's title goes under both viewers' keys
+(Lichtblick reads `lichtblickPanelTitle`, Foxglove `foxglovePanelTitle`).
 
 `python -m selfrep_cli.record.layouts` writes them; tests/test_layouts.py checks them against
 the importer's required keys and panel types, and every topic they name against a real log.
@@ -36,11 +44,16 @@ from selfrep_cli.record.scene import SCENE_TOPIC
 FIRST = "o1"
 SERVOS_SHOWN = 3  # a 4-module body's servos; a longer body's further servos can be added
 SNAPSHOTS = "/vision/snapshot"
+LOSS, TARGET, GENERATED = "/train/loss", "/cpg/target", "/cpg/generated"  # train-cpg's
 # What the importer requires of a layout file, and the panel types these layouts use.
 REQUIRED_KEYS = ("configById", "globalVariables", "userNodes", "playbackConfig", "layout")
 PANEL_TYPES = ("3D", "Image", "Plot", "RosOut", "RawMessages")
 
 Panels = dict[str, dict[str, Any]]
+
+
+def _title(text: str) -> dict[str, str]:
+    return {"foxglovePanelTitle": text, "lichtblickPanelTitle": text}
 
 
 def _series(value: str, label: str) -> dict[str, Any]:
@@ -52,6 +65,30 @@ def _scene(panels: Panels, name: str) -> str:
         "followTf": f"{name}/module0",
         "followMode": "follow-position",
         "topics": {SCENE_TOPIC: {"visible": True}},
+        # A module is 10 cm long: looked at from 1.5 m, half up, a chain fills the panel.
+        "cameraState": {
+            "distance": 1.5,
+            "perspective": True,
+            "phi": 55,
+            "thetaOffset": 45,
+            "fovy": 45,
+            "near": 0.01,
+            "far": 5000,
+            "target": [0, 0, 0],
+            "targetOffset": [0, 0, 0],
+            "targetOrientation": [0, 0, 0, 1],
+        },
+        "layers": {
+            "grid": {
+                "layerId": "foxglove.Grid",
+                "instanceId": "grid",
+                "label": "Grid (10 cm)",
+                "visible": True,
+                "frameLocked": True,
+                "size": 10,
+                "divisions": 100,
+            }
+        },
     }
     return "3D!scene"
 
@@ -73,7 +110,7 @@ def _camera(panels: Panels, name: str, truth: bool = False) -> str:
 def _joints(panels: Panels, name: str) -> str:
     topic = f"/organism/{name}/joints"
     panels["Plot!joints"] = {
-        "title": f"{name}'s joints (rad)",
+        **_title(f"{name}'s joints (rad)"),
         "paths": [
             _series(f"{topic}.{field}[{k}]", f"servo {k} {field}")
             for k in range(SERVOS_SHOWN)
@@ -117,12 +154,12 @@ def manoeuvre_layout() -> dict[str, Any]:
 def replicate_layout() -> dict[str, Any]:
     panels: Panels = {}
     panels["Plot!heading"] = {
-        "title": f"{FIRST}'s heading (rad)",
+        **_title(f"{FIRST}'s heading (rad)"),
         "paths": [_series(f"/organism/{FIRST}/pose.heading", "heading")],
     }
     chosen = f"{SNAPSHOTS}{{organism==$organism}}"  # the organism the variable names
     panels["Plot!verdicts"] = {
-        "title": "$organism's snapshots: module seen (1), in view (1), lamps read",
+        **_title("the chosen organism's snapshots: module seen (1), in view (1), lamps read"),
         "paths": [
             _series(f"{chosen}.seen", "seen"),
             _series(f"{chosen}.truth_in_view", "in view"),
@@ -138,7 +175,32 @@ def replicate_layout() -> dict[str, Any]:
     return _layout(panels, _split("row", _scene(panels, FIRST), right, 55))
 
 
-LAYOUTS = {"manoeuvre": manoeuvre_layout, "replicate": replicate_layout}
+def train_cpg_layout() -> dict[str, Any]:
+    panels: Panels = {}
+    panels["Plot!loss"] = {
+        **_title("training loss per epoch (scaled MSE)"),
+        "paths": [_series(f"{LOSS}.train_mse", "train"), _series(f"{LOSS}.val_mse", "validation")],
+        "showLegend": True,
+    }
+    panels["Plot!waves"] = {
+        **_title("target wave against the network's free run (rad)"),
+        "paths": [
+            _series(f"{topic}.angles[{k}]", f"servo {k} {label}")
+            for k in range(SERVOS_SHOWN - 1)  # the travelling wave's two servos
+            for topic, label in ((TARGET, "target"), (GENERATED, "generated"))
+        ],
+        "showLegend": True,
+    }
+    panels["RawMessages!loss"] = {"topicPath": LOSS, "diffEnabled": False}
+    right = _split("column", "Plot!waves", "RawMessages!loss", 70)
+    return _layout(panels, _split("row", "Plot!loss", right, 45))
+
+
+LAYOUTS = {
+    "manoeuvre": manoeuvre_layout,
+    "replicate": replicate_layout,
+    "train-cpg": train_cpg_layout,
+}
 
 
 def layout_json(command: str) -> str:
