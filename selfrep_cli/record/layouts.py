@@ -23,7 +23,8 @@ Variables panel to follow another):
 Looked at once in Lichtblick's web app (built from its source, a replicate and a train-cpg
 log opened in headless Chromium): every channel showed, none was dropped. What that look
 changed: the 3D panel's camera starts 1.5 m from the chain (the viewer's 20 m made a
-4-module chain a speck) over a 1 m grid, and a panel's title goes under both viewers' keys
+4-module chain a speck) over the world's floor grid, with frame labels small enough not to
+cover it, and a panel's title goes under both viewers' keys
 (Lichtblick reads `lichtblickPanelTitle`, Foxglove `foxglovePanelTitle`).
 
 `python -m selfrep_cli.record.layouts` writes them; tests/test_layouts.py checks them against
@@ -78,8 +79,11 @@ def _scene(panels: Panels, name: str) -> str:
             "targetOffset": [0, 0, 0],
             "targetOrientation": [0, 0, 0, 1],
         },
+        # Frame labels at a tenth of the viewer's 0.2 m, which from 1.5 m hid the scene.
+        "scene": {"transforms": {"labelSize": 0.02}},
         "layers": {
             "grid": {
+                "frameId": "world",  # the floor, not the followed module's frame
                 "layerId": "foxglove.Grid",
                 "instanceId": "grid",
                 "label": "Grid (10 cm)",
