@@ -44,11 +44,13 @@ class EvolveSettings(StrategySettings):
     restarts: int = 3
     # An exploring run none of whose candidates has beaten the start after this many
     # generations has stalled at its start: the rest of its share of the generations goes
-    # to a run with a smaller step (0: never). The runs that begin each share keep their
-    # seeds and step, so a seed that never stalls evolves as it did without this rule.
-    # pycma's own stopping tests (tolfun, tolx, stagnation) judge convergence and none
-    # fires in a run this short, so this test is ours.
-    stall_generations: int = 3
+    # to a run with a smaller step (0, the default: never). The runs that begin each share
+    # keep their seeds and step, so a seed that never stalls evolves as it did without this
+    # rule. pycma's own stopping tests (tolfun, tolx, stagnation) judge convergence and
+    # none fires in a run this short, so this test is ours. Off by default: at 3, over the
+    # walks at seeds 0-4 it met the same goals, further at 2 seeds and less far at 2 (a
+    # walk's first share often gains only after its third generation; docs/experiments.md).
+    stall_generations: int = 0
     # A run after a stalled one takes its σ0 times `stall_sigma_factor` and its population
     # times `stall_population_factor`: BIPOP's small-step regime by default
     # (docs/evolution.md, "A start on a knife edge"); IPOP's larger population is
