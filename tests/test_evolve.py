@@ -222,6 +222,8 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         (["evolve.backend=mpi"], "Invalid value 'mpi', expected one of [serial, local, ray]"),
         (["fitness.kind=speed"], "Invalid value 'speed', expected one of [auto, thesis"),
         (["fitness.kind=spin"], "scores turns"),
+        (["fitness.beta=0"], "fitness.kind=stride needs fitness.beta > 0"),  # found by fuzzing
+        (["behaviour=clockwise", "fitness.refine_beta=0"], "kind=pivot needs fitness.beta > 0"),
         (["evolve.start=random"], "Invalid value 'random', expected one of [trained, scratch]"),
         (["evolve.workers=0"], "evolve.workers must be 1 to 1024"),
         (["evolve.ray_address=127.0.0.1:1"], "it needs evolve.backend=ray"),

@@ -31,6 +31,8 @@ from enum import StrEnum
 
 from selfrep_cli.errors import UserError
 
+SCALED_BY_BETA = ("stride", "pivot")  # β is the drift or travel they tolerate
+
 
 class FitnessKind(StrEnum):
     """auto: signed for forward/backward, spin for the turns; thesis: eq. 4.1."""
@@ -103,6 +105,8 @@ class Fitness:
             raise UserError(f"fitness.alpha must be a positive number, got {alpha}")
         if not math.isfinite(beta) or beta < 0:
             raise UserError(f"fitness.beta must be ≥ 0, got {beta}")
+        if beta == 0 and kind in SCALED_BY_BETA:  # β is a length these kinds divide by
+            raise UserError(f"fitness.kind={kind} needs fitness.beta > 0 (a length), got 0")
         direction = -1.0 if behaviour in ("backward", "clockwise") else 1.0
         return cls(kind, alpha, beta, direction)
 
