@@ -248,6 +248,25 @@ def test_every_verdict_word_follows_from_its_rows():
                                     "not evaluated"}  # fmt: skip
 
 
+def test_a_claim_that_differs_names_the_cause_its_isolating_runs_measured():
+    """The stage-length ratio with and without the fixed-step runs that isolate the lag rule:
+    with them its reason says what they showed; without, the ratio alone."""
+    ours = {"friction": "lateral", "given_genome": False, "feedback": "commanded",
+            "trained_lag": 0.0, "behaviour": "forward"}  # fmt: skip
+
+    def walk(modules: int, metres: float, lag: str) -> dict:
+        return {**ours, "run": f"{modules}-{lag}", "modules": modules, "lag_periods": lag,
+                "displacement_per_100_iterations_m": metres}  # fmt: skip
+
+    lag_rule = [walk(4, 0.25, "1/N"), walk(6, 1.3, "1/N")]
+    verdict, reason = _verdict({"manoeuvre": lag_rule}, "length")
+    assert verdict == "not reproduced" and reason == "ours is 2.60× the thesis's"
+    fixed = [walk(4, 0.25, "0.33333333"), walk(6, 0.1, "0.33333333")]
+    verdict, reason = _verdict({"manoeuvre": lag_rule + fixed}, "length")
+    assert verdict == "not reproduced"
+    assert reason.startswith("ours is 2.60× the thesis's; at a fixed phase step the ratio is 0.40×")
+
+
 ABSOLUTE = re.compile(r"(?<![\w.~])/(?:work|home|tmp|root|usr|var|opt|mnt|Users)/")
 
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 import pandas as pd
 
 from selfrep_cli import reference
-from selfrep_cli.analysis import judges
-from selfrep_cli.analysis.verdicts import MISSING, Claim, Judgement, number_claim
+from selfrep_cli.analysis import causes, judges
+from selfrep_cli.analysis.verdicts import MISSING, REPRODUCED, Claim, Judgement, number_claim
 
 STAGE2_M = reference.STAGE2_FORWARD.value
 FIXED_M = reference.FIXED_CENTRE_M
@@ -67,6 +67,7 @@ CLAIMS: list[Claim] = [
             modules=3,
             **judges.OURS,
         ),
+        causes.friction_sets_the_distance,
     ),
     Claim(
         "forward_stage2",
@@ -82,6 +83,7 @@ CLAIMS: list[Claim] = [
             modules=4,
             **judges.OURS,
         ),
+        causes.friction_sets_the_distance,
     ),
     Claim(
         "straight",
@@ -104,6 +106,7 @@ CLAIMS: list[Claim] = [
             pulse_servo=3,
             **judges.TRAINED_4,
         ),
+        causes.pulse_servo_sets_the_turn,
     ),
     Claim(
         "turn_thesis_reading",
@@ -147,6 +150,7 @@ CLAIMS: list[Claim] = [
             behaviour="forward",
             **judges.OURS,
         ),
+        causes.lag_rule_sets_the_ratio(FIXED_STEP),
     ),
     Claim(
         "length_fixed_step",
@@ -217,6 +221,7 @@ def judge_claims(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
             j = claim.judge(tables)
         except KeyError as missing:  # runs of its kind, logged without a column it reads
             j = Judgement("—", MISSING, f"its runs' tables hold no {missing}", [], [])
+        cause = claim.cause(tables) if j and claim.cause and j.verdict != REPRODUCED else None
         rows.append(
             {
                 "claim": claim.key,
@@ -225,7 +230,9 @@ def judge_claims(tables: dict[str, pd.DataFrame]) -> pd.DataFrame:
                 "thesis": claim.thesis,
                 "ours": j.ours if j else "—",
                 "verdict": j.verdict if j else MISSING,
-                "reason": j.reason if j else "no run of this kind was given",
+                "reason": (f"{j.reason}; {cause}" if cause else j.reason)
+                if j
+                else "no run of this kind was given",
                 "runs": j.runs if j else [],
             }
         )

@@ -49,6 +49,8 @@ class Claim:
     text: str
     thesis: str
     judge: Callable[[dict[str, pd.DataFrame]], Judgement | None]
+    # What we measured as the cause where ours differs (analysis/causes.py), or None.
+    cause: Callable[[dict[str, pd.DataFrame]], str | None] | None = None
 
 
 def runs_text(n: int) -> str:
