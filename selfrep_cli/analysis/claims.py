@@ -97,15 +97,7 @@ CLAIMS: list[Claim] = [
         "§5.3, p. 53",
         f"a sharp {TURN_DEG:g}° anticlockwise turn in 100 iterations (ours: head pulse, in phase)",
         f"{TURN_DEG:g}°",
-        number_claim(
-            "manoeuvre",
-            "turn_per_100_iterations_deg",
-            TURN_DEG,
-            "°",
-            behaviour="anticlockwise",
-            pulse_servo=3,
-            **judges.TRAINED_4,
-        ),
+        judges.turn_ours,
         causes.pulse_servo_sets_the_turn,
     ),
     Claim(

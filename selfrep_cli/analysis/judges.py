@@ -346,15 +346,10 @@ def vision(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     )
 
 
-def turn_thesis_reading(tables: dict[str, pd.DataFrame]) -> Judgement | None:
-    """p. 53 read as written (conf/experiment/turn_thesis_reading.yaml): the pulse on the
-    first servo, the network trained on out-of-phase waves, dispatched 2 → 1 → 3 a tick
-    apart. Judged as ours: its turn against the thesis's 30°, its centre-of-mass travel."""
-    rows = rows_of(tables, "manoeuvre", behaviour="anticlockwise", pulse_servo=1, modules=4)
-    if rows is None or "trained_lag" not in rows:
-        return None
-    rows = rows[rows["trained_lag"].astype(float) > 0]
-    if rows.empty:
+def turn_reading(rows: pd.DataFrame | None) -> Judgement | None:
+    """A reading of p. 53's turn (its trained anticlockwise runs): the turn against the
+    thesis's 30°, reported with its centre-of-mass travel, which tells a pivot from an arc."""
+    if rows is None or rows.empty:
         return None
     turns = rows["turn_per_100_iterations_deg"].astype(float)
     travel = rows["com_travel_m"].astype(float)
@@ -362,3 +357,20 @@ def turn_thesis_reading(tables: dict[str, pd.DataFrame]) -> Judgement | None:
     travels = spread(travel.tolist(), "m", 2)
     ours = f"turn {spread(turns.tolist(), '°', 3)}, centre of mass travels {travels}"
     return Judgement(ours, verdict, reason, sorted(rows["run"]), turns.tolist())
+
+
+def turn_ours(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+    """Ours: the pulse on the head joint, trained in phase, the 1/N dispatch lag."""
+    return turn_reading(
+        rows_of(tables, "manoeuvre", behaviour="anticlockwise", pulse_servo=3, **TRAINED_4)
+    )
+
+
+def turn_thesis_reading(tables: dict[str, pd.DataFrame]) -> Judgement | None:
+    """p. 53 read as written (conf/experiment/turn_thesis_reading.yaml): the pulse on the
+    first servo, the network trained on out-of-phase waves, dispatched 2 → 1 → 3 a tick
+    apart."""
+    rows = rows_of(tables, "manoeuvre", behaviour="anticlockwise", pulse_servo=1, modules=4)
+    if rows is None or "trained_lag" not in rows:
+        return None
+    return turn_reading(rows[rows["trained_lag"].astype(float) > 0])
