@@ -51,10 +51,11 @@ lock:
 	mv requirements.lock.new requirements.lock
 	rm -rf .venv-lock
 
-# Everything, over both cores (what CI runs): a few minutes.
+# Everything, over both cores (what CI runs): a few minutes; the slowest tests are listed
+# at the end, so where the time goes is in every CI log.
 test: setup setup-ray
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/pytest -n 2 --dist loadgroup
+	$(VENV)/bin/pytest -n 2 --dist loadgroup --durations=25
 
 # The everyday tier: no test over a few seconds, about a minute in all.
 test-fast: setup
