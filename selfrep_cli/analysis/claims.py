@@ -167,6 +167,7 @@ CLAIMS: list[Claim] = [
         judges.length_ratio(
             "stage_rollouts", "distance_per_100_iterations_m", "stage", 2, 4, growth="compose"
         ),
+        causes.lag_rule_sets_the_ratio(FIXED_STEP),  # replicate dispatches at 1/N too
     ),
     Claim(
         "evolution",
