@@ -141,10 +141,13 @@ QUICK_colony := replicate -m experiment=colony $(ONE) $(PARALLEL)
 # runs the other seeds, the reproduction goes on, and evaluate counts it.
 MAY_RUN_OUT := replicate replicate-evolved replicate-generations colony replicate-retrain
 
+# The stamps hold the epoch second the job began (done/<job>.began) and ended (done/<job>):
+# evaluate reports the jobs' wall times from them (summary.json, timing.jobs).
 $(REPRO)/done/%:
 	@mkdir -p $(REPRO)/runs $(REPRO)/done
+	@date +%s > $@.began
 	$(SELFREP) $($(FORM)_$*) --out $(REPRO)/runs/$* $(if $(filter $*,$(MAY_RUN_OUT)),|| [ $$? -eq 1 ])
-	@touch $@
+	@date +%s > $@
 
 $(REPRO)/done/replicate-evolved $(REPRO)/done/colony: $(if $(filter FULL,$(FORM)),$(REPRO)/done/library)
 

@@ -286,3 +286,26 @@ def test_no_report_or_doc_names_a_directory_of_the_machine(selfrep, tmp_path, mo
     shipped = [root / "README.md", *root.glob("docs/*.md"), *root.glob("bench/*.md")]
     named = {p.name: m.group(0) for p in shipped if (m := ABSOLUTE.search(p.read_text()))}
     assert not named, f"paths of a machine in shipped files: {named}"
+
+
+def test_the_report_gives_the_jobs_wall_time_from_the_makefiles_stamps(selfrep, tmp_path):
+    """Each job's stamps hold the second it began and ended (overlapping under JOBS=2): the
+    report's wall time runs from the first start to the last end, beside the sum; an empty
+    stamp (an older Makefile's) is left out, not read as zero."""
+    report = tmp_path / "repro"
+    done = report / "done"
+    done.mkdir(parents=True)
+    for job, began, ended in (("evolve", 1000, 1060), ("colony", 1010, 1300)):
+        (done / f"{job}.began").write_text(f"{began}\n")
+        (done / job).write_text(f"{ended}\n")
+    (done / "vision.began").write_text("1005\n")
+    (done / "vision").write_text("")
+    run = manoeuvre_log(report / "runs" / "fwd", "forward", dx=0.05, turn_deg=0.0)
+    code, _, err = selfrep("evaluate", str(run), "--report", str(report))
+    assert code == 0, err
+    timing = json.loads((report / "summary.json").read_text())["timing"]
+    assert timing["reproduction_wall_s"] == 300 and timing["sum_of_jobs_s"] == 350
+    assert list(timing["jobs"]) == ["evolve", "colony"]
+    assert timing["jobs"]["colony"] == {"began_s": 10, "wall_s": 290}
+    text = (report / "REPRODUCTION.md").read_text()
+    assert "Wall time: 5.0 min" in text and "the longest, `colony`, 4.8 min" in text

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from selfrep_cli.analysis.job_times import JobTimes
 from selfrep_cli.analysis.verdicts import NUMBER_TOLERANCE
 from selfrep_cli.record.metadata import environment, git_revision
 
@@ -27,10 +28,15 @@ def relative(path: str | Path, *bases: Path) -> str:
 
 
 def write_report(
-    path: Path, claims: pd.DataFrame, tables: dict[str, pd.DataFrame], quick: bool = False
+    path: Path,
+    claims: pd.DataFrame,
+    tables: dict[str, pd.DataFrame],
+    quick: bool = False,
+    times: JobTimes | None = None,
 ) -> None:
     """REPRODUCTION.md: every run named relative to the report's directory (where a
-    reproduction keeps its runs) or the repository; the quick form says so first."""
+    reproduction keeps its runs) or the repository; the quick form says so first; the
+    jobs' wall time where the Makefile stamped it."""
     counts = Counter(claims["verdict"])
     bases = (path.parent, Path.cwd())
     lines = [
@@ -46,6 +52,7 @@ def write_report(
         "*partly* within a factor of two; a share of runs at 80 % or more; a claim without runs",
         "is *not evaluated*.",
         "",
+        *([time_sentence(times), ""] if times else []),
         *_claims_table(claims),
     ]
     lines += ["", "## Runs behind each claim", ""]
@@ -72,6 +79,17 @@ def _quick_header(claims: pd.DataFrame) -> list[str]:
     ]
 
 
+def time_sentence(times: JobTimes) -> str:
+    """What the reproduction cost in wall time, the figure a newcomer waits for."""
+    longest = times.longest
+    return (
+        f"Wall time: {times.total_s / 60:.1f} min from the first job's start to the last "
+        f"one's end ({len(times.wall_s)} jobs, {sum(times.wall_s.values()) / 60:.1f} min "
+        f"summed; the longest, `{longest}`, {times.wall_s[longest] / 60:.1f} min); each "
+        "job's in `summary.json` under `timing.jobs`."
+    )
+
+
 def _claims_table(claims: pd.DataFrame) -> list[str]:
     rows = [
         f"| {r.text} | {r.section} | {r.thesis} | {r.ours} | **{r.verdict}** | {r.reason} |"
@@ -84,7 +102,9 @@ def _claims_table(claims: pd.DataFrame) -> list[str]:
     ]
 
 
-def write_results(path: Path, claims: pd.DataFrame, report: Path) -> None:
+def write_results(
+    path: Path, claims: pd.DataFrame, report: Path, times: JobTimes | None = None
+) -> None:
     """docs/results.md: the claims table of `report`, with the date, revision and
     versions it was measured under (the README and docs/ quote numbers only from here)."""
     env = environment()
@@ -96,6 +116,7 @@ def write_results(path: Path, claims: pd.DataFrame, report: Path) -> None:
         + ", ".join(f"{k} {v}" for k, v in env.items())
         + ". `make reproduce-figures` rewrites it.",
         "",
+        *([time_sentence(times), ""] if times else []),
         *_claims_table(claims),
     ]
     path.parent.mkdir(parents=True, exist_ok=True)

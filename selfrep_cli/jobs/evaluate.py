@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,7 @@ from selfrep_cli.analysis.figures import (
     plot_report_mse,
     plot_report_networks,
 )
+from selfrep_cli.analysis.job_times import job_times
 from selfrep_cli.analysis.judges import OURS
 from selfrep_cli.analysis.report import write_report, write_results
 from selfrep_cli.errors import UserError
@@ -157,6 +159,7 @@ def _point_latest(out: Path) -> None:
 def main(cfg: DictConfig) -> dict[str, Any]:
     """The Hydra task of `selfrep evaluate`."""
     out, logs = start_run(parse, cfg)
+    clock = time.perf_counter()
     tables, skipped, warnings = read_runs(logs)
     for message in skipped:
         console.print(f"[yellow]skipped[/yellow]: {message}")
@@ -170,9 +173,10 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         table.to_csv(out / "tables" / f"{name}.csv", index=False)
     claims = judge_claims(tables)
     claims.to_csv(out / "tables" / "claims.csv", index=False)
-    write_report(out / "REPRODUCTION.md", claims, tables, quick=cfg.quick)
+    times = job_times(out)  # the jobs' stamps, where make ran them into this directory
+    write_report(out / "REPRODUCTION.md", claims, tables, quick=cfg.quick, times=times)
     if cfg.results:  # the repository's copy (docs/results.md), from this report
-        write_results(Path(cfg.results), claims, out / "REPRODUCTION.md")
+        write_results(Path(cfg.results), claims, out / "REPRODUCTION.md", times)
     figures = _figures(out, tables)
     _point_latest(out)
     summary = {
@@ -186,6 +190,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "figures": [f"figures/{f}" for f in figures],
         "report": "REPRODUCTION.md",
         "run_directory": str(out),
+        "timing": {"evaluate_s": round(time.perf_counter() - clock, 1)}
+        | (times.as_dict() if times else {}),
     }
     write_json(out / "summary.json", summary)
     evaluated = [c for c in summary["claims"] if c["verdict"] != MISSING]
