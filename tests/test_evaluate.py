@@ -309,3 +309,29 @@ def test_the_report_gives_the_jobs_wall_time_from_the_makefiles_stamps(selfrep, 
     assert timing["jobs"]["colony"] == {"began_s": 10, "wall_s": 290}
     text = (report / "REPRODUCTION.md").read_text()
     assert "Wall time: 5.0 min" in text and "the longest, `colony`, 4.8 min" in text
+
+
+def test_two_reproductions_are_compared_claim_by_claim(tmp_path, capsys):
+    """`python -m bench.same_report A B`: 0 when every claim has the same verdict and
+    number, 1 naming the claims that differ, 2 on a directory that is not a reproduction."""
+    from bench.same_report import main as same_report
+
+    def repro(name: str, ours: str) -> Path:
+        tables = tmp_path / name / "tables"
+        tables.mkdir(parents=True)
+        pd.DataFrame(
+            [
+                {"claim": "forward", "ours": ours, "verdict": "not reproduced"},
+                {"claim": "colony", "ours": "8, 8", "verdict": "beyond the thesis"},
+            ]
+        ).to_csv(tables / "claims.csv", index=False)
+        return tmp_path / name
+
+    a, b, c = repro("a", "0.227 m"), repro("b", "0.227 m"), repro("c", "0.230 m")
+    assert same_report([str(a), str(b)]) == 0
+    assert "2 with the same verdict and number" in capsys.readouterr().out
+    assert same_report([str(a), str(c)]) == 1
+    out = capsys.readouterr().out
+    assert "forward: ours '0.227 m' against '0.230 m'" in out and "colony" not in out
+    assert same_report([str(a), str(tmp_path)]) == 2
+    assert "no tables/claims.csv" in capsys.readouterr().err
