@@ -90,16 +90,18 @@ endif
 # Each job of a reproduction is a target of its own (its runs under $(REPRO)/runs/<job>/, a
 # stamp $(REPRO)/done/<job> when it has run), so `make -j` runs the jobs that do not
 # depend on each other at once and nothing waits for a job it does not need: only the
-# colonies that replicate with the freshly evolved library wait for it. JOBS=1 (the default)
-# runs one job at a time, its sweep over both cores; JOBS=2 or more lets a single-run job
-# fill a core a sweep leaves idle, and on a Ray cluster (LAUNCHER=ray) spreads more at once.
-JOBS ?= 1
+# colonies that replicate with the freshly evolved library wait for it. JOBS=2 (the default)
+# runs two jobs at once, so a single-run job fills a core a sweep leaves idle (the full form's
+# wall time here: docs/experiments.md and each report's header); the longest jobs
+# (evolve's sweep, then the library the colonies wait for) come first in each form's list,
+# so nothing long starts last. On a Ray cluster (LAUNCHER=ray) a larger JOBS spreads more.
+JOBS ?= 2
 LIBRARY = $(REPRO)/runs/library/library
-FULL := train-cpg-travelling train-cpg-mixture manoeuvres length length-fixed-step \
-	turn-thesis-reading pulse-servo friction feedback compare vision evolve library \
+FULL := evolve library train-cpg-travelling train-cpg-mixture manoeuvres length \
+	length-fixed-step turn-thesis-reading pulse-servo friction feedback compare vision \
 	replicate replicate-evolved replicate-generations colony replicate-retrain
-QUICK := train-cpg-travelling train-cpg-mixture manoeuvres length length-fixed-step \
-	turn-thesis-reading compare vision evolve replicate replicate-generations colony
+QUICK := evolve colony train-cpg-travelling train-cpg-mixture manoeuvres length \
+	length-fixed-step turn-thesis-reading compare vision replicate replicate-generations
 
 # The full form: every job at defaults over its seeds.
 FULL_train-cpg-travelling := train-cpg -m experiment=fig5_1_travelling $(PARALLEL)
