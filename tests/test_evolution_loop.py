@@ -12,7 +12,12 @@ import pytest
 
 from selfrep_cli.evolution.backends import Evaluation
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState
-from selfrep_cli.evolution.loop import RESTART_SEED_STEP, run_generations
+from selfrep_cli.evolution.loop import (
+    RESTART_SEED_STEP,
+    FreshStarts,
+    fresh_starts_taken,
+    run_generations,
+)
 from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
@@ -49,13 +54,31 @@ class _KnifeEdge:
         pass
 
 
-def _evolve(edge: float, settings: EvolveSettings) -> EvolutionState:
+def _evolve(
+    edge: float, settings: EvolveSettings, fresh: FreshStarts | None = None
+) -> EvolutionState:
     start = _Start()
     unscored = Best(start.flat_weights(), math.nan, {}, 0)
     strategy = CmaStrategy(start.flat_weights(), settings, seed=3)
-    state = EvolutionState("", start, [], unscored, strategy, unscored)  # type: ignore[arg-type]
-    run_generations(state, _KnifeEdge(edge), settings, lambda record: None)
+    tried = [{"seed": 0}]
+    state = EvolutionState("", start, tried, unscored, strategy, unscored)  # type: ignore[arg-type]
+    run_generations(state, _KnifeEdge(edge), settings, lambda record: None, fresh)
     return state
+
+
+class _Fresh:
+    """Fresh starts trained at seeds 1, 2, …, each scored by a landscape with its edge at
+    `edge` (10: none within reach)."""
+
+    def __init__(self, edge: float) -> None:
+        self.edge, self.made = edge, []
+
+    def genome(self, state: EvolutionState) -> tuple[_Start, list[dict]]:
+        self.made.append(_Start())
+        return self.made[-1], [{"seed": max(a["seed"] for a in state.start_attempts) + 1}]
+
+    def evaluator(self, genome: _Start) -> _KnifeEdge:
+        return _KnifeEdge(self.edge)
 
 
 SETTINGS = EvolveSettings(
@@ -125,3 +148,37 @@ def test_a_start_that_exploring_improves_keeps_every_step():
     assert [r["first_generation"] for r in explore] == [1, 3, 5]
     seeds = [r["seed"] for r in explore]
     assert seeds == [seeds[0] + k * RESTART_SEED_STEP for k in range(3)], "as before the rule"
+
+
+def test_a_share_that_ends_at_its_start_hands_exploring_to_a_fresh_start():
+    """Every step from the first start breaks it; from the fresh one steps gain: the next
+    share explores from the fresh start, which the summary's run record names, and the
+    best is found from it. One fresh start at most (`fresh_starts=1`)."""
+    made = _Fresh(10.0)
+    settings = replace(SETTINGS, fresh_starts=1)
+    state = _evolve(0.05, settings, FreshStarts(made.genome, made.evaluator))  # type: ignore[arg-type]
+    whys = [r["why"] for r in state.runs]
+    assert whys == ["first", "a fresh start", "scheduled", "refine the best"]
+    assert state.runs[1]["start_train_seed"] == 1 and state.runs[1]["first_generation"] == 3
+    assert state.start is made.made[0] and len(made.made) == 1
+    assert state.start_evaluation.generation == 2, "the fresh start is scored where it came"
+    assert state.best.generation > 2 and state.best_run >= 1
+    assert fresh_starts_taken(state) == 1
+
+
+def test_no_fresh_start_where_the_share_gained_or_none_are_left():
+    made = _Fresh(10.0)
+    fresh = FreshStarts(made.genome, made.evaluator)  # type: ignore[arg-type]
+    gained = _evolve(10.0, replace(SETTINGS, fresh_starts=2), fresh)
+    assert "a fresh start" not in [r["why"] for r in gained.runs] and not made.made
+    stuck = _Fresh(0.05)  # the fresh starts are knife edges too: two taken, then no more
+    again = _evolve(
+        0.05, replace(SETTINGS, fresh_starts=2), FreshStarts(stuck.genome, stuck.evaluator)
+    )  # type: ignore[arg-type]
+    assert [r["why"] for r in again.runs] == [
+        "first",
+        "a fresh start",
+        "a fresh start",
+        "refine the start",
+    ]
+    assert [r["start_train_seed"] for r in again.runs[:3]] == [0, 1, 2]

@@ -228,6 +228,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         (["evolve.workers=0"], "evolve.workers must be 1 to 1024"),
         (["evolve.ray_address=127.0.0.1:1"], "it needs evolve.backend=ray"),
         (["--generations", "0"], "evolve.generations must be 1 to 100000"),
+        (["evolve.fresh_starts=-1"], "evolve.fresh_starts must be 0 to 100"),
     ],
 )
 def test_bad_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
@@ -486,3 +487,28 @@ def test_a_checkpoint_stays_the_same_size_as_the_run_goes_on(serial_run: Path):
     lines = (serial_run / "history.jsonl").read_text().splitlines()
     assert "history" not in meta and meta["history_records"] == len(lines) > 1
     assert [json.loads(line)["generation"] for line in lines] == list(range(1, len(lines) + 1))
+
+
+def test_a_fresh_start_is_trained_from_the_seed_after_those_tried(tmp_path):
+    """`evolve.fresh_starts`: the job's source of fresh starts trains from the seed after
+    every one its start was trained from and keeps it as the run's start_genome.json; a
+    run given its genome has none."""
+    from hydra import compose, initialize_config_dir
+
+    from selfrep_cli.cli.hydra_bridge import config_dir
+    from selfrep_cli.config import schema
+    from selfrep_cli.evolution.checkpoint import EvolutionState
+    from selfrep_cli.jobs import evolve as job
+
+    schema.register()
+    with initialize_config_dir(version_base="1.3", config_dir=str(config_dir())):
+        cfg = compose("evolve", [*TINY, "seed=5", "evolve.fresh_starts=1"])
+        off = compose("evolve", [*TINY, "seed=5"])
+    fresh = job._fresh_genome(job.parse(cfg), tmp_path)
+    assert fresh is not None and job._fresh_genome(job.parse(off), tmp_path) is None
+    state = EvolutionState.__new__(EvolutionState)
+    state.start_attempts = [{"seed": 5}, {"seed": 6}]
+    genome, tried = fresh(state)
+    assert tried[0]["seed"] == 7
+    kept = load_genome(tmp_path / "start_genome.json")
+    assert np.array_equal(kept.flat_weights(), genome.flat_weights())

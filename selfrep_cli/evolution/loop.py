@@ -7,11 +7,13 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from selfrep_cli.brain import Genome
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
 from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
@@ -47,16 +49,30 @@ def generation_record(
     }
 
 
+@dataclass(frozen=True)
+class FreshStarts:
+    """Where a new starting genome comes from when a share stalls (`evolve.fresh_starts`):
+    `genome(state)` trains the next one (with what its training tried), or None when none
+    can be made (a run given its genome); `evaluator(genome)` closes the evaluator scoring
+    the old start's candidates and returns one for the new start's (a genome carries its
+    own scaling, so candidates are weights of one base genome only)."""
+
+    genome: Callable[[EvolutionState], tuple[Genome, list[dict[str, Any]]] | None]
+    evaluator: Callable[[Genome], Evaluator]
+
+
 def run_generations(
     state: EvolutionState,
     evaluator: Evaluator,
     settings: EvolveSettings,
     after_each: Callable[[dict[str, Any] | None], None],
+    fresh: FreshStarts | None = None,
 ) -> None:
     """Evolve `state` up to the settings' generations, then refine; `after_each(record)`
     runs after the start is scored (record None), at the switch to refining (None), and
     after every generation, once `state` holds it (the moment to checkpoint). Resumes
-    where `state` stands."""
+    where `state` stands. With `fresh`, a share that ended at its start hands the rest of
+    exploring to a newly trained start (at most `settings.fresh_starts` times)."""
     if state.evaluations == 0:  # the starting genome, scored once
         [first] = evaluator.evaluate([state.start_evaluation.weights])
         state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
@@ -69,6 +85,10 @@ def run_generations(
             _start_refining(state, evaluator, settings)
             after_each(None)
         elif state.phase == 0 and (why := _restart_due(state, settings)):
+            if why == "scheduled" and (made := _fresh_start_due(state, settings, fresh)):
+                evaluator = fresh.evaluator(made[0])  # type: ignore[union-attr]
+                _take_fresh_start(state, evaluator, *made)
+                why = "a fresh start"
             _restart(state, settings, why)
             after_each(None)
         began = time.perf_counter()
@@ -118,18 +138,50 @@ def _restart_due(state: EvolutionState, settings: EvolveSettings) -> str | None:
 
 
 def _stalled(state: EvolutionState) -> bool:
-    """No candidate of any run so far has beaten the start."""
-    return state.best.generation == 0
+    """No candidate of any run from the present start has beaten it."""
+    return state.best.generation == state.start_evaluation.generation
+
+
+def fresh_starts_taken(state: EvolutionState) -> int:
+    return sum(r["why"] == "a fresh start" for r in state.runs)
+
+
+def _fresh_start_due(
+    state: EvolutionState, settings: EvolveSettings, fresh: FreshStarts | None
+) -> tuple[Genome, list[dict[str, Any]]] | None:
+    """A new start, trained now, where the share that just ended never beat its start and
+    fresh starts are left; else None."""
+    if fresh is None or not _stalled(state):
+        return None
+    if fresh_starts_taken(state) >= settings.fresh_starts:
+        return None
+    return fresh.genome(state)
+
+
+def _take_fresh_start(
+    state: EvolutionState, evaluator: Evaluator, genome: Genome, tried: list[dict[str, Any]]
+) -> None:
+    """Explore from `genome` from now on: it is scored, and it is the best (the old start's
+    weights mean nothing on the new genome's scaling)."""
+    [first] = evaluator.evaluate([genome.flat_weights()])
+    state.start = genome
+    state.start_attempts = [*state.start_attempts, *tried]
+    state.start_evaluation = Best(
+        genome.flat_weights(), first.fitness, first.metrics, state.generation
+    )
+    state.best = state.start_evaluation
+    state.evaluations += 1
 
 
 RESTART_SEED_STEP = 7919  # a prime: restarts of nearby seeds draw apart
 
 
 def _restart(state: EvolutionState, settings: EvolveSettings, why: str) -> None:
-    """Explore again from the starting genome (the best is kept). A scheduled run draws
-    with its share's own seed at the settings' step, so it draws exactly what it would
-    without any stall before it; a run after a stall takes the stalled run's step times
-    `stall_sigma_factor` (and population times `stall_population_factor`)."""
+    """Explore again from the starting genome (the best is kept). A scheduled run, or one
+    from a fresh start, draws with its share's own seed at the settings' step, so it draws
+    exactly what it would without any stall before it; a run after a stall takes the
+    stalled run's step times `stall_sigma_factor` (and population times
+    `stall_population_factor`)."""
     done = state.generation
     share = done // settings.restart_every
     seed = state.runs[0]["seed"] + min(share, settings.restarts - 1) * RESTART_SEED_STEP
@@ -146,8 +198,9 @@ def _restart(state: EvolutionState, settings: EvolveSettings, why: str) -> None:
 
 
 def run_record(state: EvolutionState, why: str) -> dict[str, Any]:
-    """What a CMA-ES run of the evolution started from, for the summary."""
-    return {
+    """What a CMA-ES run of the evolution started from, for the summary (a fresh start's
+    also names the training seed of its genome and that genome's fitness)."""
+    record = {
         "phase": "refine" if state.phase else "explore",
         "first_generation": state.generation + 1,
         "sigma0": state.strategy.settings.sigma0,
@@ -155,12 +208,17 @@ def run_record(state: EvolutionState, why: str) -> dict[str, Any]:
         "seed": state.strategy.seed,
         "why": why,
     }
+    if why in ("first", "a fresh start"):
+        record["start_fitness"] = state.start_evaluation.fitness
+        if state.start_attempts:
+            record["start_train_seed"] = state.start_attempts[-1]["seed"]
+    return record
 
 
 def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
     """A second CMA-ES from the best so far, scored by the refining fitness: the best is
     scored again under it, so that refining keeps only what beats it."""
-    stuck = state.best.generation == 0  # every exploring step broke the start's gait
+    stuck = _stalled(state)  # every exploring step broke the start's gait
     state.phase_best.append({"fitness": state.best.fitness, "generation": state.best.generation})
     [again] = evaluator.evaluate([state.best.weights], phase=1)
     state.evaluations += 1
@@ -178,11 +236,31 @@ def evolve(
     settings: EvolveSettings,
     run_dir: Path,
     on_generation: Callable[[dict[str, Any]], None],
+    fresh_genome: Callable[[EvolutionState], tuple[Genome, list[dict[str, Any]]] | None]
+    | None = None,
 ) -> None:
     """The evolution on the chosen back-end, each generation handed to `on_generation`
-    (the log) and checkpointed in `run_dir`; the wall time goes into `state.wall_s`."""
+    (the log) and checkpointed in `run_dir`; the wall time goes into `state.wall_s`.
+    `fresh_genome` trains a new start where a share stalls (`evolve.fresh_starts`)."""
+
+    def evaluator_for(base: Genome) -> Evaluator:
+        nonlocal evaluator
+        evaluator.close()
+        evaluator = make_evaluator(
+            str(settings.backend),
+            replace(task, base=base),
+            settings.worker_count,
+            settings.ray_address,
+        )
+        return evaluator
+
     evaluator = make_evaluator(
         str(settings.backend), task, settings.worker_count, settings.ray_address
+    )
+    fresh = (
+        FreshStarts(fresh_genome, evaluator_for)
+        if fresh_genome is not None and settings.fresh_starts
+        else None
     )
     clock, spent = time.perf_counter(), state.wall_s.get("evolution_s", 0.0)
     try:
@@ -196,7 +274,7 @@ def evolve(
                 state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
                 save_checkpoint(state, run_dir)
 
-            run_generations(state, evaluator, settings, after_each)
+            run_generations(state, evaluator, settings, after_each, fresh)
     finally:
         evaluator.close()
         state.wall_s["evolution_s"] = spent + time.perf_counter() - clock

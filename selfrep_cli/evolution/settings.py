@@ -57,6 +57,12 @@ class EvolveSettings(StrategySettings):
     # `stall_population_factor=2`.
     stall_sigma_factor: float = 0.2
     stall_population_factor: float = 1.0
+    # A share of the exploring generations that ends without any candidate beating its
+    # start hands the rest of exploring to a genome trained anew (the next training seed
+    # whose network holds its wave), at most this many times (0, the default: never). The
+    # goal's ratio is then to the new start's distance; each run's record in the summary
+    # names its start's training seed and fitness (docs/evolution.md).
+    fresh_starts: int = 0
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
@@ -103,6 +109,8 @@ class EvolveSettings(StrategySettings):
             raise UserError(
                 f"evolve.stall_generations must be 0 to 100000, got {self.stall_generations}"
             )
+        if not 0 <= self.fresh_starts <= 100:
+            raise UserError(f"evolve.fresh_starts must be 0 to 100, got {self.fresh_starts}")
         if not (math.isfinite(self.stall_sigma_factor) and 0 < self.stall_sigma_factor <= 1):
             raise UserError(
                 f"evolve.stall_sigma_factor must be in (0, 1], got {self.stall_sigma_factor}"

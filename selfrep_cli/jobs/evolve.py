@@ -11,7 +11,8 @@ same result.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -92,6 +93,34 @@ def _start(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionState:
     return fresh_state(cfg, genome, attempts, strategy)
 
 
+def _fresh_genome(
+    parts: EvolveParts, run_dir: Path
+) -> Callable[[EvolutionState], tuple[Genome, list[dict[str, Any]]] | None] | None:
+    """Where a stalled share's fresh start comes from: the next training seed after every
+    one tried so far (select_genome keeps the first whose network holds its wave), saved
+    as the run's start_genome.json. None for a run given its genome or from scratch."""
+    rp = parts.rollout
+    if (
+        rp.recipe is None
+        or parts.settings.start != Start.trained
+        or not parts.settings.fresh_starts
+    ):
+        return None
+
+    def fresh(state: EvolutionState) -> tuple[Genome, list[dict[str, Any]]] | None:
+        from selfrep_cli.brain import select_genome
+
+        seeds = [a["seed"] for a in state.start_attempts]
+        if not seeds:  # the run began from a given genome
+            return None
+        recipe = replace(rp.recipe, seed=max(seeds) + 1)
+        genome, tried = select_genome(recipe, rp.genome_attempts)
+        genome.save(run_dir / "start_genome.json")
+        return genome, tried
+
+    return fresh
+
+
 def _replay(parts: EvolveParts, genome: Genome, log: RunLog | None) -> tuple[Rollout, float]:
     spec = parts.rollout.spec
     on_sample = sample_logger(log, spec.genotype) if log is not None else None
@@ -124,6 +153,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
             parts.settings,
             run_dir,
             lambda record: log.log("/evolve/generation", EvolveGeneration(**record), 0.0),
+            _fresh_genome(parts, run_dir),
         )
         clock = time.perf_counter()
         best = evolved_genome(state, parts.fitness, parts.settings, parts.rollout.seed)

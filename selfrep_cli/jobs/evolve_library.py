@@ -78,6 +78,8 @@ def parse(cfg: DictConfig) -> LibraryParts:
     check_genome_attempts(cfg.genome_attempts)
     settings = from_config(EvolveSettings, cfg.evolve)
     settings.validate()
+    if settings.fresh_starts:  # a library's sub-networks start from replicate's training
+        raise UserError("evolve.fresh_starts applies to `selfrep evolve`, not to --library")
     fitness = from_config(FitnessSettings, cfg.fitness)
     turn_fitness = from_config(FitnessSettings, cfg.turn_fitness)
     for behaviour, f in (("forward", fitness), ("anticlockwise", turn_fitness)):
