@@ -56,13 +56,19 @@ def row(run: Path) -> dict[str, str]:
     }
 
 
+def _sweep_order(run: Path) -> tuple[bool, int, str]:
+    """A sweep's job directories 0, 1, …, 10 in number order, named ones after."""
+    return (not run.name.isdigit(), int(run.name) if run.name.isdigit() else 0, run.name)
+
+
 def runs_in(paths: list[Path]) -> list[Path]:
+    """Each path that is a run (has summary.json), or the runs of a folder of them."""
     found = []
     for path in paths:
         if (path / "summary.json").is_file():
             found.append(path)
         else:
-            found += sorted(p.parent for p in path.glob("*/summary.json"))
+            found += sorted((p.parent for p in path.glob("*/summary.json")), key=_sweep_order)
     return found
 
 

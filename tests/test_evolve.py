@@ -512,3 +512,15 @@ def test_a_fresh_start_is_trained_from_the_seed_after_those_tried(tmp_path):
     assert tried[0]["seed"] == 7
     kept = load_genome(tmp_path / "start_genome.json")
     assert np.array_equal(kept.flat_weights(), genome.flat_weights())
+
+
+def test_the_evolve_table_has_a_row_per_run_and_refuses_what_is_not_one(
+    serial_run: Path, tmp_path, capsys
+):
+    from bench.evolve_table import main as evolve_table
+
+    assert evolve_table([str(serial_run)]) == 0
+    header, _, row = capsys.readouterr().out.splitlines()
+    assert header.startswith("| behaviour | seed |") and row.startswith("| forward | ")
+    assert evolve_table([str(tmp_path)]) == 2
+    assert "no evolve run" in capsys.readouterr().err
