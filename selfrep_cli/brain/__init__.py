@@ -23,6 +23,7 @@ _NEEDS_TORCH = {
     "train_genome": "selfrep_cli.brain.make_genome",
     "untrained_genome": "selfrep_cli.brain.make_genome",
     "select_genome": "selfrep_cli.brain.make_genome",
+    "select_next_genome": "selfrep_cli.brain.make_genome",
     "train_subnets": "selfrep_cli.brain.make_genome",
 }
 
@@ -55,6 +56,7 @@ __all__ = [
     "load_genome",
     "plan_parts",
     "select_genome",
+    "select_next_genome",
     "train_genome",
     "train_network",
     "train_subnets",

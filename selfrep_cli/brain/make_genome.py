@@ -161,6 +161,15 @@ def select_genome(
     return genome, tried
 
 
+def select_next_genome(
+    recipe: GenomeRecipe, attempts: int, tried: list[dict[str, Any]]
+) -> tuple[Genome, list[dict[str, Any]]]:
+    """`select_genome` from the seed after every one in `tried` (an earlier selection's
+    report): another trained start, where evolution could not move the first
+    (`evolve.fresh_starts`)."""
+    return select_genome(replace(recipe, seed=max(a["seed"] for a in tried) + 1), attempts)
+
+
 def selected_genome(
     recipe: GenomeRecipe, attempts: int, cache: Path | None
 ) -> tuple[Genome, list[dict[str, Any]], dict[str, str]]:

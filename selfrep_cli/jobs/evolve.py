@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -33,10 +33,11 @@ from selfrep_cli.evolution.checkpoint import (
     resumed_state,
 )
 from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
-from selfrep_cli.evolution.goals import UNITS, evolved_genome, goal, metrics_row, out_of_sample
+from selfrep_cli.evolution.goals import evolved_genome, out_of_sample
 from selfrep_cli.evolution.loop import evolve
 from selfrep_cli.evolution.settings import EvolveSettings, Start
 from selfrep_cli.evolution.strategy import CmaStrategy
+from selfrep_cli.evolution.summary import evolve_summary
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
 from selfrep_cli.record.channels import EvolveGeneration, EvolveResult
@@ -46,7 +47,6 @@ from selfrep_cli.record.organism import sample_logger
 from selfrep_cli.record.training import loss_logger
 
 COMMAND = "evolve"
-THESIS_FITNESS = Fitness.for_behaviour("thesis", "forward")
 __all__ = ["main", "parse", "resume_overrides"]
 
 
@@ -96,25 +96,18 @@ def _start(parts: EvolveParts, cfg: DictConfig, log: RunLog) -> EvolutionState:
 def _fresh_genome(
     parts: EvolveParts, run_dir: Path
 ) -> Callable[[EvolutionState], tuple[Genome, list[dict[str, Any]]] | None] | None:
-    """Where a stalled share's fresh start comes from: the next training seed after every
-    one tried so far (select_genome keeps the first whose network holds its wave), saved
-    as the run's start_genome.json. None for a run given its genome or from scratch."""
-    rp = parts.rollout
-    if (
-        rp.recipe is None
-        or parts.settings.start != Start.trained
-        or not parts.settings.fresh_starts
-    ):
+    """Where a stalled share's fresh start comes from (`evolve.fresh_starts`), kept as the
+    run's start_genome.json; None for a run given its genome or from scratch."""
+    rp, settings = parts.rollout, parts.settings
+    if rp.recipe is None or settings.start != Start.trained or not settings.fresh_starts:
         return None
 
     def fresh(state: EvolutionState) -> tuple[Genome, list[dict[str, Any]]] | None:
-        from selfrep_cli.brain import select_genome
+        from selfrep_cli.brain import select_next_genome
 
-        seeds = [a["seed"] for a in state.start_attempts]
-        if not seeds:  # the run began from a given genome
+        if not state.start_attempts:  # the run began from a given genome
             return None
-        recipe = replace(rp.recipe, seed=max(seeds) + 1)
-        genome, tried = select_genome(recipe, rp.genome_attempts)
+        genome, tried = select_next_genome(rp.recipe, rp.genome_attempts, state.start_attempts)
         genome.save(run_dir / "start_genome.json")
         return genome, tried
 
@@ -180,7 +173,15 @@ def main(cfg: DictConfig) -> dict[str, Any]:
 
     table = pd.DataFrame(state.history)
     table.to_csv(run_dir / "generations.csv", index=False)
-    summary = _summary(parts, state, run_dir, start_replay, best_replay, verdict)
+    summary = evolve_summary(
+        parts.rollout.spec,
+        parts.fitnesses,
+        parts.settings,
+        state,
+        (start_replay, best_replay),
+        verdict,
+        run_dir,
+    )
     summary["resumed"] = {"interrupted_log": interrupted_log} if parts.resume else None
     summary["out_of_sample"] = unseen
     replays = {"starting": start_replay, "evolved": best_replay}
@@ -200,84 +201,3 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     write_summary(run_dir, summary)
     print_evolve_report(summary)
     return summary
-
-
-def _summary(
-    parts: EvolveParts,
-    state: EvolutionState,
-    run_dir: Path,
-    start_replay: Rollout,
-    best_replay: Rollout,
-    verdict: dict[str, Any],
-) -> dict[str, Any]:
-    spec, fitness, settings = parts.rollout.spec, parts.fitness, parts.settings
-    start_metrics, best_metrics = (
-        metrics_row(start_replay.metrics),
-        metrics_row(best_replay.metrics),
-    )
-    return {
-        "command": COMMAND,
-        "behaviour": spec.plan.behaviour,
-        "modules": len(spec.genotype.modules),
-        "iterations": spec.iterations,
-        "fitness": {
-            "kind": fitness.kind,
-            "formula": fitness.formula,
-            "units": UNITS[fitness.kind],
-            "alpha": fitness.alpha,
-            "beta": fitness.beta,
-            "phases": [
-                {"phase": p, "kind": f.kind, "formula": f.formula, "beta": f.beta}
-                for p, f in zip(("explore", "refine"), parts.fitnesses, strict=True)
-            ][: 2 if settings.refine_generations else 1],
-            # eq. 4.1 beside, on the same replays (the thesis's fitness, reported only).
-            "thesis_start": THESIS_FITNESS.score(start_replay.metrics),
-            "thesis_evolved": THESIS_FITNESS.score(best_replay.metrics),
-        },
-        "strategy": {
-            "name": "CMA-ES (pycma)",
-            "population": settings.population,
-            "sigma0": settings.sigma0,
-            "refine_generations": settings.refine_generations,
-            "refine_sigma0": settings.refine_sigma0,
-            "generations": state.generation,
-            "start": str(settings.start),
-            "weights": int(state.start.flat_weights().size),
-            "final_sigma": state.strategy.sigma,
-            # Every CMA-ES run (the first, each restart and why, the refining one) and
-            # the one whose candidate is the evolved genome (0: the first run).
-            "runs": state.runs,
-            "best_found_by_run": state.best_run,
-        },
-        "backend": {
-            "name": str(settings.backend),
-            "workers": settings.worker_count,
-            "ray_address": settings.ray_address,
-        },
-        "start": {
-            "fitness": fitness.score(start_replay.metrics),
-            "explore_fitness": state.start_evaluation.fitness,
-            "file": "start_genome.json",
-            "attempts": state.start_attempts,
-            **start_metrics,
-        },
-        "evolved": {
-            "fitness": state.best.fitness,
-            "replayed_fitness": fitness.score(best_replay.metrics),
-            "generation_found": state.best.generation,
-            "file": "genome.json",
-            **best_metrics,
-        },
-        "goal": goal(fitness, start_metrics, best_metrics),
-        "evolved_free_run": verdict,
-        "run_directory": str(run_dir),
-        "files": {
-            "genome": "genome.json",
-            "start_genome": "start_genome.json",
-            "checkpoint": "checkpoint.npz",
-            "history": "history.jsonl",
-            "generations": "generations.csv",
-            "log": "log.mcap",
-            "figures": ["figures/fitness.png", "figures/paths.png", "figures/freerun.png"],
-        },
-    }
