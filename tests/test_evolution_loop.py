@@ -182,3 +182,16 @@ def test_no_fresh_start_where_the_share_gained_or_none_are_left():
         "refine the start",
     ]
     assert [r["start_train_seed"] for r in again.runs[:3]] == [0, 1, 2]
+
+
+def test_with_elitism_the_search_stays_by_a_start_every_step_breaks():
+    """Every candidate at σ0 0.1 lands past an edge of 0.02 and scores 0: without elitism
+    the mean follows the least bad of them away from the start; with pycma's initial
+    elitism the start, which scores 1, keeps it near."""
+    one_run = replace(SETTINGS, generations=6, restarts=1, refine_generations=0)
+    distances = {}
+    for elitist in (False, True):
+        state = _evolve(0.02, replace(one_run, elitist=elitist))
+        assert state.runs[0]["elitist"] is elitist
+        distances[elitist] = float(np.linalg.norm(state.strategy.es.mean))
+    assert distances[True] < 0.5 * distances[False], distances

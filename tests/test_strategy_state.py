@@ -38,11 +38,14 @@ def written_and_read(strategy: CmaStrategy) -> CmaStrategy:
 
 
 # Population 4 turns on pycma's selective mirrors (a `range` in its state); 10 does not.
-@pytest.mark.parametrize("population", [4, 10])
-def test_a_strategy_read_back_at_any_generation_continues_bit_for_bit(population):
-    settings = StrategySettings(population=population, sigma0=0.3, generations=20)
+# Elitism adds the start's loss (`es.f0`) to the state: the start (fitness −1.2, better than
+# most early candidates) joins the recombination where a generation is worse.
+@pytest.mark.parametrize("population, elitist", [(4, False), (10, False), (10, True)])
+def test_a_strategy_read_back_at_any_generation_continues_bit_for_bit(population, elitist):
+    settings = StrategySettings(population=population, sigma0=0.3, generations=20, elitist=elitist)
     for written_at in range(8):
-        original = CmaStrategy(np.zeros(TARGET.size), settings, seed=5)
+        original = CmaStrategy(np.zeros(TARGET.size) + 0.5 * TARGET, settings, seed=5)
+        original.hold_start(fitness(original.x0))
         for _ in range(written_at):
             generation(original)
         copy = written_and_read(original)

@@ -128,6 +128,7 @@ def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
             "population": state.strategy.settings.population,
             "sigma0": state.strategy.settings.sigma0,
             "generations": state.strategy.settings.generations,
+            "elitist": state.strategy.settings.elitist,
             "seed": state.strategy.seed,
             "x0": "strategy_x0",
             "state": state.strategy.state(arrays),
@@ -156,7 +157,9 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
             raise ValueError(f"not a {FORMAT} version {VERSION}")
         start = genome_from_dict(meta["start"])
         s = meta["strategy"]
-        settings = StrategySettings(s["population"], s["sigma0"], s["generations"])
+        settings = StrategySettings(
+            s["population"], s["sigma0"], s["generations"], bool(s.get("elitist", False))
+        )
         strategy = CmaStrategy.rebuilt(
             arrays[s["x0"]], settings, int(s["seed"]), s["state"], arrays
         )

@@ -77,6 +77,7 @@ def run_generations(
         [first] = evaluator.evaluate([state.start_evaluation.weights])
         state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
         state.best = state.start_evaluation
+        state.strategy.hold_start(first.fitness)
         state.evaluations += 1
         state.runs = [run_record(state, "first")]
         after_each(None)
@@ -185,15 +186,18 @@ def _restart(state: EvolutionState, settings: EvolveSettings, why: str) -> None:
     done = state.generation
     share = done // settings.restart_every
     seed = state.runs[0]["seed"] + min(share, settings.restarts - 1) * RESTART_SEED_STEP
-    strategy = StrategySettings(settings.population, settings.sigma0, settings.generations)
+    strategy = StrategySettings(
+        settings.population, settings.sigma0, settings.generations, settings.elitist
+    )
     if why == "after a stall":
         last = state.strategy.settings
         population = round(last.population * settings.stall_population_factor)
         sigma0 = last.sigma0 * settings.stall_sigma_factor
-        strategy = StrategySettings(population, sigma0, settings.generations)
+        strategy = replace(strategy, population=population, sigma0=sigma0)
         seed = state.strategy.seed + 1
     state.earlier_generations = done
     state.strategy = CmaStrategy(state.start.flat_weights(), strategy, seed)
+    state.strategy.hold_start(state.start_evaluation.fitness)
     state.runs.append(run_record(state, why))
 
 
@@ -205,6 +209,7 @@ def run_record(state: EvolutionState, why: str) -> dict[str, Any]:
         "first_generation": state.generation + 1,
         "sigma0": state.strategy.settings.sigma0,
         "population": state.strategy.settings.population,
+        "elitist": state.strategy.settings.elitist,
         "seed": state.strategy.seed,
         "why": why,
     }
@@ -226,6 +231,7 @@ def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: Evolv
     state.earlier_generations = state.generation
     seed = state.strategy.seed + 1
     state.strategy = CmaStrategy(state.best.weights, settings.refine(stuck), seed)
+    state.strategy.hold_start(again.fitness)
     state.phase = 1
     state.runs.append(run_record(state, "refine the start" if stuck else "refine the best"))
 

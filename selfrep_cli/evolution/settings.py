@@ -20,6 +20,11 @@ class StrategySettings:
     population: int = 10
     sigma0: float = 0.1
     generations: int = 30
+    # pycma's initial elitism (`CMA_elitist='initial'`): while a generation's best is worse
+    # than the run's start, the start joins the recombination, so the mean stays by a start
+    # every step breaks instead of walking off it toward the least bad of broken candidates
+    # (docs/evolution.md, "A start on a knife edge").
+    elitist: bool = False
 
     def validate(self) -> None:
         if not 2 <= self.population <= 10_000:
@@ -85,7 +90,7 @@ class EvolveSettings(StrategySettings):
     def refine(self, stuck: bool = False) -> StrategySettings:
         """The refining strategy; `stuck`: exploring never beat the start."""
         sigma0 = self.sigma0 * self.stuck_shrink if stuck else self.refine_sigma0
-        return StrategySettings(self.population, sigma0, self.refine_generations)
+        return StrategySettings(self.population, sigma0, self.refine_generations, self.elitist)
 
     @property
     def worker_count(self) -> int:

@@ -46,6 +46,7 @@ class CmaStrategy:
             "tolx": 0,
             "tolstagnation": 10**9,
             "tolfunhist": 0,
+            "CMA_elitist": "initial" if settings.elitist else False,
         }
         import cma  # half a second to import: only where a strategy is made
 
@@ -53,6 +54,12 @@ class CmaStrategy:
             warnings.simplefilter("ignore")
             self.es = cma.CMAEvolutionStrategy(np.asarray(x0, float), settings.sigma0, options)
         self.generation = 0
+
+    def hold_start(self, fitness: float) -> None:
+        """With elitism, the start x0 scored `fitness`: pycma keeps it in the recombination
+        of every generation whose best is worse (it reads the start's loss from `es.f0`)."""
+        if self.settings.elitist and math.isfinite(fitness):
+            self.es.f0 = -fitness
 
     def ask(self) -> list[np.ndarray]:
         return [np.asarray(x, float) for x in self.es.ask()]
