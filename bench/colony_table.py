@@ -4,10 +4,12 @@
 
 Each RUN is a replicate run directory (or a folder of them). A row: the seed and the
 generations asked, the organisms at the end and whether their genomes are one, the
-simulated and wall seconds, the eye among siblings in the trained range (the share of the
-views with another organism in them where it took that for a module, the share of those
-with a module in view where it saw it) and how many homings were given up. Printed as a
-Markdown table: what docs/experiments.md quotes, with the command that made it.
+simulated and wall seconds and the real-time factor of the simulation, the eye among
+siblings in the trained range (the share of the views with another organism in them where it
+took that for a module, the share of those with a module in view where it saw it), the
+share of homing looks spent on a sibling, how many homings were given up, the latches that
+failed (`faults=dock`) and the log's size. Printed as a Markdown table: what
+docs/experiments.md quotes, with the command that made it.
 """
 
 from __future__ import annotations
@@ -26,9 +28,13 @@ COLUMNS = (
     "identical",
     "simulated_s",
     "wall_s",
+    "real_time",
     "sibling_taken",
     "recognised",
+    "homing_on_siblings",
     "gave_up",
+    "latch_failures",
+    "log_mb",
 )
 
 
@@ -50,9 +56,15 @@ def row(run: Path) -> dict[str, str]:
         "identical": "yes" if summary["organisms"]["identical_genomes"] else "no",
         "simulated_s": f"{timing['simulated_s']:.0f}",
         "wall_s": f"{wall:.0f}",
+        "real_time": _share(timing.get("real_time_factor")),
         "sibling_taken": _share(eye.get("organism_taken_for_module")),
         "recognised": _share(eye.get("detected_when_in_view")),
+        "homing_on_siblings": _share(eye.get("homing_on_siblings")),
         "gave_up": str(summary.get("homing_to_dock", {}).get("gave_up", "–")),
+        "latch_failures": str(summary.get("faults", {}).get("latch_failures", "–")),
+        "log_mb": f"{(run / 'log.mcap').stat().st_size / 1e6:.0f}"
+        if (run / "log.mcap").is_file()
+        else "–",
     }
 
 

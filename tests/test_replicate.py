@@ -129,10 +129,22 @@ def test_a_colony_docks_through_its_faults(selfrep, genomes, tmp_path, fault):
     notes = [m.data["event"] for m in read_messages(out / "log.mcap", ["/colony/notes"])]
     if "dock_failure" in fault:
         assert s["faults"]["latch_failures"] >= 1
+        _colony_table_counts_the_failed_latches(out, s["faults"]["latch_failures"])
         assert notes.count("latch failed") == s["faults"]["latch_failures"]
         assert "backs off to dock again" in notes
     else:
         assert s["faults"]["latch_failures"] == 0
+
+
+def _colony_table_counts_the_failed_latches(out: Path, failures: int) -> None:
+    """`python -m bench.colony_table`: the row of this run names its failed latches and
+    the log's size."""
+    from bench.colony_table import COLUMNS, row
+
+    r = row(out)
+    assert set(r) == set(COLUMNS)
+    assert r["latch_failures"] == str(failures)
+    assert r["log_mb"] == f"{(out / 'log.mcap').stat().st_size / 1e6:.0f}"
 
 
 def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):

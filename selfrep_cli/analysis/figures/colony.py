@@ -105,14 +105,20 @@ def plot_stage_distance(
 def plot_population(
     times: np.ndarray, counts: np.ndarray, generations: int, title: str, path: Path
 ) -> Path:
-    """Organisms alive over simulated time, against the 2^g of each generation g."""
+    """Organisms alive over simulated time, against the 2^g of each generation g, on a
+    base-2 axis: every doubling gets the same height, so the 2^0 … 2^2 lines of a
+    six-generation colony do not crowd into its bottom tenth."""
     fig, ax = plt.subplots(figsize=(6.4, 3.6), constrained_layout=True)
     for g in range(generations + 1):
         ax.axhline(2**g, color="0.6", lw=0.8, ls=":")
-        ax.annotate(f"2^{g}", (0, 2**g), xytext=(2, 2), textcoords="offset points", fontsize=8)
     ax.step(times, counts, where="post", color="tab:blue", label="organisms")
+    ax.set_yscale("log", base=2)
+    ax.set_yticks(
+        [2**g for g in range(generations + 1)], [str(2**g) for g in range(generations + 1)]
+    )
+    ax.set_ylim(0.8, 2 ** (generations + 0.3))
     ax.set_xlabel("simulated time (s)")
-    ax.set_ylabel("organisms")
+    ax.set_ylabel("organisms (base-2 axis)")
     ax.set_title(title)
     ax.grid(True, alpha=0.3)
     return save(fig, path)
