@@ -166,6 +166,17 @@ def test_a_share_that_ends_at_its_start_hands_exploring_to_a_fresh_start():
     assert fresh_starts_taken(state) == 1
 
 
+def test_a_fresh_start_can_wait_for_several_stalled_shares():
+    """`fresh_start_after=2`: the first start keeps a second share (a start that first
+    gains late is spared); the fresh one takes the third."""
+    made = _Fresh(10.0)
+    settings = replace(SETTINGS, fresh_starts=1, fresh_start_after=2)
+    state = _evolve(0.05, settings, FreshStarts(made.genome, made.evaluator))  # type: ignore[arg-type]
+    whys = [r["why"] for r in state.runs]
+    assert whys == ["first", "scheduled", "a fresh start", "refine the best"]
+    assert state.runs[2]["first_generation"] == 5 and state.start_evaluation.generation == 4
+
+
 def test_no_fresh_start_where_the_share_gained_or_none_are_left():
     made = _Fresh(10.0)
     fresh = FreshStarts(made.genome, made.evaluator)  # type: ignore[arg-type]

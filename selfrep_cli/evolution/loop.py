@@ -150,11 +150,17 @@ def fresh_starts_taken(state: EvolutionState) -> int:
 def _fresh_start_due(
     state: EvolutionState, settings: EvolveSettings, fresh: FreshStarts | None
 ) -> tuple[Genome, list[dict[str, Any]]] | None:
-    """A new start, trained now, where the share that just ended never beat its start and
-    fresh starts are left; else None."""
+    """A new start, trained now, where the present start has ended the last
+    `fresh_start_after` shares (all since it was taken) without a gain and fresh starts
+    are left; else None."""
     if fresh is None or not _stalled(state):
         return None
     if fresh_starts_taken(state) >= settings.fresh_starts:
+        return None
+    shares_from_start = (state.generation - state.start_evaluation.generation) // max(
+        1, settings.restart_every
+    )
+    if shares_from_start < settings.fresh_start_after:
         return None
     return fresh.genome(state)
 

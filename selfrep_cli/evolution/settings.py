@@ -68,6 +68,10 @@ class EvolveSettings(StrategySettings):
     # goal's ratio is then to the new start's distance; each run's record in the summary
     # names its start's training seed and fitness (docs/evolution.md).
     fresh_starts: int = 0
+    # How many shares in a row a start must end without a gain before a fresh start takes
+    # over: 1 judges a start by one share; over the walks a start that first gained in its
+    # third or fourth share went far (docs/experiments.md), so a larger value spares them.
+    fresh_start_after: int = 1
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
@@ -116,6 +120,11 @@ class EvolveSettings(StrategySettings):
             )
         if not 0 <= self.fresh_starts <= 100:
             raise UserError(f"evolve.fresh_starts must be 0 to 100, got {self.fresh_starts}")
+        if not 1 <= self.fresh_start_after <= self.restarts:
+            raise UserError(
+                f"evolve.fresh_start_after must be 1 to evolve.restarts ({self.restarts}), "
+                f"got {self.fresh_start_after}"
+            )
         if not (math.isfinite(self.stall_sigma_factor) and 0 < self.stall_sigma_factor <= 1):
             raise UserError(
                 f"evolve.stall_sigma_factor must be in (0, 1], got {self.stall_sigma_factor}"
