@@ -95,23 +95,20 @@ def test_colony_agents_that_ended_stay_ended():
 
 
 def test_an_outside_policy_drives_the_colony_by_what_its_camera_sees():
-    """A scripted agent that turns until its camera sees a module and then walks at it
-    docks the one ahead and to its left, and its observations are its camera's: the
+    """The scripted agent (envs/scripted.py: turn until its camera sees a module, then walk
+    at it) docks the one ahead and to its left, and its observations are its camera's: the
     module seen, its bearing and apparent size, from the organism's own snapshots."""
     from selfrep_cli.envs import colony_v0
-    from selfrep_cli.envs.colony_v0 import MANOEUVRES
+    from selfrep_cli.envs.scripted import camera_homing
     from selfrep_cli.world.factory import DispenserSpec
 
     spare = (DispenserSpec(0.6, 0.25, yaw=math.pi / 2),)
     env = colony_v0.parallel_env(generations=1, max_steps=120, dispensers=spare, eye="camera")
     observations, _ = env.reset(seed=0)
-    forward, left, right = (MANOEUVRES.index(m) for m in ("forward", "anticlockwise", "clockwise"))
     seen_any, rewards = False, 0.0
     while env.agents and "o1" in env.agents:
-        seen, bearing = observations["o1"][0], observations["o1"][1]
-        seen_any |= bool(seen)
-        act = (left if bearing > 0.1 else right if bearing < -0.1 else forward) if seen else left
-        observations, reward, _, _, infos = env.step({"o1": act})
+        seen_any |= bool(observations["o1"][0])
+        observations, reward, _, _, infos = env.step({"o1": camera_homing(observations["o1"])})
         rewards += reward.get("o1", 0.0)
         if infos["o1"]["modules"] == 4:
             break
