@@ -40,3 +40,5 @@ evolve:
   generations: 30
   restarts: 3
   refine_generations: 20
+  # A library's sub-networks start from replicate's training: no fresh starts.
+  fresh_starts: 0

@@ -230,8 +230,8 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         (["--generations", "0"], "evolve.generations must be 1 to 100000"),
         (["evolve.fresh_starts=-1"], "evolve.fresh_starts must be 0 to 100"),
         (
-            ["evolve.fresh_start_after=4"],
-            "evolve.fresh_start_after must be 1 to evolve.restarts (2)",
+            ["evolve.fresh_start_after=0"],
+            "evolve.fresh_start_after must be 1 to 100",
         ),
     ],
 )
@@ -507,7 +507,7 @@ def test_a_fresh_start_is_trained_from_the_seed_after_those_tried(tmp_path):
     schema.register()
     with initialize_config_dir(version_base="1.3", config_dir=str(config_dir())):
         cfg = compose("evolve", [*TINY, "seed=5", "evolve.fresh_starts=1"])
-        off = compose("evolve", [*TINY, "seed=5"])
+        off = compose("evolve", [*TINY, "seed=5", "evolve.fresh_starts=0"])
     fresh = job._fresh_genome(job.parse(cfg), tmp_path)
     assert fresh is not None and job._fresh_genome(job.parse(off), tmp_path) is None
     state = EvolutionState.__new__(EvolutionState)
