@@ -208,17 +208,3 @@ def test_with_elitism_the_search_stays_by_a_start_every_step_breaks():
         assert state.runs[0]["elitist"] is elitist
         distances[elitist] = float(np.linalg.norm(state.strategy.es.mean))
     assert distances[True] < 0.5 * distances[False], distances
-
-
-def test_the_walks_explore_twice_as_long_as_the_turns_unless_told():
-    """`evolve.generations` and `evolve.restarts` left null: the behaviour's budget in shares
-    of ten; a number given is kept, and the shares follow the generations given."""
-    auto = EvolveSettings()
-    walk, turn = auto.for_behaviour("forward"), auto.for_behaviour("clockwise")
-    assert (walk.generations, walk.restarts) == (60, 6)
-    assert (turn.generations, turn.restarts) == (30, 3)
-    told = replace(auto, generations=20).for_behaviour("backward")
-    assert (told.generations, told.restarts) == (20, 2)
-    assert replace(auto, restarts=5).for_behaviour("backward").restarts == 5
-    with pytest.raises(Exception, match="must be numbers"):
-        auto.validate()

@@ -131,8 +131,8 @@ COMMANDS = (
                 "generations",
                 "--generations",
                 int,
-                "Exploring CMA-ES generations, in shares of 10 (default: 60 for the walks, "
-                "30 for the turns; then 30 refining: evolve.refine_generations).",
+                "Exploring CMA-ES generations (default 60, in evolve.restarts=6 shares; "
+                "then 30 refining: evolve.refine_generations).",
                 "evolve.generations",
             ),
             SEED,

@@ -4,7 +4,7 @@ and where its candidates are scored."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from enum import StrEnum
 
 from selfrep_cli.errors import UserError
@@ -42,24 +42,15 @@ class Start(StrEnum):
     scratch = "scratch"
 
 
-# `evolve.generations` left null: the walks explore twice as long as the turns. Over seeds
-# 0-4 a walk often first beats its start only in a late share (its third to sixth), and one
-# start in five never does, so the walks get six shares and a fresh start after four stalled
-# ones; the turns gain in their first share and reach their goal with three
-# (docs/experiments.md, "Walks over seeds"). `evolve.restarts` left null: one share per
-# `GENERATIONS_PER_SHARE` exploring generations.
-EXPLORING_GENERATIONS = {"forward": 60, "backward": 60, "clockwise": 30, "anticlockwise": 30}
-GENERATIONS_PER_SHARE = 10
-
-
 @dataclass(frozen=True)
 class EvolveSettings(StrategySettings):
-    # null: the behaviour's (`EXPLORING_GENERATIONS`; `for_behaviour`).
-    generations: int | None = None  # type: ignore[assignment]
+    # 60 exploring generations in 6 shares of 10: over seeds 0-4 a walk often first beats its
+    # start only in a late share (its third to sixth), and a turn that ends far short of its
+    # goal after three shares reaches it in a later one (docs/experiments.md, "Six shares").
+    generations: int = 60
     # The exploring generations are split between this many CMA-ES runs, each from the
-    # starting genome with a seed of its own: the best of them is refined. null: one per
-    # `GENERATIONS_PER_SHARE` generations.
-    restarts: int | None = None
+    # starting genome with a seed of its own: the best of them is refined.
+    restarts: int = 6
     # An exploring run none of whose candidates has beaten the start after this many
     # generations has stalled at its start: the rest of its share of the generations goes
     # to a run with a smaller step (0, the default: never). The runs that begin each share
@@ -84,7 +75,7 @@ class EvolveSettings(StrategySettings):
     # How many shares in a row a start must end without a gain before a fresh start takes
     # over: 1 judges a start by one share, but over the walks starts that first gained in
     # their third or fourth share went far (docs/experiments.md), so 4 spares them. A run
-    # of fewer shares (the turns' three) never takes one.
+    # of fewer shares never takes one.
     fresh_start_after: int = 4
     # A last CMA-ES, from the best of the exploring ones, under the refining fitness
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
@@ -100,16 +91,6 @@ class EvolveSettings(StrategySettings):
     workers: int | None = None
     # A running Ray cluster to join (host:port or ray://host:port); null = start Ray here.
     ray_address: str | None = None
-
-    def for_behaviour(self, behaviour: str) -> EvolveSettings:
-        """These settings with the null generations and restarts made the behaviour's."""
-        generations = self.generations
-        if generations is None:
-            generations = EXPLORING_GENERATIONS.get(behaviour, EXPLORING_GENERATIONS["forward"])
-        restarts = self.restarts
-        if restarts is None:
-            restarts = max(1, generations // GENERATIONS_PER_SHARE)
-        return replace(self, generations=generations, restarts=restarts)
 
     @property
     def total_generations(self) -> int:
@@ -132,8 +113,6 @@ class EvolveSettings(StrategySettings):
         return max(1, self.generations // self.restarts)
 
     def validate(self) -> None:
-        if self.generations is None or self.restarts is None:
-            raise UserError("evolve.generations and evolve.restarts must be numbers here")
         super().validate()
         if not 1 <= self.restarts <= self.generations:
             raise UserError(

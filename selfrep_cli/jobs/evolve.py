@@ -69,7 +69,7 @@ def parse(cfg: DictConfig) -> EvolveParts:
     f = from_config(FitnessSettings, cfg.fitness)
     explore = Fitness.for_behaviour(f.kind, cfg.behaviour, f.alpha, f.beta)
     refine = Fitness.for_behaviour(f.refine_kind, cfg.behaviour, f.alpha, f.refine_beta, True)
-    settings = from_config(EvolveSettings, cfg.evolve).for_behaviour(cfg.behaviour)
+    settings = from_config(EvolveSettings, cfg.evolve)
     settings.validate()
     if settings.start == Start.scratch and cfg.genome is not None:
         raise UserError("evolve.start=scratch starts from initial weights; drop --genome")
