@@ -68,9 +68,10 @@ class EvolveSettings(StrategySettings):
     stall_population_factor: float = 1.0
     # A share of the exploring generations that ends without any candidate beating its
     # start hands the rest of exploring to a genome trained anew (the next training seed
-    # whose network holds its wave), at most this many times (0, the default: never). The
-    # goal's ratio is then to the new start's distance; each run's record in the summary
-    # names its start's training seed and fitness (docs/evolution.md).
+    # whose network holds its wave), at most this many times (0: never), once the start has
+    # stalled `fresh_start_after` shares. The goal's ratio is then to the new start's
+    # distance; each run's record in the summary names its start's training seed and
+    # fitness (docs/evolution.md).
     fresh_starts: int = 1
     # How many shares in a row a start must end without a gain before a fresh start takes
     # over: 1 judges a start by one share, but over the walks starts that first gained in
