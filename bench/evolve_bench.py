@@ -29,7 +29,7 @@ from selfrep_cli.world import FrictionModel, PhysicsSettings
 
 CANDIDATES = 24
 ROUNDS = 3
-SPIN_LOOPS = 3_000_000  # about a second of pure Python
+SPIN_LOOPS = 40_000_000  # about a second of pure Python here
 
 
 def _spin(loops: int) -> float:
@@ -47,7 +47,7 @@ def host_two_process_ratio() -> dict[str, Any]:
     rates = {}
     for workers in (1, 2):
         with ProcessPoolExecutor(workers) as pool:
-            list(pool.map(_spin, [SPIN_LOOPS // 10] * workers))  # warm-up: workers started
+            list(pool.map(_spin, [SPIN_LOOPS // 10] * 2 * workers))  # warm-up: all started
             began = time.perf_counter()
             list(pool.map(_spin, [SPIN_LOOPS] * workers))
             rates[workers] = workers * SPIN_LOOPS / (time.perf_counter() - began)
