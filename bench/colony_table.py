@@ -1,6 +1,6 @@
 """A table of replicate runs, one row each, from their summaries: what each colony came to.
 
-    .venv/bin/python -m bench.colony_table RUN [RUN ...]
+    .venv/bin/python -m bench.colony_table [--by-name] RUN [RUN ...]
 
 Each RUN is a replicate run directory (or a folder of them). A row: the seed and the
 generations asked, the organisms at the end and whether their genomes are one, the
@@ -9,12 +9,16 @@ siblings in the trained range (the share of the views with another organism in t
 took that for a module, the share of those with a module in view where it saw it), the
 share of homing looks spent on a sibling, how many homings were given up, the latches that
 failed (`faults=dock`) and the log's size. Printed as a Markdown table: what
-docs/experiments.md quotes, with the command that made it.
+docs/experiments.md quotes, with the command that made it. With --by-name, one row per
+group of runs named alike (`dock-s0`, `dock-s1`, … are group `dock`): how many runs, how
+many reached 2^G organisms of identical genome, and the median simulated seconds (what a
+fault costs, beside the group without one).
 """
 
 from __future__ import annotations
 
 import json
+import statistics
 import sys
 from pathlib import Path
 
@@ -92,13 +96,32 @@ def table(runs: list[Path]) -> str:
     return "\n".join(lines)
 
 
+def by_name(runs: list[Path]) -> str:
+    """One row per name group: runs, those at 2^G of one genome, median simulated s."""
+    groups: dict[str, list[dict]] = {}
+    for run in runs:
+        groups.setdefault(run.name.rsplit("-s", 1)[0], []).append(
+            json.loads((run / "summary.json").read_text())
+        )
+    lines = ["| group | runs | reached 2^G, one genome | median simulated_s |", "|---|---|---|---|"]
+    for name, summaries in groups.items():
+        reached = sum(
+            s["organisms"]["count"] == 2 ** s["generations"] and s["organisms"]["identical_genomes"]
+            for s in summaries
+        )
+        median = statistics.median(s["timing"]["simulated_s"] for s in summaries)
+        lines.append(f"| {name} | {len(summaries)} | {reached} | {median:.0f} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = [Path(a) for a in (sys.argv[1:] if argv is None else argv)]
-    runs = runs_in(args)
+    argv = sys.argv[1:] if argv is None else argv
+    grouped = "--by-name" in argv
+    runs = runs_in([Path(a) for a in argv if a != "--by-name"])
     if not runs:
         print("error: no replicate run (a directory with summary.json) given", file=sys.stderr)
         return 2
-    print(table(runs))
+    print(by_name(runs) if grouped else table(runs))
     return 0
 
 

@@ -139,12 +139,13 @@ def test_a_colony_docks_through_its_faults(selfrep, genomes, tmp_path, fault):
 def _colony_table_counts_the_failed_latches(out: Path, failures: int) -> None:
     """`python -m bench.colony_table`: the row of this run names its failed latches and
     the log's size."""
-    from bench.colony_table import COLUMNS, row
+    from bench.colony_table import COLUMNS, by_name, row
 
     r = row(out)
     assert set(r) == set(COLUMNS)
     assert r["latch_failures"] == str(failures)
     assert r["log_mb"] == f"{(out / 'log.mcap').stat().st_size / 1e6:.0f}"
+    assert by_name([out]).splitlines()[-1].startswith(f"| {out.name} | 1 | 0 |")  # stage 1 only
 
 
 def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
