@@ -12,7 +12,7 @@ from selfrep_cli.world.layouts import Layout, LayoutRule, modules_needed
 
 
 @pytest.mark.parametrize("kind", [Layout.ring, Layout.grid, Layout.scatter])
-@pytest.mark.parametrize("generations", [1, 2, 3, 4, 5])
+@pytest.mark.parametrize("generations", [1, 2, 3, 4, 5, 6, 7])
 def test_a_rule_places_what_it_promises(kind, generations):
     rule = LayoutRule(kind=kind)
     spots = rule.place(seed=7, generations=generations)
