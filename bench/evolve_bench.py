@@ -32,12 +32,12 @@ ROUNDS = 3
 SPIN_LOOPS = 40_000_000  # about a second of pure Python here
 
 
-def _spin(loops: int) -> float:
-    """CPU work and nothing else: how long `loops` additions take in this process."""
-    start, total = time.perf_counter(), 0
+def _spin(loops: int) -> int:
+    """CPU work and nothing else: `loops` additions (the caller times them)."""
+    total = 0
     for i in range(loops):
         total += i
-    return time.perf_counter() - start
+    return total
 
 
 def host_two_process_ratio() -> dict[str, Any]:

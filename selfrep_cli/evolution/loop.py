@@ -157,9 +157,9 @@ def _fresh_start_due(
         return None
     if fresh_starts_taken(state) >= settings.fresh_starts:
         return None
-    shares_from_start = (state.generation - state.start_evaluation.generation) // max(
-        1, settings.restart_every
-    )
+    shares_from_start = (
+        state.generation - state.start_evaluation.generation
+    ) // settings.restart_every
     if shares_from_start < settings.fresh_start_after:
         return None
     return fresh.genome(state)

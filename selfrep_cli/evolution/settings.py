@@ -9,6 +9,7 @@ from enum import StrEnum
 
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.backends import Backend, default_workers, require_ray
+from selfrep_cli.evolution.fitness import Fitness
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,10 @@ class EvolveSettings(StrategySettings):
     workers: int | None = None
     # A running Ray cluster to join (host:port or ray://host:port); null = start Ray here.
     ray_address: str | None = None
+
+    def final(self, fitnesses: tuple[Fitness, Fitness]) -> Fitness:
+        """Of (exploring, refining), the fitness the evolved genome is finally scored by."""
+        return fitnesses[1] if self.refine_generations else fitnesses[0]
 
     @property
     def total_generations(self) -> int:

@@ -27,7 +27,7 @@ def evolve_summary(
     """An evolve run's summary.json (before its timing): the fitness of each phase, the
     strategy and its CMA-ES runs, the start and the evolved genome replayed, the goal."""
     start_replay, best_replay = replays
-    fitness = fitnesses[1] if settings.refine_generations else fitnesses[0]
+    fitness = settings.final(fitnesses)
     start_metrics, best_metrics = (
         metrics_row(start_replay.metrics),
         metrics_row(best_replay.metrics),

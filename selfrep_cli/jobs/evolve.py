@@ -60,7 +60,7 @@ class EvolveParts:
     @property
     def fitness(self) -> Fitness:
         """The fitness the evolved genome is finally scored by."""
-        return self.fitnesses[1] if self.settings.refine_generations else self.fitnesses[0]
+        return self.settings.final(self.fitnesses)
 
 
 def parse(cfg: DictConfig) -> EvolveParts:
