@@ -208,3 +208,46 @@ def test_with_elitism_the_search_stays_by_a_start_every_step_breaks():
         assert state.runs[0]["elitist"] is elitist
         distances[elitist] = float(np.linalg.norm(state.strategy.es.mean))
     assert distances[True] < 0.5 * distances[False], distances
+
+
+class _TwoAims:
+    """Exploring scores the first weight, refining the second: the best explored candidate
+    need not be the best start for refining (a turn that travels, held on the spot)."""
+
+    workers = 1
+
+    def evaluate(self, candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]:
+        return [Evaluation(1.0 + float(x[phase]), METRICS) for x in candidates]
+
+    def close(self) -> None:
+        pass
+
+
+def _two_aims(settings: EvolveSettings) -> EvolutionState:
+    start = _Start()
+    unscored = Best(start.flat_weights(), math.nan, {}, 0)
+    strategy = CmaStrategy(start.flat_weights(), settings, seed=3)
+    state = EvolutionState("", start, [], unscored, strategy, unscored)  # type: ignore[arg-type]
+    run_generations(state, _TwoAims(), settings, lambda record: None)
+    return state
+
+
+def test_refine_from_refined_starts_refining_from_the_run_best_refining_scores_highest():
+    settings = replace(SETTINGS, refine_generations=1)
+    explored = _two_aims(settings)
+    refined = _two_aims(replace(settings, refine_from="refined"))
+    assert "candidates" not in explored.runs[-1]
+    keys = ("best", "mean", "worst", "sigma")
+    assert [[r[k] for k in keys] for r in explored.history[:6]] == [
+        [r[k] for k in keys] for r in refined.history[:6]
+    ], "exploring is the same"
+    candidates = refined.runs[-1]["candidates"]
+    exploring_runs = [k for k, r in enumerate(refined.runs) if r["phase"] == "explore"]
+    assert sorted(c["run"] for c in candidates) == exploring_runs, "every run's best beat 1"
+    assert candidates[0]["explore_fitness"] == max(c["explore_fitness"] for c in candidates)
+    chosen = max(candidates, key=lambda c: c["refine_fitness"])
+    assert [c["chosen"] for c in candidates] == [c is chosen for c in candidates]
+    assert chosen is not candidates[0], "this landscape makes the choices differ"
+    # Refining held each start: its best is at least the start it was given.
+    assert refined.best.fitness >= chosen["refine_fitness"] > candidates[0]["refine_fitness"]
+    assert refined.phase_best[0]["fitness"] == explored.phase_best[0]["fitness"]

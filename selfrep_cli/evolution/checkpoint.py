@@ -32,7 +32,7 @@ from selfrep_cli.evolution.settings import StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
 FORMAT = "selfrep-evolve-checkpoint"
-VERSION = 4  # 4: the runs (restarts) and which found the best
+VERSION = 5  # 4: the runs (restarts) and which found the best; 5: each run's best
 FILE_NAME = "checkpoint.npz"
 HISTORY_NAME = "history.jsonl"
 
@@ -66,6 +66,9 @@ class EvolutionState:
     # Each CMA-ES run (loop.run_record) and the index of the one that found `best`.
     runs: list[dict[str, Any]] = field(default_factory=list)
     best_run: int = 0
+    # Each exploring run's own best since the present start, by run index (what refining
+    # may start from: `evolve.refine_from`).
+    run_bests: dict[int, Best] = field(default_factory=dict)
     # How many of `history` are in history.jsonl (this process's count; None: not read yet).
     history_written: int | None = None
 
@@ -124,6 +127,10 @@ def save_checkpoint(state: EvolutionState, run_dir: Path) -> Path:
         "phase_best": state.phase_best,
         "runs": state.runs,
         "best_run": state.best_run,
+        "run_bests": {
+            str(run): _best(best, f"run_best_{run}", arrays)
+            for run, best in state.run_bests.items()
+        },
         "strategy": {
             "population": state.strategy.settings.population,
             "sigma0": state.strategy.settings.sigma0,
@@ -183,6 +190,10 @@ def load_checkpoint(run_dir: Path) -> EvolutionState:
             list(meta["phase_best"]),
             list(meta["runs"]),
             int(meta["best_run"]),
+            {
+                int(run): _best_from(doc, f"run_best_{run}", arrays)
+                for run, doc in meta["run_bests"].items()
+            },
         )
     except (OSError, EOFError, ValueError, KeyError, TypeError, AttributeError) as exc:
         raise UserError(f"checkpoint {path} is unreadable: {exc}") from None

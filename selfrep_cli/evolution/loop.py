@@ -16,7 +16,7 @@ import numpy as np
 from selfrep_cli.brain import Genome
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
-from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
+from selfrep_cli.evolution.settings import EvolveSettings, RefineFrom, StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.terminal import progress_bar
 
@@ -97,10 +97,15 @@ def run_generations(
         evaluations = evaluator.evaluate(candidates, state.phase)
         state.strategy.tell(candidates, [e.fitness for e in evaluations])
         state.evaluations += len(evaluations)
+        run = len(state.runs) - 1
         for x, e in zip(candidates, evaluations, strict=True):
-            if math.isfinite(e.fitness) and not e.fitness <= state.best.fitness:
+            if not math.isfinite(e.fitness):
+                continue
+            if run not in state.run_bests or e.fitness > state.run_bests[run].fitness:
+                state.run_bests[run] = Best(x, e.fitness, e.metrics, state.generation)
+            if not e.fitness <= state.best.fitness:
                 state.best = Best(x, e.fitness, e.metrics, state.generation)
-                state.best_run = len(state.runs) - 1
+                state.best_run = run
         record = generation_record(
             state.generation,
             evaluations,
@@ -177,6 +182,7 @@ def _take_fresh_start(
         genome.flat_weights(), first.fitness, first.metrics, state.generation
     )
     state.best = state.start_evaluation
+    state.run_bests = {}  # the old start's candidates are weights of another genome
     state.evaluations += 1
 
 
@@ -226,20 +232,51 @@ def run_record(state: EvolutionState, why: str) -> dict[str, Any]:
     return record
 
 
+def _refining_candidates(state: EvolutionState, settings: EvolveSettings) -> list[tuple[int, Best]]:
+    """What refining may start from, by run: the best so far (first, so that it wins a
+    tie), and with `refine_from=refined` every other exploring run's best that beat the
+    start."""
+    chosen = [(state.best_run, state.best)]
+    if settings.refine_from == RefineFrom.refined and not _stalled(state):
+        chosen += [
+            (run, best)
+            for run, best in sorted(state.run_bests.items())
+            if run != state.best_run and best.fitness > state.start_evaluation.fitness
+        ]
+    return chosen
+
+
 def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
     """A second CMA-ES from the best so far, scored by the refining fitness: the best is
-    scored again under it, so that refining keeps only what beats it."""
+    scored again under it, so that refining keeps only what beats it. With
+    `refine_from=refined` each exploring run's best is scored under it and the highest
+    is refined; the refining run's record lists them all."""
     stuck = _stalled(state)  # every exploring step broke the start's gait
     state.phase_best.append({"fitness": state.best.fitness, "generation": state.best.generation})
-    [again] = evaluator.evaluate([state.best.weights], phase=1)
-    state.evaluations += 1
-    state.best = Best(state.best.weights, again.fitness, again.metrics, state.generation)
+    candidates = _refining_candidates(state, settings)
+    scored = evaluator.evaluate([best.weights for _, best in candidates], phase=1)
+    state.evaluations += len(scored)
+    refined = [e.fitness if math.isfinite(e.fitness) else -math.inf for e in scored]
+    pick = int(np.argmax(refined))
+    (state.best_run, chosen), again = candidates[pick], scored[pick]
+    state.best = Best(chosen.weights, again.fitness, again.metrics, state.generation)
     state.earlier_generations = state.generation
     seed = state.strategy.seed + 1
     state.strategy = CmaStrategy(state.best.weights, settings.refine(stuck), seed)
     state.strategy.hold_start(again.fitness)
     state.phase = 1
     state.runs.append(run_record(state, "refine the start" if stuck else "refine the best"))
+    if len(candidates) > 1:
+        state.runs[-1]["candidates"] = [
+            {
+                "run": run,
+                "generation": best.generation,
+                "explore_fitness": best.fitness,
+                "refine_fitness": e.fitness,
+                "chosen": k == pick,
+            }
+            for k, ((run, best), e) in enumerate(zip(candidates, scored, strict=True))
+        ]
 
 
 def evolve(

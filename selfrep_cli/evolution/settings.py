@@ -36,6 +36,16 @@ class StrategySettings:
             raise UserError(f"evolve.generations must be 1 to 100000, got {self.generations}")
 
 
+class RefineFrom(StrEnum):
+    """Which exploring candidate refining starts from. explored: the best under the exploring
+    fitness; refined: each exploring run's best, scored under the refining fitness, the
+    highest of them (a turn that travels while turning may score best exploring and lose its
+    turn when held on the spot, where another run's best keeps it)."""
+
+    explored = "explored"
+    refined = "refined"
+
+
 class Start(StrEnum):
     """trained: from --genome or a genome trained first; scratch: the initial weights."""
 
@@ -83,6 +93,7 @@ class EvolveSettings(StrategySettings):
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
     refine_sigma0: float = 0.05
+    refine_from: RefineFrom = RefineFrom.explored
     # Where no exploring candidate beat the start (every step of σ0 broke its gait),
     # refining searches around the start with σ0 times this instead (docs/evolution.md,
     # "A start on a knife edge").
