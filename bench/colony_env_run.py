@@ -1,9 +1,12 @@
-"""The PettingZoo colony driven to G generations by the scripted camera policy.
+"""The PettingZoo colony driven to G generations by a scripted camera policy.
 
     .venv/bin/python -m bench.colony_env_run --generations 6 --seed 0 [--shipped]
+        [--policy replication|homing]
 
-Every live agent gets `envs.scripted.camera_homing` of its own observation each step (the
-head camera with the classifier replicate trains, and the lamp); the world is the one
+Every live agent's manoeuvre comes from its own observation each step (the head camera
+with the classifier replicate trains, and the lamp): `--policy replication` (the default)
+runs the organisms' own scan-and-home rules from outside (`envs.scripted.ReplicationAgent`),
+`--policy homing` the simplest rule (`envs.scripted.camera_homing`). The world is the one
 replicate lays out for the generations asked. Prints one line: organisms at the end (of
 2^G), env steps, simulated and wall seconds. With --shipped the agents' networks are
 replicate's default, the shipped library (selfrep_cli/genomes/evolved, one per stage body);
@@ -18,36 +21,36 @@ import sys
 import time
 
 
-def _shipped():
-    from selfrep_cli.brain.compose import GenomeLibrary, Growth
-    from selfrep_cli.brain.library import SHIPPED_LIBRARY, load_subnets, subnet_names
-
-    names = subnet_names(Growth.retrain, 4)
-    return GenomeLibrary(Growth.retrain, load_subnets(SHIPPED_LIBRARY, names, 2, {}))
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench.colony_env_run")
     parser.add_argument("--generations", type=int, default=3)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--shipped", action="store_true")
     parser.add_argument("--max-steps", type=int, default=6000)
+    parser.add_argument("--policy", choices=("replication", "homing"), default="replication")
     args = parser.parse_args(argv)
     if not 1 <= args.generations <= 7:
         print("error: --generations must be 1 to 7", file=sys.stderr)
         return 2
+    from selfrep_cli.behaviour.policy import ReplicationSettings
+    from selfrep_cli.brain.library import shipped_library
     from selfrep_cli.envs import colony_v0
-    from selfrep_cli.envs.scripted import camera_homing
+    from selfrep_cli.envs.scripted import ReplicationAgent, camera_homing
 
-    library = _shipped() if args.shipped else None
+    library = shipped_library() if args.shipped else None
     began = time.perf_counter()
     env = colony_v0.parallel_env(
         generations=args.generations, max_steps=args.max_steps, eye="camera", library=library
     )
     observations, _ = env.reset(seed=args.seed)
+    agent = ReplicationAgent(ReplicationSettings(stages=4, generations=args.generations))
     steps = 0
     while env.agents:
-        actions = {a: camera_homing(observations[a]) for a in env.agents}
+        live = {a: observations[a] for a in env.agents}
+        if args.policy == "replication":
+            actions = agent.actions(live, steps * env.look_s)
+        else:
+            actions = {a: camera_homing(o) for a, o in live.items()}
         observations, *_ = env.step(actions)
         steps += 1
     history = env.history()

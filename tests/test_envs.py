@@ -116,6 +116,37 @@ def test_an_outside_policy_drives_the_colony_by_what_its_camera_sees():
     assert seen_any and rewards >= 1.0, "the agent saw the module and docked it"
 
 
+def test_the_organisms_own_rules_grow_the_colony_from_outside_by_its_camera():
+    """`ReplicationAgent` runs replication's scan-and-home rules on nothing but the env's
+    observations: in the world laid out for two generations, with the camera eye and the
+    shipped library, the one organism becomes four, every agent's reward counted."""
+    from selfrep_cli.behaviour.policy import ReplicationSettings
+    from selfrep_cli.brain.library import shipped_library
+    from selfrep_cli.envs import colony_v0
+    from selfrep_cli.envs.scripted import ReplicationAgent
+
+    env = colony_v0.parallel_env(
+        generations=2, max_steps=900, eye="camera", library=shipped_library()
+    )
+    observations, _ = env.reset(seed=0)
+    agent = ReplicationAgent(ReplicationSettings(stages=4, generations=2))
+    steps, agent_steps, rewards = 0, 0, 0.0
+    while env.agents:
+        live = {a: observations[a] for a in env.agents}
+        agent_steps += len(live)
+        observations, reward, _, truncations, _ = env.step(agent.actions(live, steps * env.look_s))
+        assert not any(truncations.values()), "the colony grew within its steps"
+        rewards += sum(reward.values())
+        steps += 1
+    organisms = env.history().population()[1][-1]
+    env.close()
+    assert organisms == 4
+    assert rewards == 3 * 3 + 3, "three replications: three docks and a fission each"
+    # The last generation's halves rest the moment they are born: never agents.
+    assert set(agent.memories) == {"o1", "o1.1", "o1.2"}
+    assert 0 < agent.looks < agent_steps, "it looks on its own schedule, not every step"
+
+
 def test_the_colony_lays_out_a_world_for_six_generations():
     """Without a list of dispensers the env lays out the world replicate does for the
     generations asked: stock for 63 replications, and a name for every one of the 127."""

@@ -365,32 +365,34 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
         "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
     )
 
+    async def scene_frame(ws) -> bytes:
+        while True:
+            raw = await ws.recv()
+            message = json.loads(raw) if isinstance(raw, str) else None
+            if isinstance(message, dict) and message.get("op") == "advertise":
+                scene = next((c for c in message["channels"] if c["topic"] == "/scene"), None)
+                if scene is not None:
+                    break
+        await ws.send(
+            json.dumps({"op": "subscribe", "subscriptions": [{"id": 1, "channelId": scene["id"]}]})
+        )
+        while True:
+            frame = await ws.recv()
+            if isinstance(frame, bytes) and frame[0] == 1:
+                return frame
+
     async def first_scene() -> bytes:
+        # The port may take connections before the server's handshake is ready: under a
+        # loaded CI a first connection was reset once. Connect again, as a viewer would.
         for _ in range(200):
             try:
-                ws = await websockets.connect(
+                async with await websockets.connect(
                     f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]
-                )
-                break
-            except OSError:
+                ) as ws:
+                    return await scene_frame(ws)
+            except (OSError, websockets.exceptions.WebSocketException):
                 await asyncio.sleep(0.1)
-        async with ws:
-            while True:
-                raw = await ws.recv()
-                message = json.loads(raw) if isinstance(raw, str) else None
-                if isinstance(message, dict) and message.get("op") == "advertise":
-                    scene = next((c for c in message["channels"] if c["topic"] == "/scene"), None)
-                    if scene is not None:
-                        break
-            await ws.send(
-                json.dumps(
-                    {"op": "subscribe", "subscriptions": [{"id": 1, "channelId": scene["id"]}]}
-                )
-            )
-            while True:
-                frame = await ws.recv()
-                if isinstance(frame, bytes) and frame[0] == 1:
-                    return frame
+        raise AssertionError("no connection to the live server")
 
     try:
         frame = asyncio.run(asyncio.wait_for(first_scene(), timeout=60))

@@ -210,3 +210,10 @@ def genome_libraries(
         g: GenomeLibrary(g, {n: genomes[n] for n in subnet_names(g, stages)})
         for g in dict.fromkeys([growth, Growth.compose])
     }
+
+
+def shipped_library(stages: int = 4, delays: int = 2) -> GenomeLibrary:
+    """The shipped library (genomes=evolved) as one organism's brain: what an env's agents
+    run to move as `selfrep replicate`'s organisms do by default."""
+    names = subnet_names(Growth.retrain, stages)
+    return GenomeLibrary(Growth.retrain, _shipped(names, Growth.retrain, stages, delays, {}))
