@@ -232,22 +232,20 @@ def _two_aims(settings: EvolveSettings) -> EvolutionState:
     return state
 
 
-def test_refine_from_refined_starts_refining_from_the_run_best_refining_scores_highest():
-    settings = replace(SETTINGS, refine_generations=1)
-    explored = _two_aims(settings)
-    refined = _two_aims(replace(settings, refine_from="refined"))
-    assert "candidates" not in explored.runs[-1]
-    keys = ("best", "mean", "worst", "sigma")
-    assert [[r[k] for k in keys] for r in explored.history[:6]] == [
-        [r[k] for k in keys] for r in refined.history[:6]
-    ], "exploring is the same"
-    candidates = refined.runs[-1]["candidates"]
-    exploring_runs = [k for k, r in enumerate(refined.runs) if r["phase"] == "explore"]
-    assert sorted(c["run"] for c in candidates) == exploring_runs, "every run's best beat 1"
-    assert candidates[0]["explore_fitness"] == max(c["explore_fitness"] for c in candidates)
-    chosen = max(candidates, key=lambda c: c["refine_fitness"])
-    assert [c["chosen"] for c in candidates] == [c is chosen for c in candidates]
-    assert chosen is not candidates[0], "this landscape makes the choices differ"
-    # Refining held each start: its best is at least the start it was given.
-    assert refined.best.fitness >= chosen["refine_fitness"] > candidates[0]["refine_fitness"]
-    assert refined.phase_best[0]["fitness"] == explored.phase_best[0]["fitness"]
+def test_refining_runs_take_the_exploring_runs_bests_in_turn():
+    """`refine_starts=2`: refining's four generations are two runs, the first from the best
+    explored candidate, the second from the next exploring run's best; the best under the
+    refining fitness over both is kept, and every run's record names where it started."""
+    settings = replace(SETTINGS, refine_generations=4)
+    one = _two_aims(settings)
+    two = _two_aims(replace(settings, refine_starts=2))
+    explore = [k for k, r in enumerate(two.runs) if r["phase"] == "explore"]
+    by_fitness = sorted(explore, key=lambda k: -two.run_bests[k].fitness)
+    first, second = two.runs[len(explore) :]
+    assert (first["why"], second["why"]) == ("refine the best", "refine another")
+    assert [first["from_run"], second["from_run"]] == by_fitness[:2]
+    assert second["first_generation"] == settings.generations + 3
+    assert first["start_refine_fitness"] == one.runs[-1]["start_refine_fitness"]
+    assert one.history[settings.generations]["best"] == two.history[settings.generations]["best"]
+    assert two.best.fitness >= max(first["start_refine_fitness"], second["start_refine_fitness"])
+    assert two.phase_best == one.phase_best, "exploring is the same"

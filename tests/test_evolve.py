@@ -186,16 +186,15 @@ def _phase(checkpoint: Path) -> int | None:
 
 
 def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
-    """Killed while refining (the second strategy, built from the runs' bests, each scored
-    under the refining fitness), resumed from the data checkpoint: the same genome, byte
-    for byte."""
+    """Killed while refining (its strategies built from the exploring runs' bests), resumed
+    from the data checkpoint: the same genome, byte for byte."""
     args = [
         *TINY,
         "--generations",
         "3",
         "evolve.refine_generations=12",
         "evolve.backend=serial",
-        "evolve.refine_from=refined",
+        "evolve.refine_starts=2",
     ]
     whole = tmp_path / "whole"
     assert selfrep("evolve", "--out", str(whole), *args)[0] == 0
@@ -237,7 +236,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         (["evolve.ray_address=127.0.0.1:1"], "it needs evolve.backend=ray"),
         (["--generations", "0"], "evolve.generations must be 1 to 100000"),
         (["evolve.fresh_starts=-1"], "evolve.fresh_starts must be 0 to 100"),
-        (["evolve.refine_from=worst"], "expected one of [explored, refined]"),
+        (["evolve.refine_starts=0"], "evolve.refine_starts must be 1 to the smaller"),
         (
             ["evolve.fresh_start_after=0"],
             "evolve.fresh_start_after must be 1 to 100",

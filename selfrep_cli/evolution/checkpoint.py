@@ -67,7 +67,7 @@ class EvolutionState:
     runs: list[dict[str, Any]] = field(default_factory=list)
     best_run: int = 0
     # Each exploring run's own best since the present start, by run index (what refining
-    # may start from: `evolve.refine_from`).
+    # may start from: `evolve.refine_starts`).
     run_bests: dict[int, Best] = field(default_factory=dict)
     # How many of `history` are in history.jsonl (this process's count; None: not read yet).
     history_written: int | None = None

@@ -16,7 +16,7 @@ import numpy as np
 from selfrep_cli.brain import Genome
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
-from selfrep_cli.evolution.settings import EvolveSettings, RefineFrom, StrategySettings
+from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.terminal import progress_bar
 
@@ -84,6 +84,9 @@ def run_generations(
     while state.generation < settings.total_generations:
         if state.phase == 0 and state.generation >= settings.generations:
             _start_refining(state, evaluator, settings)
+            after_each(None)
+        elif state.phase == 1 and (share := _next_refining_due(state, settings)):
+            _start_refining(state, evaluator, settings, share)
             after_each(None)
         elif state.phase == 0 and (why := _restart_due(state, settings)):
             if why == "scheduled" and (made := _fresh_start_due(state, settings, fresh)):
@@ -232,51 +235,57 @@ def run_record(state: EvolutionState, why: str) -> dict[str, Any]:
     return record
 
 
-def _refining_candidates(state: EvolutionState, settings: EvolveSettings) -> list[tuple[int, Best]]:
-    """What refining may start from, by run: the best so far (first, so that it wins a
-    tie), and with `refine_from=refined` every other exploring run's best that beat the
-    start."""
-    chosen = [(state.best_run, state.best)]
-    if settings.refine_from == RefineFrom.refined and not _stalled(state):
-        chosen += [
-            (run, best)
-            for run, best in sorted(state.run_bests.items())
-            if run != state.best_run and best.fitness > state.start_evaluation.fitness
-        ]
-    return chosen
+def _refining_starts(state: EvolutionState) -> list[tuple[int, Best]]:
+    """What the refining runs start from, in turn: the exploring runs' bests (since the
+    present start) that beat the start, best first; the start alone where none did."""
+    exploring = [
+        (run, best)
+        for run, best in state.run_bests.items()
+        if state.runs[run]["phase"] == "explore" and best.fitness > state.start_evaluation.fitness
+    ]
+    if not exploring:
+        return [(state.best_run, state.start_evaluation)]
+    return sorted(exploring, key=lambda item: -item[1].fitness)
 
 
-def _start_refining(state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings) -> None:
-    """A second CMA-ES from the best so far, scored by the refining fitness: the best is
-    scored again under it, so that refining keeps only what beats it. With
-    `refine_from=refined` each exploring run's best is scored under it and the highest
-    is refined; the refining run's record lists them all."""
-    stuck = _stalled(state)  # every exploring step broke the start's gait
-    state.phase_best.append({"fitness": state.best.fitness, "generation": state.best.generation})
-    candidates = _refining_candidates(state, settings)
-    scored = evaluator.evaluate([best.weights for _, best in candidates], phase=1)
-    state.evaluations += len(scored)
-    refined = [e.fitness if math.isfinite(e.fitness) else -math.inf for e in scored]
-    pick = int(np.argmax(refined))
-    (state.best_run, chosen), again = candidates[pick], scored[pick]
-    state.best = Best(chosen.weights, again.fitness, again.metrics, state.generation)
+def _next_refining_due(state: EvolutionState, settings: EvolveSettings) -> int | None:
+    """Which refining start a new refining run takes now (1, 2, …), or None."""
+    done = state.generation - settings.generations
+    share = done // settings.refine_every
+    if state.strategy.generation == 0 or done % settings.refine_every or share < 1:
+        return None
+    if share >= settings.refine_starts or share >= len(_refining_starts(state)):
+        return None
+    return share
+
+
+def _start_refining(
+    state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings, share: int = 0
+) -> None:
+    """A CMA-ES scored by the refining fitness, from the best so far (share 0) or from the
+    next exploring run's best (`evolve.refine_starts`): that start is scored under it, so
+    that refining keeps only what beats it, and the best under it is kept across runs."""
+    stuck = share == 0 and _stalled(state)  # every exploring step broke the start's gait
+    if share == 0:
+        state.phase_best.append(
+            {"fitness": state.best.fitness, "generation": state.best.generation}
+        )
+        run, start = state.best_run, state.best
+    else:
+        run, start = _refining_starts(state)[share]
+    [again] = evaluator.evaluate([start.weights], phase=1)
+    state.evaluations += 1
+    if share == 0 or (math.isfinite(again.fitness) and again.fitness > state.best.fitness):
+        state.best = Best(start.weights, again.fitness, again.metrics, state.generation)
+        state.best_run = run
     state.earlier_generations = state.generation
     seed = state.strategy.seed + 1
-    state.strategy = CmaStrategy(state.best.weights, settings.refine(stuck), seed)
+    state.strategy = CmaStrategy(start.weights, settings.refine(stuck), seed)
     state.strategy.hold_start(again.fitness)
     state.phase = 1
-    state.runs.append(run_record(state, "refine the start" if stuck else "refine the best"))
-    if len(candidates) > 1:
-        state.runs[-1]["candidates"] = [
-            {
-                "run": run,
-                "generation": best.generation,
-                "explore_fitness": best.fitness,
-                "refine_fitness": e.fitness,
-                "chosen": k == pick,
-            }
-            for k, ((run, best), e) in enumerate(zip(candidates, scored, strict=True))
-        ]
+    why = "refine the start" if stuck else "refine the best" if share == 0 else "refine another"
+    state.runs.append(run_record(state, why))
+    state.runs[-1].update(from_run=run, start_refine_fitness=again.fitness)
 
 
 def evolve(

@@ -36,16 +36,6 @@ class StrategySettings:
             raise UserError(f"evolve.generations must be 1 to 100000, got {self.generations}")
 
 
-class RefineFrom(StrEnum):
-    """Which exploring candidate refining starts from. explored: the best under the exploring
-    fitness; refined: each exploring run's best, scored under the refining fitness, the
-    highest of them (a turn that travels while turning may score best exploring and lose its
-    turn when held on the spot, where another run's best keeps it)."""
-
-    explored = "explored"
-    refined = "refined"
-
-
 class Start(StrEnum):
     """trained: from --genome or a genome trained first; scratch: the initial weights."""
 
@@ -93,7 +83,11 @@ class EvolveSettings(StrategySettings):
     # (`fitness.refine_kind`) with its own step size; 0 generations: none.
     refine_generations: int = 30
     refine_sigma0: float = 0.05
-    refine_from: RefineFrom = RefineFrom.explored
+    # Refining's generations are split between this many CMA-ES runs, each from one of the
+    # exploring runs' bests, best first (under the exploring fitness), and the best under
+    # the refining fitness is kept: a turn's best explored candidate may refine only into a
+    # local optimum while another run's best refines onto the spot (docs/evolution.md).
+    refine_starts: int = 1
     # Where no exploring candidate beat the start (every step of σ0 broke its gait),
     # refining searches around the start with σ0 times this instead (docs/evolution.md,
     # "A start on a knife edge").
@@ -123,6 +117,11 @@ class EvolveSettings(StrategySettings):
         if self.backend == Backend.serial:
             return 1
         return default_workers() if self.workers is None else self.workers
+
+    @property
+    def refine_every(self) -> int:
+        """Refining generations per refining run (the last takes what is left over)."""
+        return max(1, self.refine_generations // self.refine_starts)
 
     @property
     def restart_every(self) -> int:
@@ -162,6 +161,11 @@ class EvolveSettings(StrategySettings):
         if not 0 <= self.refine_generations <= 100_000:
             raise UserError(
                 f"evolve.refine_generations must be 0 to 100000, got {self.refine_generations}"
+            )
+        if not 1 <= self.refine_starts <= max(1, min(self.restarts, self.refine_generations)):
+            raise UserError(
+                "evolve.refine_starts must be 1 to the smaller of evolve.restarts and "
+                f"evolve.refine_generations, got {self.refine_starts}"
             )
         if not (math.isfinite(self.refine_sigma0) and self.refine_sigma0 > 0):
             raise UserError(
