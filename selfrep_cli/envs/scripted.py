@@ -4,8 +4,8 @@ They are the baselines an outside policy (a learner's) has to beat, and the chec
 the env's observations carry what homing needs. Docking and fission are the world's doing.
 
 - `camera_homing`: turn on the spot until the eye reports a module, then steer at its
-  bearing and walk in, looking every step. The simplest rule; it loses a module that is
-  near and to one side, which a 4- or 5-module chain cannot turn onto.
+  bearing and walk in, looking every step. The simplest rule, without any of the ones
+  below (docs/colonies.md: it stalls at the first generations).
 - `ReplicationAgent`: the organisms' own scan-and-home rules (behaviour/policy.py) run
   from outside on each agent's observation: discrete scan turns with a look after each,
   the bearing taken from the body's heading (the agent's own joint angles and geometry),
