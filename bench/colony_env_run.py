@@ -32,7 +32,6 @@ def main(argv: list[str] | None = None) -> int:
     if not 1 <= args.generations <= 7:
         print("error: --generations must be 1 to 7", file=sys.stderr)
         return 2
-    from selfrep_cli.behaviour.policy import ReplicationSettings
     from selfrep_cli.brain.library import shipped_library
     from selfrep_cli.envs import colony_v0
     from selfrep_cli.envs.scripted import ReplicationAgent, camera_homing
@@ -43,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
         generations=args.generations, max_steps=args.max_steps, eye="camera", library=library
     )
     observations, _ = env.reset(seed=args.seed)
-    agent = ReplicationAgent(ReplicationSettings(stages=4, generations=args.generations))
+    agent = ReplicationAgent()
     steps = 0
     while env.agents:
         live = {a: observations[a] for a in env.agents}

@@ -120,7 +120,6 @@ def test_the_organisms_own_rules_grow_the_colony_from_outside_by_its_camera():
     """`ReplicationAgent` runs replication's scan-and-home rules on nothing but the env's
     observations: in the world laid out for two generations, with the camera eye and the
     shipped library, the one organism becomes four, every agent's reward counted."""
-    from selfrep_cli.behaviour.policy import ReplicationSettings
     from selfrep_cli.brain.library import shipped_library
     from selfrep_cli.envs import colony_v0
     from selfrep_cli.envs.scripted import ReplicationAgent
@@ -129,7 +128,7 @@ def test_the_organisms_own_rules_grow_the_colony_from_outside_by_its_camera():
         generations=2, max_steps=900, eye="camera", library=shipped_library()
     )
     observations, _ = env.reset(seed=0)
-    agent = ReplicationAgent(ReplicationSettings(stages=4, generations=2))
+    agent = ReplicationAgent()
     steps, agent_steps, rewards = 0, 0, 0.0
     while env.agents:
         live = {a: observations[a] for a in env.agents}

@@ -21,7 +21,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from selfrep_cli.behaviour.percept import Percept, View
-from selfrep_cli.behaviour.policy import Memory, ReplicationPolicy, ReplicationSettings, State
+from selfrep_cli.behaviour.policy import (
+    MAX_GENERATIONS,
+    Memory,
+    ReplicationPolicy,
+    ReplicationSettings,
+    State,
+)
 from selfrep_cli.body import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.body.kinematics import body_heading_in_head_frame
 from selfrep_cli.envs.colony_v0 import MANOEUVRES
@@ -68,7 +74,9 @@ class ReplicationAgent:
     looks: int = 0  # decisions taken on a snapshot, over all agents
 
     def __post_init__(self) -> None:
-        self.policy = ReplicationPolicy(self.settings)
+        # The env ends an agent that has replicated its last generation; until then the
+        # agent replicates (its settings' `generations` is not its to judge).
+        self.policy = ReplicationPolicy(replace(self.settings, generations=MAX_GENERATIONS))
         self._bodies: dict[int, BodyGenotype] = {}
 
     def actions(self, observations: dict[str, np.ndarray], t: float) -> dict[str, int]:
