@@ -66,6 +66,11 @@ def test_the_colony_passes_the_parallel_api_test_and_fission_makes_two_agents():
     )
     parallel_api_test(env, num_cycles=30)
     env.reset(seed=0)
+    # An agent that has not looked yet (a half of a fission, born between snapshots)
+    # still observes how many modules its body has.
+    [organism] = env.scene.organisms
+    organism.mind.policy.joint_angles = None
+    assert env._observe(organism)[4] == 5
     ended, appeared = set(), set()
     while env.agents:
         _, _, terminations, _, _ = env.step({a: 1 for a in env.agents})  # forward

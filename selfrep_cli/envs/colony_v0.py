@@ -138,7 +138,8 @@ class ColonyEnv(ParallelEnv):
         return spaces.Discrete(len(MANOEUVRES))
 
     def _observe(self, organism) -> np.ndarray:
-        """What its mind sensed at its last snapshot."""
+        """What its mind sensed at its last snapshot, and the modules it has (its body
+        knows them from birth: a half of a fission has not yet looked)."""
         policy = organism.mind.policy
         view, angles = policy.view, policy.joint_angles or ()
         angles = list(angles[:MAX_SERVOS])
@@ -148,7 +149,7 @@ class ColonyEnv(ParallelEnv):
             (view.bearing or 0.0) if view else 0.0,
             view.size if view else 0.0,
             float(view.near) if view else 0.0,
-            float(len(angles) + 1),
+            float(organism.modules),
             *padded,
         ]
         return np.clip(np.array(values, dtype=np.float32), LOW, HIGH)

@@ -105,6 +105,9 @@ class ReplicationAgent:
 
     def _look(self, agent: str, observation: np.ndarray, modules: int, t: float) -> None:
         memory = self.memories[agent]
+        if memory.state == State.depart and t < memory.depart_until_s:
+            self.next_look_s[agent] = memory.depart_until_s  # walking away: nothing is due
+            return
         if memory.state not in (State.scan, State.home, State.depart):
             return  # waiting to split: the world lets go at the middle servo
         angles = tuple(float(a) for a in observation[ANGLES : ANGLES + modules - 1])
@@ -116,8 +119,7 @@ class ReplicationAgent:
         )
         heading = body_heading_in_head_frame(self._body(modules), angles)
         decision = self.policy.decide(memory, Percept(angles, heading, view), t)
-        if decision is None:  # departing: nothing is due until its time is up
-            self.next_look_s[agent] = memory.depart_until_s
+        if decision is None:
             return
         self.looks += decision.looked
         self.memories[agent] = replace(decision.memory)
