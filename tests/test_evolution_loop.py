@@ -88,6 +88,7 @@ SETTINGS = EvolveSettings(
     restarts=3,
     refine_generations=4,
     refine_sigma0=0.05,
+    refine_starts=1,
     fresh_starts=0,
     fresh_start_after=1,
     backend="serial",
@@ -249,3 +250,10 @@ def test_refining_runs_take_the_exploring_runs_bests_in_turn():
     assert one.history[settings.generations]["best"] == two.history[settings.generations]["best"]
     assert two.best.fitness >= max(first["start_refine_fitness"], second["start_refine_fitness"])
     assert two.phase_best == one.phase_best, "exploring is the same"
+
+
+def test_with_one_exploring_run_refining_is_one_run_of_all_its_generations():
+    settings = replace(SETTINGS, restarts=1, refine_starts=2)
+    state = _two_aims(settings)
+    assert [r["why"] for r in state.runs] == ["first", "refine the best"]
+    assert len(state.history) == settings.generations + settings.refine_generations

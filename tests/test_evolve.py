@@ -236,7 +236,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         (["evolve.ray_address=127.0.0.1:1"], "it needs evolve.backend=ray"),
         (["--generations", "0"], "evolve.generations must be 1 to 100000"),
         (["evolve.fresh_starts=-1"], "evolve.fresh_starts must be 0 to 100"),
-        (["evolve.refine_starts=0"], "evolve.refine_starts must be 1 to the smaller"),
+        (["evolve.refine_starts=0"], "evolve.refine_starts must be 1 to 100"),
         (
             ["evolve.fresh_start_after=0"],
             "evolve.fresh_start_after must be 1 to 100",

@@ -121,7 +121,9 @@ class EvolveSettings(StrategySettings):
     @property
     def refine_every(self) -> int:
         """Refining generations per refining run (the last takes what is left over)."""
-        return max(1, self.refine_generations // self.refine_starts)
+        return max(
+            1, self.refine_generations // max(1, min(self.refine_starts, self.refine_generations))
+        )
 
     @property
     def restart_every(self) -> int:
@@ -162,11 +164,8 @@ class EvolveSettings(StrategySettings):
             raise UserError(
                 f"evolve.refine_generations must be 0 to 100000, got {self.refine_generations}"
             )
-        if not 1 <= self.refine_starts <= max(1, min(self.restarts, self.refine_generations)):
-            raise UserError(
-                "evolve.refine_starts must be 1 to the smaller of evolve.restarts and "
-                f"evolve.refine_generations, got {self.refine_starts}"
-            )
+        if not 1 <= self.refine_starts <= 100:
+            raise UserError(f"evolve.refine_starts must be 1 to 100, got {self.refine_starts}")
         if not (math.isfinite(self.refine_sigma0) and self.refine_sigma0 > 0):
             raise UserError(
                 f"evolve.refine_sigma0 must be a positive number, got {self.refine_sigma0}"
