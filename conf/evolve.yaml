@@ -29,9 +29,10 @@ signal:
   lag: 0
   noise: 0.02
 
-# Exploring CMA-ES runs from the trained genome in 6 shares of 10 generations, then one from
-# the best that refines (turns: the turn kept on the spot; walks: straight); a start no
-# candidate has beaten in 4 shares hands the rest to a freshly trained start.
+# Exploring CMA-ES runs from the trained genome in 6 shares of 10 generations, then two that
+# refine, from the two best exploring runs' bests in turn (turns: the turn kept on the spot;
+# walks: straight); a start no candidate has beaten in 4 shares hands the rest to a freshly
+# trained start.
 # docs/evolution.md: how these were chosen.
 # The values are evolve.* and fitness.* in `--cfg job` (their defaults live with the
 # settings: selfrep_cli/evolution/settings.py and fitness.py).

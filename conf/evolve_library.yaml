@@ -40,5 +40,6 @@ evolve:
   generations: 30
   restarts: 3
   refine_generations: 20
+  refine_starts: 1
   # A library's sub-networks start from replicate's training: no fresh starts.
   fresh_starts: 0

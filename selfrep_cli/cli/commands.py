@@ -132,7 +132,8 @@ COMMANDS = (
                 "--generations",
                 int,
                 "Exploring CMA-ES generations (default 60, in evolve.restarts=6 shares; "
-                "then 30 refining: evolve.refine_generations).",
+                "then 30 refining: evolve.refine_generations, in evolve.refine_starts=2 "
+                "runs).",
                 "evolve.generations",
             ),
             SEED,

@@ -86,8 +86,9 @@ class EvolveSettings(StrategySettings):
     # Refining's generations are split between this many CMA-ES runs, each from one of the
     # exploring runs' bests, best first (under the exploring fitness), and the best under
     # the refining fitness is kept: a turn's best explored candidate may refine only into a
-    # local optimum while another run's best refines onto the spot (docs/evolution.md).
-    refine_starts: int = 1
+    # local optimum while the next run's best refines onto the spot (anticlockwise seed 3:
+    # 63.67° from one, 297.89° from two; docs/experiments.md, "Two refining runs").
+    refine_starts: int = 2
     # Where no exploring candidate beat the start (every step of σ0 broke its gait),
     # refining searches around the start with σ0 times this instead (docs/evolution.md,
     # "A start on a knife edge").
