@@ -103,8 +103,12 @@ def serial_run(tmp_path_factory) -> Path:
 
 def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: Path):
     s = summary(serial_run)
-    # The start, two generations exploring, the best scored again, two refining.
-    assert s["strategy"]["generations"] == 4 and s["timing"]["evaluations"] == 1 + 4 * 4 + 1
+    # The start, two generations exploring, two refining in up to two runs (one from each
+    # exploring run's best that beat the start), each run's start scored again.
+    refining = [r for r in s["strategy"]["runs"] if r["phase"] == "refine"]
+    assert s["strategy"]["refine_starts"] == 2 and 1 <= len(refining) <= 2
+    assert s["strategy"]["generations"] == 4
+    assert s["timing"]["evaluations"] == 1 + 4 * 4 + len(refining)
     assert [p["phase"] for p in s["fitness"]["phases"]] == ["explore", "refine"]
     assert s["evolved"]["fitness"] >= s["start"]["fitness"]
     # The frozen genome scores what the evolution measured when manoeuvre's rollout

@@ -57,6 +57,7 @@ def evolve_summary(
             "sigma0": settings.sigma0,
             "refine_generations": settings.refine_generations,
             "refine_sigma0": settings.refine_sigma0,
+            "refine_starts": settings.refine_starts,
             "generations": state.generation,
             "start": str(settings.start),
             "weights": int(state.start.flat_weights().size),
