@@ -196,6 +196,13 @@ def test_no_fresh_start_where_the_share_gained_or_none_are_left():
         "refine the start",
     ]
     assert [r["start_train_seed"] for r in again.runs[:3]] == [0, 1, 2]
+    unbeaten = _Fresh(0.05)  # nothing beats the last fresh start: the best is its run's
+    kept = _evolve(
+        0.05,
+        replace(SETTINGS, fresh_starts=2, refine_generations=0),
+        FreshStarts(unbeaten.genome, unbeaten.evaluator),  # type: ignore[arg-type]
+    )
+    assert kept.best is kept.start_evaluation and kept.best_run == 2
 
 
 def test_with_elitism_the_search_stays_by_a_start_every_step_breaks():
@@ -248,7 +255,12 @@ def test_refining_runs_take_the_exploring_runs_bests_in_turn():
     assert second["first_generation"] == settings.generations + 3
     assert first["start_refine_fitness"] == one.runs[-1]["start_refine_fitness"]
     assert one.history[settings.generations]["best"] == two.history[settings.generations]["best"]
-    assert two.best.fitness >= max(first["start_refine_fitness"], second["start_refine_fitness"])
+    # Each refining run started from its exploring run's best (refining scores weight 1).
+    for refining in (first, second):
+        start = two.run_bests[refining["from_run"]].weights
+        assert refining["start_refine_fitness"] == 1.0 + float(start[1])
+    best_of_first = max(r["best"] for r in two.history[settings.generations : -2])
+    assert two.best.fitness >= max(best_of_first, second["start_refine_fitness"])
     assert two.phase_best == one.phase_best, "exploring is the same"
 
 

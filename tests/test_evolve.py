@@ -199,6 +199,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         "evolve.refine_generations=12",
         "evolve.backend=serial",
         "evolve.refine_starts=2",
+        "seed=1",  # both exploring runs beat the start here: two refining runs
     ]
     whole = tmp_path / "whole"
     assert selfrep("evolve", "--out", str(whole), *args)[0] == 0
@@ -217,6 +218,9 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
     assert code == 0, err
     assert (cut / "genome.json").read_bytes() == (whole / "genome.json").read_bytes()
     resumed, uninterrupted = summary(cut), summary(whole)
+    refining = [r["why"] for r in uninterrupted["strategy"]["runs"] if r["phase"] == "refine"]
+    assert refining == ["refine the best", "refine another"], "both refining runs ran"
+    assert resumed["strategy"]["runs"] == uninterrupted["strategy"]["runs"]
     assert resumed["evolved"]["fitness"] == uninterrupted["evolved"]["fitness"]
     assert resumed["timing"]["evaluations"] == uninterrupted["timing"]["evaluations"]
     # The killed run's log is kept; the new one holds every generation.

@@ -390,7 +390,7 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
                     f"ws://127.0.0.1:{port}", subprotocols=["foxglove.sdk.v1"]
                 ) as ws:
                     return await scene_frame(ws)
-            except (OSError, websockets.exceptions.WebSocketException):
+            except (OSError, websockets.exceptions.InvalidHandshake):
                 await asyncio.sleep(0.1)
         raise AssertionError("no connection to the live server")
 

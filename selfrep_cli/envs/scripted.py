@@ -11,7 +11,9 @@ the env's observations carry what homing needs. Docking and fission are the worl
   the bearing taken from the body's heading (the agent's own joint angles and geometry),
   backing off a module to the side, blind homing on a module too near to see whole, a
   farther module or a jump of bearing not taken for the target, giving up a target that
-  never docks. The env's observation carries everything these rules read.
+  never docks. The env's observation carries everything these rules read but the optical-
+  flow cue (the env's eye has none), so a half never turns away from a sibling it is near.
+  Its `settings.look_s` must be the env's (both 1 s by default).
 """
 
 from __future__ import annotations
@@ -87,8 +89,11 @@ class ReplicationAgent:
         if agent not in self.memories:
             self._born(agent, modules, t)
         elif modules > self.modules[agent]:  # the world docked a module at its head
-            self.memories[agent] = self.policy.docked(self.memories[agent], modules).memory
-            self.next_look_s[agent] = t
+            docked = self.policy.docked(self.memories[agent], modules)
+            self.memories[agent] = docked.memory
+            # As the organisms' own mind: the scan turn first, then a look (this step's view
+            # may be the snapshot before the dock, when the dock fell on a snapshot's step).
+            self.next_look_s[agent] = t + (docked.look_in_s or 0.0)
         self.modules[agent] = modules
         if t + 1e-9 >= self.next_look_s[agent]:
             self._look(agent, observation, modules, t)

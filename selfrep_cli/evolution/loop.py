@@ -185,6 +185,7 @@ def _take_fresh_start(
         genome.flat_weights(), first.fitness, first.metrics, state.generation
     )
     state.best = state.start_evaluation
+    state.best_run = len(state.runs)  # the run about to start from it
     state.run_bests = {}  # the old start's candidates are weights of another genome
     state.evaluations += 1
 
