@@ -87,7 +87,7 @@ class ReplicationAgent:
     def act(self, agent: str, observation: np.ndarray, t: float) -> int:
         modules = round(float(observation[MODULES]))
         if agent not in self.memories:
-            self._born(agent, modules, t)
+            self._born(agent, t)
         elif modules > self.modules[agent]:  # the world docked a module at its head
             docked = self.policy.docked(self.memories[agent], modules)
             self.memories[agent] = docked.memory
@@ -99,7 +99,7 @@ class ReplicationAgent:
             self._look(agent, observation, modules, t)
         return MANOEUVRES.index(self.memories[agent].manoeuvre)
 
-    def _born(self, agent: str, modules: int, t: float) -> None:
+    def _born(self, agent: str, t: float) -> None:
         """The first organism scans; a half of a fission first walks away head first."""
         if _generation(agent) == 1:
             self.memories[agent] = Memory()
@@ -127,7 +127,7 @@ class ReplicationAgent:
         if decision is None:
             return
         self.looks += decision.looked
-        self.memories[agent] = replace(decision.memory)
+        self.memories[agent] = decision.memory  # the policy's own copy
         self.next_look_s[agent] = t + (decision.look_in_s or self.settings.look_s)
 
     def _body(self, modules: int) -> BodyGenotype:

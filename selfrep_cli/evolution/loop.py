@@ -271,9 +271,7 @@ def _start_refining(
         state.phase_best.append(
             {"fitness": state.best.fitness, "generation": state.best.generation}
         )
-        run, start = state.best_run, state.best
-    else:
-        run, start = _refining_starts(state)[share]
+    run, start = _refining_starts(state)[share]  # share 0: the best so far
     [again] = evaluator.evaluate([start.weights], phase=1)
     state.evaluations += 1
     if share == 0 or (math.isfinite(again.fitness) and again.fitness > state.best.fitness):

@@ -122,9 +122,7 @@ class EvolveSettings(StrategySettings):
     @property
     def refine_every(self) -> int:
         """Refining generations per refining run (the last takes what is left over)."""
-        return max(
-            1, self.refine_generations // max(1, min(self.refine_starts, self.refine_generations))
-        )
+        return max(1, self.refine_generations // self.refine_starts)
 
     @property
     def restart_every(self) -> int:
