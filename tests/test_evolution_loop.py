@@ -12,6 +12,7 @@ import pytest
 
 from selfrep_cli.evolution.backends import Evaluation
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState
+from selfrep_cli.evolution.fitness import Fitness, annealed_beta
 from selfrep_cli.evolution.loop import (
     RESTART_SEED_STEP,
     FreshStarts,
@@ -269,3 +270,84 @@ def test_with_one_exploring_run_refining_is_one_run_of_all_its_generations():
     state = _two_aims(settings)
     assert [r["why"] for r in state.runs] == ["first", "refine the best"]
     assert len(state.history) == settings.generations + settings.refine_generations
+
+
+class _Arc:
+    """A turn whose start arcs: θ = 3 + x₀ rad with the centre of mass travelling
+    0.5 + |x₁| m, scored as `selfrep evolve` scores turns (`turn` exploring, `pivot`
+    refining)."""
+
+    workers = 1
+    fitnesses = (
+        Fitness.for_behaviour("turn", "anticlockwise"),
+        Fitness.for_behaviour("pivot", "anticlockwise", refining=True),
+    )
+
+    def evaluate(self, candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]:
+        out = []
+        for x in candidates:
+            metrics = {
+                **METRICS,
+                "heading_change_deg": math.degrees(3.0 + float(x[0])),
+                "displacement_m": 0.5 + abs(float(x[1])),
+            }
+            out.append(Evaluation(self.fitnesses[phase].score(metrics), metrics))
+        return out
+
+    def close(self) -> None:
+        pass
+
+
+def test_annealed_tolerance_runs_from_the_start_travel_to_the_refining_beta():
+    assert annealed_beta(0.03, 0.48, 0, 5) == pytest.approx(0.48)
+    assert annealed_beta(0.03, 0.48, 2, 5) == pytest.approx(math.sqrt(0.03 * 0.48))
+    assert annealed_beta(0.03, 0.48, 4, 5) == pytest.approx(0.03)
+    assert annealed_beta(0.03, 0.48, 9, 5) == pytest.approx(0.03), "held after the run"
+    assert annealed_beta(0.03, 0.01, 0, 5) == pytest.approx(0.03), "never below its own"
+
+
+def test_annealing_refining_ranks_at_a_shrinking_tolerance_and_keeps_the_best_by_its_own(
+    monkeypatch: pytest.MonkeyPatch,
+):
+    """Refining under `anneal`: CMA-ES is told each candidate's pivot score at the
+    generation's tolerance (the start's travel at the first, the refining β at the last),
+    while the best kept is the best under the refining fitness itself."""
+    told: list[tuple[int, list[float]]] = []
+    tell = CmaStrategy.tell
+
+    def recording(self: CmaStrategy, candidates: list[np.ndarray], values: list[float]) -> None:
+        told.append((self.generation, list(values)))
+        tell(self, candidates, values)
+
+    monkeypatch.setattr(CmaStrategy, "tell", recording)
+    settings = replace(SETTINGS, restarts=1, refine_generations=5)
+    evaluator = _Arc()
+    start = _Start()
+    unscored = Best(start.flat_weights(), math.nan, {}, 0)
+    strategy = CmaStrategy(start.flat_weights(), settings, seed=3)
+    state = EvolutionState("", start, [], unscored, strategy, unscored)  # type: ignore[arg-type]
+    refining_fitness = evaluator.fitnesses[1]
+    kept: list[Evaluation] = []
+    score = evaluator.evaluate
+
+    def scored(candidates: list[np.ndarray], phase: int = 0) -> list[Evaluation]:
+        out = score(candidates, phase)
+        kept.extend(out if phase == 1 else [])
+        return out
+
+    monkeypatch.setattr(evaluator, "evaluate", scored)
+    run_generations(state, evaluator, settings, lambda record: None, anneal=refining_fitness)
+    refine = state.runs[-1]
+    travel = refine["start_travel_m"]
+    assert refine["why"] == "refine the best" and travel >= 0.5
+    refining = told[settings.generations :]
+    assert [done for done, _ in refining] == [0, 1, 2, 3, 4]
+    for done, values in refining:
+        tolerant = replace(refining_fitness, beta=annealed_beta(0.03, travel, done, 5))
+        generation = kept[1 + done * settings.population : 1 + (done + 1) * settings.population]
+        assert values == pytest.approx([tolerant.score(e.metrics) for e in generation])
+    first, last = refining[0][1], refining[-1][1]
+    own = [e.fitness for e in kept[1 : 1 + settings.population]]
+    assert min(a / b for a, b in zip(first, own, strict=True)) > 10, "ranked far more tolerantly"
+    assert last == pytest.approx([e.fitness for e in kept[-settings.population :]])
+    assert state.best.fitness == max(e.fitness for e in kept), "kept by the fitness itself"

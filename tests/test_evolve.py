@@ -107,6 +107,8 @@ def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: P
     # exploring run's best that beat the start), each run's start scored again.
     refining = [r for r in s["strategy"]["runs"] if r["phase"] == "refine"]
     assert s["strategy"]["refine_starts"] == 2 and 1 <= len(refining) <= 2
+    # A walk's refining (`stride`) does not tighten: only a turn's `pivot` does.
+    assert s["strategy"]["refine_anneal"] and not any("start_travel_m" in r for r in refining)
     assert s["strategy"]["generations"] == 4
     assert s["timing"]["evaluations"] == 1 + 4 * 4 + len(refining)
     assert [p["phase"] for p in s["fitness"]["phases"]] == ["explore", "refine"]
@@ -245,6 +247,7 @@ def test_kill_9_then_resume_reaches_the_uninterrupted_result(selfrep, tmp_path):
         (["--generations", "0"], "evolve.generations must be 1 to 100000"),
         (["evolve.fresh_starts=-1"], "evolve.fresh_starts must be 0 to 100"),
         (["evolve.refine_starts=0"], "evolve.refine_starts must be 1 to 100"),
+        (["evolve.refine_anneal=maybe"], "evolve.refine_anneal: Value 'maybe' is not a valid bool"),
         (
             ["evolve.fresh_start_after=0"],
             "evolve.fresh_start_after must be 1 to 100",

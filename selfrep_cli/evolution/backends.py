@@ -59,6 +59,9 @@ class Task(Protocol):
     @property
     def spec(self) -> RolloutSpec: ...  # the world the worker builds
 
+    @property
+    def fitnesses(self) -> tuple[Fitness, ...]: ...  # per phase: exploring, refining
+
     def evaluate(self, world: World, weights: np.ndarray, phase: int) -> Evaluation: ...
 
 

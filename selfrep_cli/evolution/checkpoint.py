@@ -32,7 +32,8 @@ from selfrep_cli.evolution.settings import StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 
 FORMAT = "selfrep-evolve-checkpoint"
-VERSION = 5  # 4: the runs (restarts) and which found the best; 5: each run's best
+VERSION = 6  # 4: the runs (restarts) and which found the best; 5: each run's best;
+# 6: a refining run's start travel (evolve.refine_anneal)
 FILE_NAME = "checkpoint.npz"
 HISTORY_NAME = "history.jsonl"
 

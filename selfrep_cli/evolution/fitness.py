@@ -143,3 +143,12 @@ class Fitness:
         if self.kind == "pivot":
             return a * theta * b * b / (b * b + metrics["displacement_m"] ** 2)
         return a * theta - b * metrics["displacement_m"]
+
+
+def annealed_beta(final: float, start_travel: float, done: int, generations: int) -> float:
+    """The travel tolerance of refining generation `done` (0: the first) of a run of
+    `generations`: the start's travel (at least `final`) at the first, shrinking
+    geometrically to `final` at the last, and `final` after it."""
+    top = max(final, start_travel)
+    share = min(1.0, done / max(1, generations - 1))
+    return top * (final / top) ** share

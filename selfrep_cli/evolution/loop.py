@@ -14,8 +14,15 @@ from typing import Any
 import numpy as np
 
 from selfrep_cli.brain import Genome
-from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Evaluator, make_evaluator
+from selfrep_cli.evolution.backends import (
+    Evaluation,
+    EvaluationTask,
+    Evaluator,
+    Task,
+    make_evaluator,
+)
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
+from selfrep_cli.evolution.fitness import Fitness, annealed_beta
 from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.terminal import progress_bar
@@ -67,12 +74,15 @@ def run_generations(
     settings: EvolveSettings,
     after_each: Callable[[dict[str, Any] | None], None],
     fresh: FreshStarts | None = None,
+    anneal: Fitness | None = None,
 ) -> None:
     """Evolve `state` up to the settings' generations, then refine; `after_each(record)`
     runs after the start is scored (record None), at the switch to refining (None), and
     after every generation, once `state` holds it (the moment to checkpoint). Resumes
     where `state` stands. With `fresh`, a share that ended at its start hands the rest of
-    exploring to a newly trained start (at most `settings.fresh_starts` times)."""
+    exploring to a newly trained start (at most `settings.fresh_starts` times). With
+    `anneal` (the refining fitness), refining runs rank by it at a tolerance that shrinks
+    to its own (`_told`)."""
     if state.evaluations == 0:  # the starting genome, scored once
         [first] = evaluator.evaluate([state.start_evaluation.weights])
         state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
@@ -83,10 +93,10 @@ def run_generations(
         after_each(None)
     while state.generation < settings.total_generations:
         if state.phase == 0 and state.generation >= settings.generations:
-            _start_refining(state, evaluator, settings)
+            _start_refining(state, evaluator, settings, anneal=anneal)
             after_each(None)
         elif state.phase == 1 and (share := _next_refining_due(state, settings)):
-            _start_refining(state, evaluator, settings, share)
+            _start_refining(state, evaluator, settings, share, anneal)
             after_each(None)
         elif state.phase == 0 and (why := _restart_due(state, settings)):
             if why == "scheduled" and (made := _fresh_start_due(state, settings, fresh)):
@@ -98,7 +108,7 @@ def run_generations(
         began = time.perf_counter()
         candidates = state.strategy.ask()
         evaluations = evaluator.evaluate(candidates, state.phase)
-        state.strategy.tell(candidates, [e.fitness for e in evaluations])
+        state.strategy.tell(candidates, _told(state, evaluations, settings, anneal))
         state.evaluations += len(evaluations)
         run = len(state.runs) - 1
         for x, e in zip(candidates, evaluations, strict=True):
@@ -119,6 +129,24 @@ def run_generations(
         record["phase"] = state.phase
         state.history.append(record)
         after_each(record)
+
+
+def _told(
+    state: EvolutionState,
+    evaluations: list[Evaluation],
+    settings: EvolveSettings,
+    anneal: Fitness | None,
+) -> list[float]:
+    """What CMA-ES ranks by: each evaluation's fitness, or while refining under `anneal`,
+    the same fitness at this generation's tolerance, from the run's start's travel down
+    to its own β (`annealed_beta`). The best is kept by the fitness itself either way."""
+    if anneal is None or state.phase == 0:
+        return [e.fitness for e in evaluations]
+    done, travel = state.strategy.generation, state.runs[-1]["start_travel_m"]
+    tolerant = replace(anneal, beta=annealed_beta(anneal.beta, travel, done, settings.refine_every))
+    return [
+        tolerant.score(e.metrics) if math.isfinite(e.fitness) else e.fitness for e in evaluations
+    ]
 
 
 def _restart_due(state: EvolutionState, settings: EvolveSettings) -> str | None:
@@ -261,11 +289,16 @@ def _next_refining_due(state: EvolutionState, settings: EvolveSettings) -> int |
 
 
 def _start_refining(
-    state: EvolutionState, evaluator: Evaluator, settings: EvolveSettings, share: int = 0
+    state: EvolutionState,
+    evaluator: Evaluator,
+    settings: EvolveSettings,
+    share: int = 0,
+    anneal: Fitness | None = None,
 ) -> None:
     """A CMA-ES scored by the refining fitness, from the best so far (share 0) or from the
     next exploring run's best (`evolve.refine_starts`): that start is scored under it, so
-    that refining keeps only what beats it, and the best under it is kept across runs."""
+    that refining keeps only what beats it, and the best under it is kept across runs.
+    Annealing, the run record keeps the start's travel, the tolerance's first value."""
     stuck = share == 0 and _stalled(state)  # every exploring step broke the start's gait
     if share == 0:
         state.phase_best.append(
@@ -280,11 +313,13 @@ def _start_refining(
     state.earlier_generations = state.generation
     seed = state.strategy.seed + 1
     state.strategy = CmaStrategy(start.weights, settings.refine(stuck), seed)
-    state.strategy.hold_start(again.fitness)
     state.phase = 1
     why = "refine the start" if stuck else "refine the best" if share == 0 else "refine another"
     state.runs.append(run_record(state, why))
     state.runs[-1].update(from_run=run, start_refine_fitness=again.fitness)
+    if anneal is not None:
+        state.runs[-1]["start_travel_m"] = again.metrics["displacement_m"]
+    state.strategy.hold_start(_told(state, [again], settings, anneal)[0])
 
 
 def evolve(
@@ -331,7 +366,16 @@ def evolve(
                 state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
                 save_checkpoint(state, run_dir)
 
-            run_generations(state, evaluator, settings, after_each, fresh)
+            run_generations(
+                state, evaluator, settings, after_each, fresh, _annealing(task, settings)
+            )
     finally:
         evaluator.close()
         state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
+
+
+def _annealing(task: Task, settings: EvolveSettings) -> Fitness | None:
+    """The refining fitness to anneal (`evolve.refine_anneal`): a turn's `pivot`, whose β
+    is the travel it tolerates; None for every other kind."""
+    refining = task.fitnesses[-1]
+    return refining if settings.refine_anneal and refining.kind == "pivot" else None

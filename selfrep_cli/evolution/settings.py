@@ -47,7 +47,8 @@ class Start(StrEnum):
 class EvolveSettings(StrategySettings):
     # 60 exploring generations in 6 shares of 10: over seeds 0-4 a walk often first beats its
     # start only in a late share (its third to sixth), and a turn that ends far short of its
-    # goal after three shares reaches it in a later one (docs/experiments.md, "Six shares").
+    # goal after three shares reaches it in a later one (docs/experiments-earlier.md,
+    # "Six shares").
     generations: int = 60
     # The exploring generations are split between this many CMA-ES runs, each from the
     # starting genome with a seed of its own: the best of them is refined.
@@ -89,6 +90,13 @@ class EvolveSettings(StrategySettings):
     # local optimum while the next run's best refines onto the spot (anticlockwise seed 3:
     # 63.67° from one, 297.89° from two; docs/experiments.md, "Two refining runs").
     refine_starts: int = 2
+    # Turns refined under `pivot`: each refining run's travel tolerance β starts at its
+    # start's own travel and shrinks geometrically to the refining β by the run's last
+    # generation (`fitness.annealed_beta`), so an arc is pulled onto the spot in steps
+    # instead of scoring near nothing from the first generation; the best is kept under
+    # the refining β itself (docs/experiments.md, "Refining that tightens"). Off: every
+    # refining generation ranks at the refining β.
+    refine_anneal: bool = True
     # Where no exploring candidate beat the start (every step of σ0 broke its gait),
     # refining searches around the start with σ0 times this instead (docs/evolution.md,
     # "A start on a knife edge").

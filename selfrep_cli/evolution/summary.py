@@ -58,6 +58,7 @@ def evolve_summary(
             "refine_generations": settings.refine_generations,
             "refine_sigma0": settings.refine_sigma0,
             "refine_starts": settings.refine_starts,
+            "refine_anneal": settings.refine_anneal,
             "generations": state.generation,
             "start": str(settings.start),
             "weights": int(state.start.flat_weights().size),

@@ -29,7 +29,7 @@ class PhysicsSettings:
     gui: bool = False
     # Bullet's cone friction for contacts (its default); false: the pyramid, which steps a
     # colony of 64 three-module chains at under half the cost per body (the cone's solver
-    # grows faster than the bodies), measured side by side in docs/experiments-earlier.md.
+    # grows faster than the bodies), measured side by side in docs/experiments-first.md.
     cone_friction: bool = True
 
     def validate(self) -> None:
