@@ -1,0 +1,184 @@
+"""Where one colony's wall time goes, and what the writer process takes off it.
+
+One Bullet world steps one colony, on one thread: the part a second process can take is
+what the next physics step does not wait for, the log. This runs
+`selfrep replicate --stages 4 --generations G seed=S` three times, in this process, side
+by side:
+
+- **inline** (`log_writer=inline`), timing Bullet's own calls (`stepSimulation`,
+  `getCameraImage`) as they go;
+- **inline, without the log's pictures and 3D scene**: the messages the writer process
+  builds and writes instead (`/scene`, `/tf`, poses, joints, camera images) are never
+  built, so the wall time saved is the most that process could take off this one;
+- **process** (`log_writer=process`, the default): the log built and written by a
+  process of its own.
+
+The log never feeds back, so the three simulate the same colony; each summary's
+`simulation_s` is compared, and the process run's `log_close_s` (the writer's backlog,
+waited for at the end) is added to it. Writes bench/COLONY_PARTS.md. Not part of
+`make bench` (three colonies, about 4 minutes at four generations):
+`.venv/bin/python -m bench.colony_parts [GENERATIONS] [SEED]`.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from selfrep_cli.body.pybullet_quiet import pb
+from selfrep_cli.cli.app import main as selfrep
+from selfrep_cli.record.camera import CameraLog
+from selfrep_cli.record.metadata import environment, git_revision
+from selfrep_cli.record.scene import PopulationScene
+from selfrep_cli.record.writer import RunLog
+
+HERE = Path(__file__).resolve().parent
+# The topics a writer process would take: everything but the colony's history, events and
+# snapshot verdicts, which the run's own figures read back.
+WRITER_TOPICS = ("/scene", "/tf", "/organism/", "/camera/", "/vision/lamp")
+
+
+@contextmanager
+def _patched(owner: Any, name: str, replacement: Callable[..., Any]) -> Iterator[None]:
+    original = getattr(owner, name)
+    setattr(owner, name, replacement)
+    try:
+        yield
+    finally:
+        setattr(owner, name, original)
+
+
+@contextmanager
+def _timed(owner: Any, name: str, spent: dict[str, float]) -> Iterator[None]:
+    """Add the wall time of every call of `owner.name` to `spent[name]`."""
+    original = getattr(owner, name)
+    spent[name] = 0.0
+
+    def timed(*args: Any, **kwargs: Any) -> Any:
+        began = time.perf_counter()
+        try:
+            return original(*args, **kwargs)
+        finally:
+            spent[name] += time.perf_counter() - began
+
+    with _patched(owner, name, timed):
+        yield
+
+
+def _replicate(out: Path, generations: int, seed: int, writer: str = "inline") -> dict[str, Any]:
+    argv = ["replicate", "--stages", "4", "--generations", str(generations), f"seed={seed}"]
+    assert selfrep([*argv, f"log_writer={writer}", "--out", str(out)]) == 0
+    return json.loads((out / "summary.json").read_text())
+
+
+def _as_is(out: Path, generations: int, seed: int) -> dict[str, Any]:
+    spent: dict[str, float] = {}
+    with _timed(pb, "stepSimulation", spent), _timed(pb, "getCameraImage", spent):
+        summary = _replicate(out, generations, seed)
+    return {
+        "summary": summary,
+        "bullet_step_s": spent["stepSimulation"],
+        "bullet_render_s": spent["getCameraImage"],
+    }
+
+
+def _without_writer_topics(out: Path, generations: int, seed: int) -> dict[str, Any]:
+    original_log = RunLog.log
+
+    def log(self: RunLog, topic: str, message: Any, time_s: float) -> None:
+        if not topic.startswith(WRITER_TOPICS):
+            original_log(self, topic, message, time_s)
+
+    def nothing(*_: Any, **__: Any) -> None:
+        return None
+
+    with (
+        _patched(RunLog, "log", log),
+        _patched(PopulationScene, "record", nothing),
+        _patched(CameraLog, "log_frame", nothing),
+    ):
+        return {"summary": _replicate(out, generations, seed)}
+
+
+def _same_colony(*summaries: dict[str, Any]) -> bool:
+    first = summaries[0]
+    return all(
+        s["organisms"] == first["organisms"]
+        and s["timing"]["simulated_s"] == first["timing"]["simulated_s"]
+        for s in summaries
+    )
+
+
+def measure(generations: int, seed: int) -> dict[str, Any]:
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        as_is = _as_is(root / "inline", generations, seed)
+        lean = _without_writer_topics(root / "lean", generations, seed)
+        process = _replicate(root / "process", generations, seed, "process")
+    a, b = as_is["summary"], lean["summary"]
+    wall = a["timing"]["simulation_s"] + a["timing"]["log_close_s"]
+    writer = wall - b["timing"]["simulation_s"] - b["timing"]["log_close_s"]
+    apart = process["timing"]["simulation_s"] + process["timing"]["log_close_s"]
+    step, render = as_is["bullet_step_s"], as_is["bullet_render_s"]
+    return {
+        "generations": generations,
+        "seed": seed,
+        "same_colony": _same_colony(a, b, process),
+        "simulated_s": a["timing"]["simulated_s"],
+        "shares": {
+            "bullet_step": step / wall,
+            "bullet_render": render / wall,
+            "log_messages": writer / wall,
+            "everything_else": (wall - step - render - writer) / wall,
+        },
+        "wall_s": {
+            "inline": wall,
+            "inline_without_log_messages": wall - writer,
+            "process": apart,
+        },
+        "speedup": {"bound": wall / (wall - writer), "process": wall / apart},
+    }
+
+
+def write(result: dict[str, Any]) -> str:
+    shares, speed = result["shares"], result["speedup"]
+    lines = [
+        "# Where a colony's wall time goes",
+        "",
+        "Written by `python -m bench.colony_parts` (generated: do not edit). Run: "
+        + f"date {datetime.now(UTC):%Y-%m-%d %H:%M} UTC, revision {git_revision()}, "
+        + ", ".join(f"{k} {v}" for k, v in environment().items()),
+        "",
+        f"`selfrep replicate --stages 4 --generations {result['generations']} "
+        f"seed={result['seed']}`, simulated {result['simulated_s']:.0f} s, the same colony "
+        f"in all three runs: {'yes' if result['same_colony'] else 'NO'}.",
+        "",
+        "| part | share of the simulation's wall time |",
+        "|---|---|",
+        *(f"| {part} | {share:.3f} |" for part, share in shares.items()),
+        "",
+        "| run | simulation wall s (with the log's close) |",
+        "|---|---|",
+        *(f"| {run} | {wall:.1f} |" for run, wall in result["wall_s"].items()),
+        "",
+        "| speed-up over inline | value |",
+        "|---|---|",
+        f"| the most a writer process could give (inline / without) | {speed['bound']:.3f} |",
+        f"| the writer process (inline / process) | {speed['process']:.3f} |",
+    ]
+    text = "\n".join(lines) + "\n"
+    (HERE / "COLONY_PARTS.md").write_text(text)
+    return text
+
+
+if __name__ == "__main__":
+    args = [int(a) for a in sys.argv[1:3]]
+    generations, seed = (args + [4, 0][len(args) :])[:2]
+    print(write(measure(generations, seed)))
