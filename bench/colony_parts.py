@@ -1,22 +1,19 @@
-"""Where one colony's wall time goes, and what the writer process takes off it.
+"""Where one colony's wall time goes, and the most a second CPU could take off it.
 
-One Bullet world steps one colony, on one thread: the part a second process can take is
+One Bullet world steps one colony, on one thread: the part a second process could take is
 what the next physics step does not wait for, the log. This runs
-`selfrep replicate --stages 4 --generations G seed=S` three times, in this process, side
-by side:
+`selfrep replicate --stages 4 --generations G seed=S` twice, in this process, side by side:
 
-- **inline** (`log_writer=inline`), timing Bullet's own calls (`stepSimulation`,
-  `getCameraImage`) as they go;
-- **inline, without the log's pictures and 3D scene**: the messages the writer process
-  builds and writes instead (`/scene`, `/tf`, poses, joints, camera images) are never
-  built, so the wall time saved is the most that process could take off this one;
-- **process** (`log_writer=process`, the default): the log built and written by a
-  process of its own.
+- **as is**, timing Bullet's own calls (`stepSimulation`, `getCameraImage`) as they go;
+- **without the log's pictures and 3D scene**: the messages a writer process would build
+  and write instead (`/scene`, `/tf`, poses, joints, camera images) are never built, so
+  the wall time saved is the most such a process could take off this one.
 
-The log never feeds back, so the three simulate the same colony; each summary's
-`simulation_s` is compared, and the process run's `log_close_s` (the writer's backlog,
-waited for at the end) is added to it. Writes bench/COLONY_PARTS.md. Not part of
-`make bench` (three colonies, about 4 minutes at four generations):
+The log never feeds back, so both simulate the same colony; the summaries' `simulation_s`
+are compared. A writer process built to take that share sped colonies up by far less
+than this bound (docs/experiments.md, "A writer process for the log"). Writes
+bench/COLONY_PARTS.md. Not part of `make bench` (two colonies, about 3 minutes at four
+generations):
 `.venv/bin/python -m bench.colony_parts [GENERATIONS] [SEED]`.
 """
 
@@ -72,9 +69,9 @@ def _timed(owner: Any, name: str, spent: dict[str, float]) -> Iterator[None]:
         yield
 
 
-def _replicate(out: Path, generations: int, seed: int, writer: str = "inline") -> dict[str, Any]:
+def _replicate(out: Path, generations: int, seed: int) -> dict[str, Any]:
     argv = ["replicate", "--stages", "4", "--generations", str(generations), f"seed={seed}"]
-    assert selfrep([*argv, f"log_writer={writer}", "--out", str(out)]) == 0
+    assert selfrep([*argv, "--out", str(out)]) == 0
     return json.loads((out / "summary.json").read_text())
 
 
@@ -119,18 +116,16 @@ def _same_colony(*summaries: dict[str, Any]) -> bool:
 def measure(generations: int, seed: int) -> dict[str, Any]:
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
-        as_is = _as_is(root / "inline", generations, seed)
+        as_is = _as_is(root / "as-is", generations, seed)
         lean = _without_writer_topics(root / "lean", generations, seed)
-        process = _replicate(root / "process", generations, seed, "process")
     a, b = as_is["summary"], lean["summary"]
-    wall = a["timing"]["simulation_s"] + a["timing"]["log_close_s"]
-    writer = wall - b["timing"]["simulation_s"] - b["timing"]["log_close_s"]
-    apart = process["timing"]["simulation_s"] + process["timing"]["log_close_s"]
+    wall = a["timing"]["simulation_s"]
+    writer = wall - b["timing"]["simulation_s"]
     step, render = as_is["bullet_step_s"], as_is["bullet_render_s"]
     return {
         "generations": generations,
         "seed": seed,
-        "same_colony": _same_colony(a, b, process),
+        "same_colony": _same_colony(a, b),
         "simulated_s": a["timing"]["simulated_s"],
         "shares": {
             "bullet_step": step / wall,
@@ -138,17 +133,13 @@ def measure(generations: int, seed: int) -> dict[str, Any]:
             "log_messages": writer / wall,
             "everything_else": (wall - step - render - writer) / wall,
         },
-        "wall_s": {
-            "inline": wall,
-            "inline_without_log_messages": wall - writer,
-            "process": apart,
-        },
-        "speedup": {"bound": wall / (wall - writer), "process": wall / apart},
+        "wall_s": {"as_is": wall, "without_log_messages": wall - writer},
+        "bound": wall / (wall - writer),
     }
 
 
 def write(result: dict[str, Any]) -> str:
-    shares, speed = result["shares"], result["speedup"]
+    shares = result["shares"]
     lines = [
         "# Where a colony's wall time goes",
         "",
@@ -158,20 +149,18 @@ def write(result: dict[str, Any]) -> str:
         "",
         f"`selfrep replicate --stages 4 --generations {result['generations']} "
         f"seed={result['seed']}`, simulated {result['simulated_s']:.0f} s, the same colony "
-        f"in all three runs: {'yes' if result['same_colony'] else 'NO'}.",
+        f"in both runs: {'yes' if result['same_colony'] else 'NO'}.",
         "",
         "| part | share of the simulation's wall time |",
         "|---|---|",
         *(f"| {part} | {share:.3f} |" for part, share in shares.items()),
         "",
-        "| run | simulation wall s (with the log's close) |",
+        "| run | simulation wall s |",
         "|---|---|",
         *(f"| {run} | {wall:.1f} |" for run, wall in result["wall_s"].items()),
         "",
-        "| speed-up over inline | value |",
-        "|---|---|",
-        f"| the most a writer process could give (inline / without) | {speed['bound']:.3f} |",
-        f"| the writer process (inline / process) | {speed['process']:.3f} |",
+        "the most a writer process could speed the colony up (as is / without): "
+        f"{result['bound']:.3f}",
     ]
     text = "\n".join(lines) + "\n"
     (HERE / "COLONY_PARTS.md").write_text(text)

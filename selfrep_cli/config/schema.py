@@ -29,7 +29,6 @@ from selfrep_cli.config.values import schema_of
 from selfrep_cli.evolution.fitness import FitnessSettings
 from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.record.writer import RecordSettings
-from selfrep_cli.record.writer_process import LogWriter
 from selfrep_cli.signals import WaveSpec
 from selfrep_cli.vision.camera import CameraSpec
 from selfrep_cli.vision.lamp import LampSpec
@@ -261,9 +260,6 @@ class ReplicateConfig(PhysicsConfig, LiveConfig):
     # How many of a snapshot's regions, largest first, the eye judges: the largest called a
     # module is the one it reports. 1: the thesis's largest region only.
     eye_regions: int = 3
-    # Who builds and writes the log: a process of its own on the second CPU (process), or
-    # the one stepping the world (inline; --live always writes inline, where it serves).
-    log_writer: LogWriter = LogWriter.process
 
 
 class Network(StrEnum):

@@ -1,9 +1,10 @@
 """`selfrep replicate`: a 3-module organism sees spare modules, homes, docks, grows to 6
 modules and splits into two copies that carry its genome (thesis §4.2, stages 1–4).
 
-The job composes the rooms: it parses its config once, trains (or loads) the eye and the
-sub-networks, runs the replication scene until every organism rests, logged for Foxglove
-(by a writer process: `log_writer`), and measures each stage's walk (fig. 5.6's analogue).
+The job composes the rooms: it parses its config once into typed parts, trains (or loads)
+the eye's classifier and the organisms' sub-networks, builds the replication scene, runs
+it until every organism rests, logs it for Foxglove, and measures each stage's forward
+gait with the rollout manoeuvre uses (the fig. 5.6 analogue).
 """
 
 from __future__ import annotations
@@ -44,11 +45,11 @@ from selfrep_cli.config.parse import (
 from selfrep_cli.config.values import from_config, require_valid_numbers, validated
 from selfrep_cli.errors import RunFailed, UserError
 from selfrep_cli.jobs.run import start_run
+from selfrep_cli.record import RunLog
 from selfrep_cli.record.files import with_real_time, write_genomes, write_summary
 from selfrep_cli.record.live import live_server
 from selfrep_cli.record.metadata import run_metadata
 from selfrep_cli.record.replication import ReplicationRecorder, pictures_for, write_tables
-from selfrep_cli.record.writer_process import AnyLog, LogWriter, open_run_log
 from selfrep_cli.terminal import progress_bar
 from selfrep_cli.vision.classifier import GaussianBayes, load_module_classifier
 from selfrep_cli.vision.eye import EyeSettings
@@ -140,7 +141,7 @@ def parse(cfg: DictConfig) -> ReplicateParts:
     )
 
 
-def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: AnyLog):
+def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: RunLog):
     """The replication scene, run until every organism rests or a stage fails."""
     module, settings = parts.chain.module, parts.settings
 
@@ -186,9 +187,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
 
     run_dir, parts = start_run(parse, cfg)
     timing, vision_metrics, settings = {}, None, parts.settings
-    metadata, writer = run_metadata(COMMAND, cfg, cfg.seed), LogWriter(cfg.log_writer)
     with (
-        open_run_log(run_dir / "log.mcap", metadata, writer, cfg.live) as log,
+        RunLog(run_dir / "log.mcap", run_metadata(COMMAND, cfg, cfg.seed)) as log,
         live_server(log, cfg.live_host, cfg.live_port, cfg.live, "selfrep replicate"),
     ):
         clock = time.perf_counter()
@@ -202,6 +202,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         timing["vision_training_s"] = time.perf_counter() - clock
         clock = time.perf_counter()
         trained, attempts, made = train_subnets(parts.recipes, parts.genome_attempts, parts.cache)
+        sources.update(made)
         timing["brain_training_s"] = time.perf_counter() - clock
         libraries = genome_libraries({**parts.given, **trained}, parts.growth, settings.stages)
         clock = time.perf_counter()
@@ -222,9 +223,10 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     nearest = parts.eye.training.min_distance if parts.camera else None
     dispensers = [d.__dict__ for d in parts.factory.dispensers]
     factory = {"dispensers": dispensers, "left": rules.factory.remaining}
+    faults = {**parts.faults.__dict__, "latch_failures": rules.latch_failures}
     outcome = replication_outcome(
         history, digests, factory, recorder.snapshots, str(parts.sensing), nearest, rules.failure
-    ) | {"faults": {**parts.faults.__dict__, "latch_failures": rules.latch_failures}}
+    ) | {"faults": faults}
     summary = {
         "command": COMMAND,
         "stages": settings.stages,
@@ -235,13 +237,12 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "vision_training": vision_metrics,
         "stage_rollouts": stage_rows,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
-        "artefacts": sources | made,  # which it made and which it reused (artefacts.py)
+        "artefacts": sources,  # which it made and which it reused (artefacts.py)
         "run_directory": str(run_dir),
     }
     summary |= replication_figures(run_dir / "figures", recorder, history, summary, rollouts)
     timing["writing_s"] = time.perf_counter() - clock
-    timing |= {"log_close_s": log.close_s, "camera": parts.camera, "log_writer": log.writer}
-    summary["timing"] = with_real_time(timing, simulated_s)
+    summary["timing"] = {**with_real_time(timing, simulated_s), "camera": parts.camera}
     write_summary(run_dir, summary)
     print_replication_report(summary)
     if rules.failure:

@@ -146,7 +146,7 @@ class ReplicationRecorder:
         # Every snapshot's verdict is logged; its picture and truth image for one snapshot
         # in `picture_every` of each organism's (`pictures_for`: the colony's size).
         self.picture_every, self._looks = picture_every, Counter()
-        self.scene = log.host(PopulationScene)
+        self.scene = PopulationScene(log)
         self.colours: dict[str, tuple[float, float, float, float]] = {}
         self.known: set[str] = set()
         self.still: set[str] = set()  # resting organisms already sent as they rest
@@ -155,7 +155,7 @@ class ReplicationRecorder:
         self.snapshots: list[VisionSnapshot] = []
         self.camera_log = camera_log
         self.spare_shape = [ModuleShape(module.radius, module.length, module.colour)]
-        self.event_log = log.host(EventLog)
+        self.event_log = EventLog(log)
         log.json_channel(NOTES, ReplicationEvent)
         for kind, topic in LIFECYCLE_TOPICS.items():
             log.json_channel(topic, kind)
@@ -170,8 +170,8 @@ class ReplicationRecorder:
             self.log.json_channel(f"/organism/{name}/pose", OrganismPose)
             self.log.json_channel(f"/organism/{name}/joints", Joints)
             if self.camera_log:
-                self.cameras[name] = self.log.host(
-                    CameraLog, name, self.camera_spec, self.module, truth=True
+                self.cameras[name] = CameraLog(
+                    self.log, name, self.camera_spec, self.module, truth=True
                 )
         return self.colours[name]
 

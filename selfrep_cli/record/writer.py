@@ -8,11 +8,10 @@ Ctrl-C included: a run that is stopped still leaves a readable, indexed log.
 from __future__ import annotations
 
 import dataclasses
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from types import TracebackType
-from typing import Any, Self
+from typing import Any
 
 import foxglove
 from foxglove.mcap import MCAPCompression, MCAPWriteOptions
@@ -42,27 +41,7 @@ class RecordSettings:
         return max(1, round(1.0 / (self.rate_hz * dt)))
 
 
-class ClosedOnExit:
-    """A log used as a context manager is closed however the block ends, Ctrl-C included."""
-
-    def close(self) -> None:
-        raise NotImplementedError
-
-    def __enter__(self) -> Self:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
-
-
-class RunLog(ClosedOnExit):
-    writer = "inline"  # built and written by the process that logs (`log_writer`)
-
+class RunLog:
     def __init__(self, path: Path, metadata: dict[str, dict[str, str]] | None = None) -> None:
         self.path = Path(path)
         self._context = foxglove.Context()
@@ -73,7 +52,6 @@ class RunLog(ClosedOnExit):
         )
         self._channels: dict[str, foxglove.Channel] = {}
         self._closed = False
-        self.close_s = 0.0  # the wall time its close took (a job's summary reports it)
         for name, values in (metadata or {}).items():
             self._writer.write_metadata(name, {k: str(v) for k, v in values.items()})
 
@@ -97,11 +75,6 @@ class RunLog(ClosedOnExit):
             self._channels[topic] = channel_type(topic, context=self._context)
         return self._channels[topic]
 
-    def host(self, factory: Any, *args: Any, **kwargs: Any) -> Any:
-        """`factory(self, *args, **kwargs)`: an object that builds messages for this log
-        (record/writer_process.py's LogProcess makes it in its writer process instead)."""
-        return factory(self, *args, **kwargs)
-
     def log(self, topic: str, message: Any, time_s: float) -> None:
         """Log on a declared channel (a channel dataclass on JSON ones, a Foxglove message
         on typed ones); `time_s` is simulated time."""
@@ -119,6 +92,15 @@ class RunLog(ClosedOnExit):
     def close(self) -> None:
         if not self._closed:
             self._closed = True
-            began = time.perf_counter()
             self._writer.close()
-            self.close_s = time.perf_counter() - began
+
+    def __enter__(self) -> RunLog:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
