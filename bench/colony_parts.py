@@ -2,7 +2,8 @@
 
 One Bullet world steps one colony, on one thread: the part a second process could take is
 what the next physics step does not wait for, the log. This runs
-`selfrep replicate --stages 4 --generations G seed=S` twice, in this process, side by side:
+`selfrep replicate --stages 4 --generations G seed=S` twice, in this process, one after the
+other:
 
 - **as is**, timing Bullet's own calls (`stepSimulation`, `getCameraImage`) as they go;
 - **without the log's pictures and 3D scene**: the messages a writer process would build
@@ -10,8 +11,8 @@ what the next physics step does not wait for, the log. This runs
   the wall time saved is the most such a process could take off this one.
 
 The log never feeds back, so both simulate the same colony; the summaries' `simulation_s`
-are compared. A writer process built to take that share sped colonies up by far less
-than this bound (docs/experiments.md, "A writer process for the log"). Writes
+are compared. A writer process built to take that share gave none of it back, pair by
+pair (docs/experiments.md, "A writer process for the log"). Writes
 bench/COLONY_PARTS.md. Not part of `make bench` (two colonies, about 3 minutes at four
 generations):
 `.venv/bin/python -m bench.colony_parts [GENERATIONS] [SEED]`.

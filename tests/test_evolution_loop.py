@@ -10,9 +10,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from selfrep_cli.evolution.backends import Evaluation
+from selfrep_cli.evolution.anneal import annealed
+from selfrep_cli.evolution.backends import Evaluation, EvaluationTask
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState
 from selfrep_cli.evolution.fitness import Fitness, annealed_beta
+from selfrep_cli.evolution.library import SubnetTask
 from selfrep_cli.evolution.loop import (
     RESTART_SEED_STEP,
     FreshStarts,
@@ -306,26 +308,35 @@ def test_annealed_tolerance_runs_from_the_start_travel_to_the_refining_beta():
     assert annealed_beta(0.03, 0.01, 0, 5) == pytest.approx(0.03), "never below its own"
 
 
+def _refine_the_arc(
+    monkeypatch: pytest.MonkeyPatch, settings: EvolveSettings, evaluator: _Arc
+) -> tuple[EvolutionState, list[tuple[int, list[float], float]]]:
+    """Evolve on the arc, annealing its refining; with what CMA-ES was told at every tell
+    (the run's generation, the values, the start's held loss `es.f0`, if elitist)."""
+    told: list[tuple[int, list[float], float]] = []
+    tell = CmaStrategy.tell
+
+    def recording(self: CmaStrategy, candidates: list[np.ndarray], values: list[float]) -> None:
+        told.append((self.generation, list(values), getattr(self.es, "f0", math.nan)))
+        tell(self, candidates, values)
+
+    monkeypatch.setattr(CmaStrategy, "tell", recording)
+    start = _Start()
+    unscored = Best(start.flat_weights(), math.nan, {}, 0)
+    strategy = CmaStrategy(start.flat_weights(), settings, seed=3)
+    state = EvolutionState("", start, [], unscored, strategy, unscored)  # type: ignore[arg-type]
+    run_generations(state, evaluator, settings, lambda record: None, anneal=evaluator.fitnesses[1])
+    return state, told
+
+
 def test_annealing_refining_ranks_at_a_shrinking_tolerance_and_keeps_the_best_by_its_own(
     monkeypatch: pytest.MonkeyPatch,
 ):
     """Refining under `anneal`: CMA-ES is told each candidate's pivot score at the
     generation's tolerance (the start's travel at the first, the refining β at the last),
     while the best kept is the best under the refining fitness itself."""
-    told: list[tuple[int, list[float]]] = []
-    tell = CmaStrategy.tell
-
-    def recording(self: CmaStrategy, candidates: list[np.ndarray], values: list[float]) -> None:
-        told.append((self.generation, list(values)))
-        tell(self, candidates, values)
-
-    monkeypatch.setattr(CmaStrategy, "tell", recording)
     settings = replace(SETTINGS, restarts=1, refine_generations=5)
     evaluator = _Arc()
-    start = _Start()
-    unscored = Best(start.flat_weights(), math.nan, {}, 0)
-    strategy = CmaStrategy(start.flat_weights(), settings, seed=3)
-    state = EvolutionState("", start, [], unscored, strategy, unscored)  # type: ignore[arg-type]
     refining_fitness = evaluator.fitnesses[1]
     kept: list[Evaluation] = []
     score = evaluator.evaluate
@@ -336,13 +347,13 @@ def test_annealing_refining_ranks_at_a_shrinking_tolerance_and_keeps_the_best_by
         return out
 
     monkeypatch.setattr(evaluator, "evaluate", scored)
-    run_generations(state, evaluator, settings, lambda record: None, anneal=refining_fitness)
+    state, told = _refine_the_arc(monkeypatch, settings, evaluator)
     refine = state.runs[-1]
     travel = refine["start_travel_m"]
     assert refine["why"] == "refine the best" and travel >= 0.5
     refining = told[settings.generations :]
-    assert [done for done, _ in refining] == [0, 1, 2, 3, 4]
-    for done, values in refining:
+    assert [done for done, _, _ in refining] == [0, 1, 2, 3, 4]
+    for done, values, _ in refining:
         tolerant = replace(refining_fitness, beta=annealed_beta(0.03, travel, done, 5))
         generation = kept[1 + done * settings.population : 1 + (done + 1) * settings.population]
         assert values == pytest.approx([tolerant.score(e.metrics) for e in generation])
@@ -351,3 +362,37 @@ def test_annealing_refining_ranks_at_a_shrinking_tolerance_and_keeps_the_best_by
     assert min(a / b for a, b in zip(first, own, strict=True)) > 10, "ranked far more tolerantly"
     assert last == pytest.approx([e.fitness for e in kept[-settings.population :]])
     assert state.best.fitness == max(e.fitness for e in kept), "kept by the fitness itself"
+
+
+def test_only_a_turn_refined_under_pivot_on_one_body_is_annealed():
+    turn = Fitness.for_behaviour("turn", "anticlockwise")
+    pivot = Fitness.for_behaviour("pivot", "anticlockwise", refining=True)
+    stride = Fitness.for_behaviour("stride", "forward", refining=True)
+    evolve_task = EvaluationTask(spec=None, base=None, fitnesses=(turn, pivot))  # type: ignore[arg-type]
+    assert annealed(evolve_task, SETTINGS) is pivot
+    assert annealed(evolve_task, replace(SETTINGS, refine_anneal=False)) is None
+    walk = EvaluationTask(spec=None, base=None, fitnesses=(stride, stride))  # type: ignore[arg-type]
+    assert annealed(walk, SETTINGS) is None
+    library = SubnetTask("anticlockwise-2", None, (), (turn, pivot))  # type: ignore[arg-type]
+    assert annealed(library, SETTINGS) is None, "a library candidate scores its worst body"
+    assert annealed_beta(0.03, 0.48, 0, 1) == pytest.approx(0.03), "one generation: its own"
+
+
+def test_with_elitism_the_start_is_held_at_its_score_at_each_tolerance(
+    monkeypatch: pytest.MonkeyPatch,
+):
+    """pycma's elitism compares each generation's best with the start's loss: annealing,
+    that is the start's score at the generation's tolerance (its own travel at the first
+    refining generation, the refining β at the last)."""
+    settings = replace(SETTINGS, restarts=1, refine_generations=5, elitist=True)
+    evaluator = _Arc()
+    pivot = evaluator.fitnesses[1]
+    state, told = _refine_the_arc(monkeypatch, settings, evaluator)
+    held = [f0 for _, _, f0 in told]
+    run = state.runs[-1]
+    travel = run["start_travel_m"]
+    metrics = {"heading_change_deg": run["start_turn_deg"], "displacement_m": travel}
+    first, last = held[settings.generations], held[-1]
+    assert travel > 10 * pivot.beta
+    assert first == pytest.approx(-replace(pivot, beta=travel).score(metrics))
+    assert last == pytest.approx(-pivot.score(metrics))

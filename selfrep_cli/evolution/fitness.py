@@ -146,9 +146,10 @@ class Fitness:
 
 
 def annealed_beta(final: float, start_travel: float, done: int, generations: int) -> float:
-    """The travel tolerance of refining generation `done` (0: the first) of a run of
+    """The travel tolerance of refining generation `done` (0: the first) over
     `generations`: the start's travel (at least `final`) at the first, shrinking
-    geometrically to `final` at the last, and `final` after it."""
+    geometrically to `final` at the last, and `final` after it (and throughout a schedule
+    of one generation)."""
     top = max(final, start_travel)
-    share = min(1.0, done / max(1, generations - 1))
+    share = 1.0 if generations <= 1 else min(1.0, done / (generations - 1))
     return top * (final / top) ** share

@@ -14,15 +14,15 @@ from typing import Any
 import numpy as np
 
 from selfrep_cli.brain import Genome
+from selfrep_cli.evolution.anneal import annealed, tell
 from selfrep_cli.evolution.backends import (
     Evaluation,
-    EvaluationTask,
     Evaluator,
     Task,
     make_evaluator,
 )
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
-from selfrep_cli.evolution.fitness import Fitness, annealed_beta
+from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.terminal import progress_bar
@@ -82,7 +82,7 @@ def run_generations(
     where `state` stands. With `fresh`, a share that ended at its start hands the rest of
     exploring to a newly trained start (at most `settings.fresh_starts` times). With
     `anneal` (the refining fitness), refining runs rank by it at a tolerance that shrinks
-    to its own (`_told`)."""
+    to its own (evolution/anneal.py)."""
     if state.evaluations == 0:  # the starting genome, scored once
         [first] = evaluator.evaluate([state.start_evaluation.weights])
         state.start_evaluation = Best(state.start.flat_weights(), first.fitness, first.metrics, 0)
@@ -108,7 +108,7 @@ def run_generations(
         began = time.perf_counter()
         candidates = state.strategy.ask()
         evaluations = evaluator.evaluate(candidates, state.phase)
-        state.strategy.tell(candidates, _told(state, evaluations, settings, anneal))
+        tell(state, candidates, evaluations, settings, anneal)
         state.evaluations += len(evaluations)
         run = len(state.runs) - 1
         for x, e in zip(candidates, evaluations, strict=True):
@@ -129,24 +129,6 @@ def run_generations(
         record["phase"] = state.phase
         state.history.append(record)
         after_each(record)
-
-
-def _told(
-    state: EvolutionState,
-    evaluations: list[Evaluation],
-    settings: EvolveSettings,
-    anneal: Fitness | None,
-) -> list[float]:
-    """What CMA-ES ranks by: each evaluation's fitness, or while refining under `anneal`,
-    the same fitness at this generation's tolerance, from the run's start's travel down
-    to its own β (`annealed_beta`). The best is kept by the fitness itself either way."""
-    if anneal is None or state.phase == 0:
-        return [e.fitness for e in evaluations]
-    done, travel = state.strategy.generation, state.runs[-1]["start_travel_m"]
-    tolerant = replace(anneal, beta=annealed_beta(anneal.beta, travel, done, settings.refine_every))
-    return [
-        tolerant.score(e.metrics) if math.isfinite(e.fitness) else e.fitness for e in evaluations
-    ]
 
 
 def _restart_due(state: EvolutionState, settings: EvolveSettings) -> str | None:
@@ -298,7 +280,7 @@ def _start_refining(
     """A CMA-ES scored by the refining fitness, from the best so far (share 0) or from the
     next exploring run's best (`evolve.refine_starts`): that start is scored under it, so
     that refining keeps only what beats it, and the best under it is kept across runs.
-    Annealing, the run record keeps the start's travel, the tolerance's first value."""
+    Annealing (evolution/anneal.py), the run record keeps the start's travel and turn."""
     stuck = share == 0 and _stalled(state)  # every exploring step broke the start's gait
     if share == 0:
         state.phase_best.append(
@@ -316,15 +298,17 @@ def _start_refining(
     state.phase = 1
     why = "refine the start" if stuck else "refine the best" if share == 0 else "refine another"
     state.runs.append(run_record(state, why))
+    state.strategy.hold_start(again.fitness)
     state.runs[-1].update(from_run=run, start_refine_fitness=again.fitness)
-    if anneal is not None:
-        state.runs[-1]["start_travel_m"] = again.metrics["displacement_m"]
-    state.strategy.hold_start(_told(state, [again], settings, anneal)[0])
+    if anneal is not None:  # what the tolerance starts from, and the start's turn
+        metrics = again.metrics
+        state.runs[-1]["start_travel_m"] = metrics["displacement_m"]
+        state.runs[-1]["start_turn_deg"] = metrics["heading_change_deg"]
 
 
 def evolve(
     state: EvolutionState,
-    task: EvaluationTask,
+    task: Task,
     settings: EvolveSettings,
     run_dir: Path,
     on_generation: Callable[[dict[str, Any]], None],
@@ -366,16 +350,7 @@ def evolve(
                 state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
                 save_checkpoint(state, run_dir)
 
-            run_generations(
-                state, evaluator, settings, after_each, fresh, _annealing(task, settings)
-            )
+            run_generations(state, evaluator, settings, after_each, fresh, annealed(task, settings))
     finally:
         evaluator.close()
         state.wall_s["evolution_s"] = spent + time.perf_counter() - clock
-
-
-def _annealing(task: Task, settings: EvolveSettings) -> Fitness | None:
-    """The refining fitness to anneal (`evolve.refine_anneal`): a turn's `pivot`, whose β
-    is the travel it tolerates; None for every other kind."""
-    refining = task.fitnesses[-1]
-    return refining if settings.refine_anneal and refining.kind == "pivot" else None

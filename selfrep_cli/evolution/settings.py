@@ -91,11 +91,12 @@ class EvolveSettings(StrategySettings):
     # 63.67° from one, 297.89° from two; docs/experiments.md, "Two refining runs").
     refine_starts: int = 2
     # Turns refined under `pivot`: each refining run's travel tolerance β starts at its
-    # start's own travel and shrinks geometrically to the refining β by the run's last
-    # generation (`fitness.annealed_beta`), so an arc is pulled onto the spot in steps
-    # instead of scoring near nothing from the first generation; the best is kept under
-    # the refining β itself (docs/experiments.md, "Refining that tightens"). Off: every
-    # refining generation ranks at the refining β.
+    # start's own travel and shrinks geometrically to the refining β by the run's
+    # `refine_every`-th generation (its last, unless it is the lone refining run), held
+    # after (evolution/anneal.py), so an arc is pulled onto the spot in steps instead of
+    # scoring near nothing from the first generation; the best is kept under the refining
+    # β itself (docs/experiments.md, "Refining that tightens"). Off: every refining
+    # generation ranks at the refining β.
     refine_anneal: bool = True
     # Where no exploring candidate beat the start (every step of σ0 broke its gait),
     # refining searches around the start with σ0 times this instead (docs/evolution.md,
