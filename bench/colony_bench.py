@@ -33,7 +33,7 @@ from selfrep_cli.world.factory import DispenserSpec, Factory, FactorySettings
 
 SIZES = (1, 16, 64)
 SIMULATED_S = 20.0  # all still scanning or homing: the first docks at about 21 s
-REPEATS = 3  # the fastest of these counts (the others met other load on the machine)
+REPEATS = 5  # rounds; each size's fastest counts (the others met other load on the machine)
 CELL_M = 2.5
 AHEAD_M = 0.6
 TICK_STEPS = 24
@@ -81,10 +81,11 @@ def run() -> list[dict[str, Any]]:
     cache = Path(os.environ.get("SELFREP_CACHE", "runs/cache"))
     classifier, _, _ = trained_eye(settings.camera, settings.training, settings.module, cache)
     eye = build_eye(settings, classifier, obstacle_cue=False)
-    measured = {
-        n: min((_wall_per_organism_second(n, eye) for _ in range(REPEATS)), key=_wall)
-        for n in SIZES
-    }
+    # The sizes in turn, round after round (1, 16, 64, 1, 16, 64, …), the fastest of each
+    # kept: the host's speed drifts over minutes, and measuring every repeat of one size
+    # before the next put that drift into the ratio (0.95 and 1.72 in two runs in a row).
+    rounds = [{n: _wall_per_organism_second(n, eye) for n in SIZES} for _ in range(REPEATS)]
+    measured = {n: min((r[n] for r in rounds), key=_wall) for n in SIZES}
     figures = {f"wall_s_per_organism_s_{n}": m["per_organism_s"] for n, m in measured.items()}
     figures |= {f"wall_s_{n}": m["wall_s"] for n, m in measured.items()}
     figures |= {f"snapshots_per_organism_{n}": m["looks"] / n for n, m in measured.items()}
