@@ -24,11 +24,12 @@ import json
 import sys
 import tempfile
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
+from unittest import mock
 
 from selfrep_cli.body.pybullet_quiet import pb
 from selfrep_cli.cli.app import main as selfrep
@@ -44,16 +45,6 @@ WRITER_TOPICS = ("/scene", "/tf", "/organism/", "/camera/", "/vision/lamp")
 
 
 @contextmanager
-def _patched(owner: Any, name: str, replacement: Callable[..., Any]) -> Iterator[None]:
-    original = getattr(owner, name)
-    setattr(owner, name, replacement)
-    try:
-        yield
-    finally:
-        setattr(owner, name, original)
-
-
-@contextmanager
 def _timed(owner: Any, name: str, spent: dict[str, float]) -> Iterator[None]:
     """Add the wall time of every call of `owner.name` to `spent[name]`."""
     original = getattr(owner, name)
@@ -66,7 +57,7 @@ def _timed(owner: Any, name: str, spent: dict[str, float]) -> Iterator[None]:
         finally:
             spent[name] += time.perf_counter() - began
 
-    with _patched(owner, name, timed):
+    with mock.patch.object(owner, name, timed):
         yield
 
 
@@ -98,19 +89,18 @@ def _without_writer_topics(out: Path, generations: int, seed: int) -> dict[str, 
         return None
 
     with (
-        _patched(RunLog, "log", log),
-        _patched(PopulationScene, "record", nothing),
-        _patched(CameraLog, "log_frame", nothing),
+        mock.patch.object(RunLog, "log", log),
+        mock.patch.object(PopulationScene, "record", nothing),
+        mock.patch.object(CameraLog, "log_frame", nothing),
     ):
         return {"summary": _replicate(out, generations, seed)}
 
 
-def _same_colony(*summaries: dict[str, Any]) -> bool:
-    first = summaries[0]
-    return all(
-        s["organisms"] == first["organisms"]
-        and s["timing"]["simulated_s"] == first["timing"]["simulated_s"]
-        for s in summaries
+def _same_colony(a: dict[str, Any], b: dict[str, Any]) -> bool:
+    """The same organisms at the same simulated time: the log fed nothing back."""
+    return (
+        a["organisms"] == b["organisms"]
+        and a["timing"]["simulated_s"] == b["timing"]["simulated_s"]
     )
 
 

@@ -15,12 +15,7 @@ import numpy as np
 
 from selfrep_cli.brain import Genome
 from selfrep_cli.evolution.anneal import annealed, tell
-from selfrep_cli.evolution.backends import (
-    Evaluation,
-    Evaluator,
-    Task,
-    make_evaluator,
-)
+from selfrep_cli.evolution.backends import Evaluation, Evaluator, Task, make_evaluator
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState, save_checkpoint
 from selfrep_cli.evolution.fitness import Fitness
 from selfrep_cli.evolution.settings import EvolveSettings, StrategySettings
