@@ -447,6 +447,9 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         genome = load_genome(out / "library" / f"{name}.json")
         evolved = [int(name.rsplit("-", 1)[1]) + 1] if name.startswith("anti") else None
         assert genome.training.get("evolved_on_bodies") == evolved, name
+        order = "forward" if name.startswith("anti") else None  # replayed as it was scored
+        assert genome.training.get("turn_order") == order, name
+    assert s["turn_order"] == "forward"
     counts = topic_counts(out / "log.mcap")
     assert {t for t in counts if t.startswith("/evolve/")} == {
         f"/evolve/anticlockwise-{n}/generation" for n in (2, 3, 4, 5)
@@ -473,11 +476,31 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     [
         (["behaviours=[backward]"], "behaviours must list forward and/or anticlockwise"),
         (["turn_fitness.kind=stride"], "fitness.kind=stride scores walks"),
+        (["turn_order=sideways"], "turn_order: Invalid value 'sideways'"),
     ],
 )
 def test_bad_library_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
     code, _, err = selfrep("evolve", "--library", *args, "--out", str(tmp_path / "x"))
     assert code == 2 and message in err and "Traceback" not in err, err
+
+
+def test_a_given_turn_evolved_under_another_dispatch_is_refused(selfrep, tmp_path):
+    """A turn network is replayed in the dispatch it was evolved under, so a library run in
+    another refuses it before any work."""
+    import json
+    import shutil
+
+    from selfrep_cli.brain.library import SHIPPED_LIBRARY
+
+    given = tmp_path / "given"
+    shutil.copytree(SHIPPED_LIBRARY, given)
+    path = given / "anticlockwise-3.json"
+    genome = json.loads(path.read_text())
+    genome["training"]["turn_order"] = "thesis"
+    path.write_text(json.dumps(genome))
+    args = ["evolve", "--library", "--genomes", str(given), "--out", str(tmp_path / "x")]
+    code, _, err = selfrep(*args)
+    assert code == 2 and "turn_order=thesis" in err and "Traceback" not in err, err
 
 
 def test_evolved_genomes_are_also_scored_on_rollouts_they_were_not_evolved_on(serial_run: Path):

@@ -43,3 +43,44 @@ def test_the_more_the_head_joint_is_bent_the_sharper_the_turn():
     assert manoeuvre_plan("anticlockwise", 3).pulse_servos == (0,)  # thesis servo 3: the head
     turns = [drive("anticlockwise", level)[0] for level in (0.15, 0.3, 0.45)]
     assert 0 < turns[0] < turns[1] < turns[2]
+
+
+def test_a_turn_is_dispatched_in_the_order_its_network_was_evolved_under():
+    """`evolve --library turn_order=thesis` records the thesis's 2 → 1 → 3 in its turn
+    networks; replication's repertoire and the stage rollouts then turn the 4-module body
+    in it (and forward's order elsewhere), and the same network turns otherwise in it."""
+    from dataclasses import replace
+    from pathlib import Path
+
+    from selfrep_cli.behaviour import stage_spec, turn_spec
+    from selfrep_cli.behaviour.gait import repertoire
+    from selfrep_cli.brain import GenomeLibrary, load_genome
+    from selfrep_cli.brain.library import SHIPPED_LIBRARY
+
+    genomes = {p.stem: load_genome(p) for p in Path(SHIPPED_LIBRARY).glob("*-*.json")}
+    forward_order, thesis_order = (manoeuvre_plan(b, 3).order for b in ("forward", "clockwise"))
+    assert forward_order != thesis_order
+    shipped = GenomeLibrary("retrain", genomes)
+    assert shipped.turn_order(3) == "forward", "a network that records none: forward's"
+    moves = repertoire(shipped, 3, None)
+    assert moves["anticlockwise"].order == moves["clockwise"].order == forward_order
+
+    def recording(name: str) -> GenomeLibrary:
+        turn = genomes[name]
+        training = {**turn.training, "turn_order": "thesis"}
+        return GenomeLibrary("retrain", {**genomes, name: replace(turn, training=training)})
+
+    moves = repertoire(recording("anticlockwise-3"), 3, None)
+    assert moves["anticlockwise"].order == moves["clockwise"].order == thesis_order
+    assert moves["forward"].order == forward_order
+    five = repertoire(recording("anticlockwise-4"), 4, None)
+    assert five["anticlockwise"].order == manoeuvre_plan("forward", 4).order, "none defined"
+
+    chain = lambda n: BodyGenotype.chain(n, ModuleGene(), ServoGene())  # noqa: E731
+    spec = stage_spec(chain, 4, PhysicsSettings(), FrictionModel(), None, 24, 100)
+    turn = shipped.brains(3)["anticlockwise"]
+    turned = {
+        order: rollout(turn_spec(spec, order), turn).metrics["heading_change_deg"]
+        for order in ("forward", "thesis")
+    }
+    assert turned["forward"] > turned["thesis"] + 10.0, f"evolved under forward: {turned}"

@@ -6,10 +6,18 @@ from selfrep_cli.behaviour.manoeuvres import (
     BEHAVIOURS,
     Behaviour,
     ManoeuvrePlan,
+    TurnOrder,
     check_genome_fits,
     manoeuvre_plan,
 )
-from selfrep_cli.behaviour.rollout import Rollout, RolloutSpec, Sample, rollout, stage_spec
+from selfrep_cli.behaviour.rollout import (
+    Rollout,
+    RolloutSpec,
+    Sample,
+    rollout,
+    stage_spec,
+    turn_spec,
+)
 from selfrep_cli.behaviour.scene import Scene, Watcher
 
 __all__ = [
@@ -23,9 +31,11 @@ __all__ = [
     "RolloutSpec",
     "Sample",
     "Scene",
+    "TurnOrder",
     "Watcher",
     "check_genome_fits",
     "manoeuvre_plan",
     "rollout",
     "stage_spec",
+    "turn_spec",
 ]

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from selfrep_cli.behaviour.controller import CpgController, Feedback, gait_controller
-from selfrep_cli.behaviour.manoeuvres import manoeuvre_plan, mirror_lag_periods
+from selfrep_cli.behaviour.manoeuvres import manoeuvre_plan, mirror_lag_periods, turn_dispatch
 from selfrep_cli.brain import Brain, GenomeLibrary
 
 HOLD = "hold"  # no manoeuvre: the servos keep their last targets
@@ -42,19 +42,19 @@ Repertoire = dict[str, Move]
 def repertoire(library: GenomeLibrary, servos: int, lag_periods: float | None) -> Repertoire:
     """Forward, backward and both turns of a body of `servos` servos, from a genome.
 
-    Backward runs the forward brain with the backward order. Turns at any length use the
-    forward order (for 3 servos the thesis's turn order 2 → 1 → 3 gives the unpulsed
-    servos the same phases as forward's 1 → 3 → 2); their brain's head sub-network holds
-    the bend.
+    Backward runs the forward brain with the backward order. Turns use the order their
+    network was evolved under (`turn_dispatch`: forward's, or the thesis's 2 → 1 → 3 on 3
+    servos); their brain's head sub-network holds the bend.
     """
     brains = library.brains(servos)
     lag = mirror_lag_periods(servos, lag_periods)
     forward = manoeuvre_plan("forward", servos).order
+    turn = turn_dispatch(servos, library.turn_order(servos))
     return {
         "forward": Move(brains["forward"], forward, lag),
         "backward": Move(brains["forward"], manoeuvre_plan("backward", servos).order, lag),
-        "anticlockwise": Move(brains["anticlockwise"], forward, lag),
-        "clockwise": Move(brains["clockwise"], forward, lag),
+        "anticlockwise": Move(brains["anticlockwise"], turn, lag),
+        "clockwise": Move(brains["clockwise"], turn, lag),
     }
 
 

@@ -112,6 +112,24 @@ def manoeuvre_plan(behaviour: str, servos: int, pulse_servo: int = 3) -> Manoeuv
     )
 
 
+class TurnOrder(StrEnum):
+    """How a replicating organism dispatches its turns (a turn network records the order it
+    was evolved under: `GenomeLibrary.turn_order`). forward: forward's order on every
+    body, which gives a trained turn's unpulsed servos the phases of the thesis's; thesis:
+    the thesis's 2 → 1 → 3 on the 3-servo body, where it defines one (forward's elsewhere).
+    An evolved turn runs its servos at other phases under the two (docs/evolution.md)."""
+
+    forward = "forward"
+    thesis = "thesis"
+
+
+def turn_dispatch(servos: int, order: str) -> tuple[int, ...]:
+    """The dispatch order of a replicating organism's turns on a body of `servos`."""
+    if order == TurnOrder.thesis and servos == 3:
+        return manoeuvre_plan("anticlockwise", servos).order
+    return manoeuvre_plan("forward", servos).order
+
+
 def _internal(thesis: tuple[int, ...], servos: int) -> tuple[int, ...]:
     """Thesis servo k (1 = tail end) is index N − k here (0 = head joint)."""
     return tuple(servos - k for k in thesis)

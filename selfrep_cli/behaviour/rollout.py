@@ -15,7 +15,12 @@ import numpy as np
 
 from selfrep_cli.behaviour.controller import ControllerSettings, Feedback
 from selfrep_cli.behaviour.locomotion import locomotion_metrics
-from selfrep_cli.behaviour.manoeuvres import ManoeuvrePlan, manoeuvre_plan, mirror_lag_periods
+from selfrep_cli.behaviour.manoeuvres import (
+    ManoeuvrePlan,
+    manoeuvre_plan,
+    mirror_lag_periods,
+    turn_dispatch,
+)
 from selfrep_cli.behaviour.organism import Move, Organism, rollout_mind
 from selfrep_cli.behaviour.scene import Scene, Watcher
 from selfrep_cli.body import BodyGenotype
@@ -193,6 +198,13 @@ def stage_spec(
     )
 
 
+def turn_spec(spec: RolloutSpec, turn_order: str) -> RolloutSpec:
+    """A stage body's turn, dispatched in the order its network was evolved under
+    (`TurnOrder`), as replication turns it."""
+    order = turn_dispatch(spec.genotype.servo_count, turn_order)
+    return replace(spec, plan=replace(spec.plan, order=order))
+
+
 def stage_walks(
     libraries: dict[str, GenomeLibrary],
     stages: int,
@@ -217,8 +229,9 @@ def stage_walks(
                 chain, servos + 1, physics, friction, lag_periods, tick_steps, iterations
             )
             spec = replace(spec, sample_every=sample_every)
+            turning = turn_spec(spec, library.turn_order(servos))
             for behaviour in ("forward", "anticlockwise"):
-                m = rollout(spec, brains[behaviour]).metrics
+                m = rollout(turning if behaviour != "forward" else spec, brains[behaviour]).metrics
                 if behaviour == "forward":
                     row["distance_per_100_iterations_m"] = m["progress_per_100_iterations_m"]
                     row["forward_lateral_drift_m"] = m["lateral_drift_m"]

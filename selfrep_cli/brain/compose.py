@@ -133,6 +133,13 @@ class GenomeLibrary:
         sizes = plan_parts(servos)
         return sorted({f"forward-{k}" for k in sizes} | {f"anticlockwise-{sizes[0]}"})
 
+    def turn_order(self, servos: int) -> str:
+        """The dispatch order the turn of a body of `servos` was evolved under (a turn
+        network's `training.turn_order`; `forward` for one that records none)."""
+        size = servos if self.growth == "retrain" else plan_parts(servos)[0]
+        turn = self.genomes.get(f"anticlockwise-{size}")
+        return str(getattr(turn, "training", {}).get("turn_order", "forward"))
+
     def brains(self, servos: int) -> dict[str, Brain]:
         """forward, anticlockwise and clockwise brains for a body of `servos` servos."""
         missing = [n for n in self.needs(servos) if n not in self.genomes]

@@ -18,7 +18,7 @@ from hydra.core.config_store import ConfigStore
 from selfrep_cli.behaviour.controller import ControllerSettings
 from selfrep_cli.behaviour.eyes import Sensing
 from selfrep_cli.behaviour.gyro import GyroSpec
-from selfrep_cli.behaviour.manoeuvres import Behaviour
+from selfrep_cli.behaviour.manoeuvres import Behaviour, TurnOrder
 from selfrep_cli.behaviour.policy import ReplicationSettings
 from selfrep_cli.body.genotype import BodyGenotype, ModuleGene, ServoGene
 from selfrep_cli.brain.compose import Growth
@@ -225,6 +225,9 @@ class EvolveLibraryConfig(PhysicsConfig):
     evolve: EvolveStrategyConfig = field(default_factory=EvolveStrategyConfig)
     fitness: FitnessConfig = field(default_factory=FitnessConfig)
     turn_fitness: FitnessConfig = field(default_factory=FitnessConfig)
+    # The dispatch the turns are evolved (and then replayed) under: forward's order on
+    # every body, or the thesis's 2 → 1 → 3 on the 4-module body (TurnOrder).
+    turn_order: TurnOrder = TurnOrder.forward
 
 
 @dataclass

@@ -19,7 +19,7 @@ from typing import Any
 from omegaconf import DictConfig
 
 from selfrep_cli.analysis.library import library_table, print_library_report
-from selfrep_cli.behaviour import rollout, stage_spec
+from selfrep_cli.behaviour import rollout, stage_spec, turn_spec
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, plan_library
@@ -64,6 +64,7 @@ class LibraryParts:
     tick_steps: int
     growth: Growth
     order: dict[str, tuple[int, ...]]  # sub-network → the stage bodies it is scored on
+    turn_order: str  # the turns' dispatch (TurnOrder), recorded in each turn network
 
 
 def parse(cfg: DictConfig) -> LibraryParts:
@@ -98,8 +99,24 @@ def parse(cfg: DictConfig) -> LibraryParts:
     growth = Growth(cfg.brain.growth)
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
     order = evolution_order(growth, STAGES, behaviours)
+    for name, genome in given.items():  # a turn is replayed in the dispatch it was scored in
+        recorded = genome.training.get("turn_order", "forward")
+        if name.startswith("anticlockwise") and recorded != cfg.turn_order:
+            raise UserError(
+                f"--genomes: {name} was evolved with turn_order={recorded}; give "
+                f"turn_order={recorded} (or train it anew: genomes=null)"
+            )
     return LibraryParts(
-        cfg, given, recipes, settings, fitness, turn_fitness, tick_steps, growth, order
+        cfg,
+        given,
+        recipes,
+        settings,
+        fitness,
+        turn_fitness,
+        tick_steps,
+        growth,
+        order,
+        str(cfg.turn_order),
     )
 
 
@@ -115,6 +132,8 @@ def _trial(parts: LibraryParts, modules: int, behaviour: str, baseline: float) -
         parts.tick_steps,
         cfg.iterations,
     )
+    if behaviour != "forward":
+        spec = turn_spec(spec, parts.turn_order)
     return Trial(modules, behaviour, spec, max(baseline, 1e-6))
 
 
@@ -201,6 +220,8 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     folder = run_dir / "library"
     folder.mkdir()
     for name, genome in sorted(library.genomes.items()):
+        if name.startswith("anticlockwise"):  # replayed in the dispatch it was scored in
+            genome = replace(genome, training={**genome.training, "turn_order": parts.turn_order})
         genome.save(folder / f"{name}.json")
     stages = [
         {"modules": b["modules"], "trained": b, "evolved": a}
@@ -211,6 +232,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "command": COMMAND,
         "library": str(folder),
         "growth": parts.growth.value,
+        "turn_order": parts.turn_order,
         "stages": stages,
         "goal": goal,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
