@@ -14,7 +14,7 @@ from selfrep_cli.evolution.anneal import annealed
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask
 from selfrep_cli.evolution.checkpoint import Best, EvolutionState
 from selfrep_cli.evolution.fitness import Fitness, annealed_beta
-from selfrep_cli.evolution.library import SubnetTask
+from selfrep_cli.evolution.library import SubnetTask, Trial
 from selfrep_cli.evolution.loop import (
     RESTART_SEED_STEP,
     FreshStarts,
@@ -373,8 +373,11 @@ def test_only_a_turn_refined_under_pivot_on_one_body_is_annealed():
     assert annealed(evolve_task, replace(SETTINGS, refine_anneal=False)) is None
     walk = EvaluationTask(spec=None, base=None, fitnesses=(stride, stride))  # type: ignore[arg-type]
     assert annealed(walk, SETTINGS) is None
-    library = SubnetTask("anticlockwise-2", None, (), (turn, pivot))  # type: ignore[arg-type]
+    bodies = tuple(Trial(m, "anticlockwise", None, 1.0) for m in (3, 5))  # type: ignore[arg-type]
+    library = SubnetTask("anticlockwise-2", None, bodies, (turn, pivot))  # type: ignore[arg-type]
     assert annealed(library, SETTINGS) is None, "a library candidate scores its worst body"
+    retrained = replace(library, trials=bodies[:1])
+    assert annealed(retrained, SETTINGS) is pivot, "one body: its metrics score it again"
     assert annealed_beta(0.03, 0.48, 0, 1) == pytest.approx(0.03), "one generation: its own"
 
 

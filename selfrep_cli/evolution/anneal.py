@@ -15,15 +15,19 @@ import numpy as np
 from selfrep_cli.evolution.backends import Evaluation, EvaluationTask, Task
 from selfrep_cli.evolution.checkpoint import EvolutionState
 from selfrep_cli.evolution.fitness import Fitness, annealed_beta
+from selfrep_cli.evolution.library import SubnetTask
 from selfrep_cli.evolution.settings import EvolveSettings
 
 
 def annealed(task: Task, settings: EvolveSettings) -> Fitness | None:
     """The refining fitness to anneal (`evolve.refine_anneal`): a turn's `pivot`, whose β
-    is the travel it tolerates; None for every other kind, and for the library's tasks
-    (a candidate there scores its worst body, which one set of metrics cannot score again)."""
+    is the travel it tolerates; None for every other kind, and for a library task scored on
+    more than one body (a candidate there scores its worst body, which one set of metrics
+    cannot score again; a retrained library's turn has one body and a baseline of 1)."""
     refining = task.fitnesses[-1]
-    one_body = isinstance(task, EvaluationTask)
+    one_body = isinstance(task, EvaluationTask) or (
+        isinstance(task, SubnetTask) and [t.baseline for t in task.trials] == [1.0]
+    )
     return refining if settings.refine_anneal and one_body and refining.kind == "pivot" else None
 
 
