@@ -88,7 +88,7 @@ class EvolveSettings(StrategySettings):
     # exploring runs' bests, best first (under the exploring fitness), and the best under
     # the refining fitness is kept: a turn's best explored candidate may refine only into a
     # local optimum while the next run's best refines onto the spot (anticlockwise seed 3:
-    # 63.67° from one, 297.89° from two; docs/experiments.md, "Two refining runs").
+    # 63.67° from one, 297.89° from two; docs/experiments-previous.md, "Two refining runs").
     refine_starts: int = 2
     # Turns refined under `pivot`: each refining run's travel tolerance β starts at its
     # start's own travel and shrinks geometrically to the refining β by the run's
