@@ -434,10 +434,17 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     """The default library: one network per stage body, the turns evolved, the walks kept
     as trained."""
     out = tmp_path / "library"
-    code, _, err = selfrep("evolve", "--library", "debug=evolve_library", "--out", str(out))
+    own = "body_turns=[{modules:4,evolve:{generations:2}}]"  # the 4-module turn's own recipe
+    code, _, err = selfrep("evolve", "--library", "debug=evolve_library", own, "--out", str(out))
     assert code == 0, err
     s = summary(out)
     assert s["growth"] == "retrain"
+    assert s["body_turns"] == [{"modules": 4, "evolve": {"generations": 2}}]
+    generations = {
+        n: len((out / f"anticlockwise-{n}" / "history.jsonl").read_text().splitlines())
+        for n in (2, 3, 4, 5)
+    }
+    assert generations == {2: 2, 3: 3, 4: 2, 5: 2}, "one exploring more on the 4-module body"
     table = (out / "stages.md").read_text().splitlines()
     rows = [line.split("|")[1].strip() for line in table if line.startswith("| ") and "→" in line]
     assert rows == ["3", "4", "5", "6"]
@@ -477,6 +484,12 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         (["behaviours=[backward]"], "behaviours must list forward and/or anticlockwise"),
         (["turn_fitness.kind=stride"], "fitness.kind=stride scores walks"),
         (["turn_order=sideways"], "turn_order: Invalid value 'sideways'"),
+        (["body_turns=[{modules:7}]"], "body_turns[0].modules must be a stage body"),
+        (["body_turns=[{modules:4,walk:1}]"], "body_turns[0] may set modules, evolve and"),
+        (
+            ["brain.growth=compose", "body_turns=[{modules:4}]"],
+            "a turn of its own per body needs brain.growth=retrain",
+        ),
     ],
 )
 def test_bad_library_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
 
@@ -228,6 +229,9 @@ class EvolveLibraryConfig(PhysicsConfig):
     # The dispatch the turns are evolved (and then replayed) under: forward's order on
     # every body, or the thesis's 2 → 1 → 3 on the 4-module body (TurnOrder).
     turn_order: TurnOrder = TurnOrder.forward
+    # Per stage body (`modules`): a turn evolved with its own `evolve` and
+    # `turn_fitness`, merged over the blocks above (config/library_strategy.py).
+    body_turns: list[Any] = field(default_factory=list)
 
 
 @dataclass

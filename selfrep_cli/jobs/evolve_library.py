@@ -16,13 +16,14 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.library import library_table, print_library_report
 from selfrep_cli.behaviour import rollout, stage_spec, turn_spec
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, plan_library
+from selfrep_cli.config.library_strategy import LibraryStrategy, parse_strategy
 from selfrep_cli.config.parse import (
     chain_genotype,
     check_genome_attempts,
@@ -35,11 +36,9 @@ from selfrep_cli.config.parse import (
 from selfrep_cli.config.values import from_config, require_valid_numbers
 from selfrep_cli.errors import UserError
 from selfrep_cli.evolution.checkpoint import fresh_state
-from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
 from selfrep_cli.evolution.goals import library_goal
 from selfrep_cli.evolution.library import SubnetTask, Trial, evolution_order
 from selfrep_cli.evolution.loop import evolve
-from selfrep_cli.evolution.settings import EvolveSettings
 from selfrep_cli.evolution.strategy import CmaStrategy
 from selfrep_cli.jobs.run import start_run
 from selfrep_cli.record import RunLog
@@ -58,9 +57,7 @@ class LibraryParts:
     cfg: DictConfig
     given: dict[str, Genome]
     recipes: dict[str, GenomeRecipe]
-    settings: EvolveSettings
-    fitness: FitnessSettings  # the walks'
-    turn_fitness: FitnessSettings  # the turns'
+    strategy: LibraryStrategy  # each sub-network's settings and fitness
     tick_steps: int
     growth: Growth
     order: dict[str, tuple[int, ...]]  # sub-network → the stage bodies it is scored on
@@ -77,16 +74,8 @@ def parse(cfg: DictConfig) -> LibraryParts:
     if not 10 <= cfg.iterations <= 10_000:
         raise UserError(f"iterations must be 10 to 10000, got {cfg.iterations}")
     check_genome_attempts(cfg.genome_attempts)
-    settings = from_config(EvolveSettings, cfg.evolve)
-    settings.validate()
-    if settings.fresh_starts:  # a library's sub-networks start from replicate's training
-        raise UserError("evolve.fresh_starts applies to `selfrep evolve`, not to --library")
-    fitness = from_config(FitnessSettings, cfg.fitness)
-    turn_fitness = from_config(FitnessSettings, cfg.turn_fitness)
-    for behaviour, f in (("forward", fitness), ("anticlockwise", turn_fitness)):
-        for refining in (False, True):  # refuses a kind that cannot score the behaviour
-            kind, beta = (f.refine_kind, f.refine_beta) if refining else (f.kind, f.beta)
-            Fitness.for_behaviour(kind, behaviour, f.alpha, beta, refining)
+    growth = Growth(cfg.brain.growth)
+    strategy = parse_strategy(cfg, growth, STAGE_BODIES)
     behaviours = list(cfg.behaviours)
     if not behaviours or not set(behaviours) <= {"forward", "anticlockwise"}:
         raise UserError(
@@ -96,7 +85,6 @@ def parse(cfg: DictConfig) -> LibraryParts:
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
-    growth = Growth(cfg.brain.growth)
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
     order = evolution_order(growth, STAGES, behaviours)
     for name, genome in given.items():  # a turn is replayed in the dispatch it was scored in
@@ -110,9 +98,7 @@ def parse(cfg: DictConfig) -> LibraryParts:
         cfg,
         given,
         recipes,
-        settings,
-        fitness,
-        turn_fitness,
+        strategy,
         tick_steps,
         growth,
         order,
@@ -172,11 +158,8 @@ def _evolve_one(
 ) -> Genome:
     cfg = parts.cfg
     behaviour = "forward" if name.startswith("forward") else "anticlockwise"
-    f = parts.fitness if behaviour == "forward" else parts.turn_fitness
-    fitnesses = (
-        Fitness.for_behaviour(f.kind, behaviour, f.alpha, f.beta),
-        Fitness.for_behaviour(f.refine_kind, behaviour, f.alpha, f.refine_beta, True),
-    )
+    recipe = parts.strategy.for_subnet(name, parts.order[name])
+    fitnesses = recipe.fitnesses(behaviour)
     baseline = {r["modules"]: r["forward_per_100_iterations_m"] for r in before}
     trials = tuple(
         _trial(parts, m, behaviour, baseline[m] if behaviour == "forward" else 1.0)
@@ -184,12 +167,13 @@ def _evolve_one(
     )
     task = SubnetTask(name, library, trials, fitnesses)
     start = task.start
-    state = fresh_state(cfg, start, [], CmaStrategy(start.flat_weights(), parts.settings, cfg.seed))
+    settings = recipe.settings
+    state = fresh_state(cfg, start, [], CmaStrategy(start.flat_weights(), settings, cfg.seed))
     folder = run_dir / name
     folder.mkdir(exist_ok=True)
     topic = f"/evolve/{name}/generation"
     log.json_channel(topic, EvolveGeneration)
-    evolve(state, task, parts.settings, folder, lambda r: log.log(topic, EvolveGeneration(**r), 0))
+    evolve(state, task, settings, folder, lambda r: log.log(topic, EvolveGeneration(**r), 0))
     training = {
         **start.training,
         "evolved_on_bodies": list(parts.order[name]),
@@ -233,6 +217,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "library": str(folder),
         "growth": parts.growth.value,
         "turn_order": parts.turn_order,
+        "body_turns": OmegaConf.to_container(parts.cfg.body_turns),
         "stages": stages,
         "goal": goal,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},

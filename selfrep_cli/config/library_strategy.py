@@ -1,0 +1,88 @@
+"""How `selfrep evolve --library` evolves each sub-network: one strategy and fitness for the
+walks (`evolve`, `fitness`), the turns' fitness (`turn_fitness`), and for named stage
+bodies a turn evolved otherwise (`body_turns`: each entry's `evolve` and `turn_fitness`
+merged over those), because no one recipe turns every body fastest on the spot
+(docs/evolution.md, "One recipe per body")."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
+
+from selfrep_cli.brain.compose import Growth
+from selfrep_cli.config.values import from_config
+from selfrep_cli.errors import UserError
+from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
+from selfrep_cli.evolution.settings import EvolveSettings
+
+ENTRY_KEYS = ("evolve", "turn_fitness")
+
+
+@dataclass(frozen=True)
+class Recipe:
+    """The strategy and the fitness (both phases) one sub-network is evolved with."""
+
+    settings: EvolveSettings
+    fitness: FitnessSettings
+
+    def fitnesses(self, behaviour: str) -> tuple[Fitness, Fitness]:
+        """(exploring, refining), resolved for `behaviour`."""
+        f = self.fitness
+        return (
+            Fitness.for_behaviour(f.kind, behaviour, f.alpha, f.beta),
+            Fitness.for_behaviour(f.refine_kind, behaviour, f.alpha, f.refine_beta, True),
+        )
+
+
+@dataclass(frozen=True)
+class LibraryStrategy:
+    walks: Recipe
+    turns: Recipe
+    body_turns: dict[int, Recipe] = field(default_factory=dict)  # modules → the turn's recipe
+
+    def for_subnet(self, name: str, bodies: tuple[int, ...]) -> Recipe:
+        """The recipe of sub-network `name`, scored on `bodies` (one, under retraining)."""
+        if name.startswith("forward"):
+            return self.walks
+        return self.body_turns.get(bodies[0], self.turns) if len(bodies) == 1 else self.turns
+
+
+def _recipe(evolve: DictConfig, fitness: DictConfig, behaviour: str) -> Recipe:
+    settings = from_config(EvolveSettings, evolve)
+    settings.validate()
+    if settings.fresh_starts:  # a library's sub-networks start from replicate's training
+        raise UserError("evolve.fresh_starts applies to `selfrep evolve`, not to --library")
+    recipe = Recipe(settings, from_config(FitnessSettings, fitness))
+    recipe.fitnesses(behaviour)  # refuses a kind that cannot score the behaviour
+    return recipe
+
+
+def parse_strategy(cfg: DictConfig, growth: Growth, bodies: tuple[int, ...]) -> LibraryStrategy:
+    """Validate the strategies before any work; UserError names the bad value."""
+    walks = _recipe(cfg.evolve, cfg.fitness, "forward")
+    turns = _recipe(cfg.evolve, cfg.turn_fitness, "anticlockwise")
+    body_turns = {}
+    for n, entry in enumerate(cfg.body_turns or []):
+        where = f"body_turns[{n}]"
+        if not isinstance(entry, DictConfig) or set(entry) - {"modules", *ENTRY_KEYS}:
+            raise UserError(f"{where} may set modules, {' and '.join(ENTRY_KEYS)}, got {entry}")
+        modules = entry.get("modules")
+        if modules not in bodies or modules in body_turns:
+            raise UserError(
+                f"{where}.modules must be a stage body ({', '.join(map(str, bodies))}) named "
+                f"once, got {modules}"
+            )
+        if growth != Growth.retrain:
+            raise UserError(
+                f"{where}: a turn of its own per body needs brain.growth=retrain (a composed "
+                f"sub-network turns several bodies)"
+            )
+        try:
+            evolve = OmegaConf.merge(cfg.evolve, entry.get("evolve") or {})
+            fitness = OmegaConf.merge(cfg.turn_fitness, entry.get("turn_fitness") or {})
+            body_turns[modules] = _recipe(evolve, fitness, "anticlockwise")
+        except (OmegaConfBaseException, UserError) as error:
+            raise UserError(f"{where}: {error}".splitlines()[0]) from None
+    return LibraryStrategy(walks, turns, body_turns)
