@@ -20,6 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.library import library_table, print_library_report
 from selfrep_cli.behaviour import rollout, stage_spec, turn_spec
+from selfrep_cli.behaviour.manoeuvres import turn_dispatch
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, plan_library
@@ -88,8 +89,9 @@ def parse(cfg: DictConfig) -> LibraryParts:
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
     order = evolution_order(growth, STAGES, behaviours)
     for name, genome in given.items():  # a turn is replayed in the dispatch it was scored in
-        recorded = genome.training.get("turn_order", "forward")
-        if name.startswith("anticlockwise") and recorded != cfg.turn_order:
+        recorded, servos = genome.training.get("turn_order", "forward"), genome.topology.servos
+        turns = name.startswith("anticlockwise")
+        if turns and turn_dispatch(servos, recorded) != turn_dispatch(servos, cfg.turn_order):
             raise UserError(
                 f"--genomes: {name} was evolved with turn_order={recorded}; give "
                 f"turn_order={recorded} (or train it anew: genomes=null)"
