@@ -1,6 +1,6 @@
 """A table of replicate runs, one row each, from their summaries: what each colony came to.
 
-    .venv/bin/python -m bench.colony_table [--by-name] RUN [RUN ...]
+    .venv/bin/python -m bench.colony_table [--by-name | --scans] RUN [RUN ...]
 
 Each RUN is a replicate run directory (or a folder of them). A row: the seed and the
 generations asked, the organisms at the end and whether their genomes are one, the
@@ -12,7 +12,9 @@ failed (`faults=dock`) and the log's size. Printed as a Markdown table: what
 docs/experiments.md quotes, with the command that made it. With --by-name, one row per
 group of runs named alike (`dock-s0`, `dock-s1`, … are group `dock`): how many runs, how
 many reached 2^G organisms of identical genome, and the median simulated seconds (what a
-fault costs, beside the group without one).
+fault costs, beside the group without one). With --scans, one row per group and stage
+body: how long its organisms scanned in a stage (the scan's turns times
+`replication.scan_turn_s`; median and mean) and how long the stage lasted (median).
 """
 
 from __future__ import annotations
@@ -98,11 +100,10 @@ def table(runs: list[Path]) -> str:
 
 def by_name(runs: list[Path]) -> str:
     """One row per name group: runs, those at 2^G of one genome, median simulated s."""
-    groups: dict[str, list[dict]] = {}
-    for run in runs:
-        groups.setdefault(run.name.rsplit("-s", 1)[0], []).append(
-            json.loads((run / "summary.json").read_text())
-        )
+    groups = {
+        name: [json.loads((run / "summary.json").read_text()) for run in members]
+        for name, members in _groups(runs).items()
+    }
     lines = ["| group | runs | reached 2^G, one genome | median simulated_s |", "|---|---|---|---|"]
     for name, summaries in groups.items():
         reached = sum(
@@ -114,14 +115,49 @@ def by_name(runs: list[Path]) -> str:
     return "\n".join(lines)
 
 
+def _groups(runs: list[Path]) -> dict[str, list[Path]]:
+    """Runs named alike (`dock-s0`, `dock-s1`, … are group `dock`)."""
+    groups: dict[str, list[Path]] = {}
+    for run in runs:
+        groups.setdefault(run.name.rsplit("-s", 1)[0], []).append(run)
+    return groups
+
+
+def scans(runs: list[Path]) -> str:
+    """Per group and stage body: the median scan and stage seconds over its stage rows."""
+    lines = [
+        "| group | modules | stage rows | median scan s | mean scan s | median stage s |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, members in _groups(runs).items():
+        rows: dict[int, list[tuple[float, float]]] = {}
+        for run in members:
+            summary = json.loads((run / "summary.json").read_text())
+            turn_s = OmegaConf.load(run / ".hydra" / "config.yaml").replication.scan_turn_s
+            for r in summary["stages_table"]:
+                rows.setdefault(r["modules"], []).append(
+                    (r["scan_turns"] * turn_s, r["simulated_s"])
+                )
+        for modules, pairs in sorted(rows.items()):
+            scan = [p[0] for p in pairs]
+            stage = statistics.median(p[1] for p in pairs)
+            lines.append(
+                f"| {name} | {modules} | {len(pairs)} | {statistics.median(scan):.0f} "
+                f"| {statistics.mean(scan):.1f} | {stage:.1f} |"
+            )
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    grouped = "--by-name" in argv
-    runs = runs_in([Path(a) for a in argv if a != "--by-name"])
+    flags = {"--by-name", "--scans"}
+    runs = runs_in([Path(a) for a in argv if a not in flags])
     if not runs:
         print("error: no replicate run (a directory with summary.json) given", file=sys.stderr)
         return 2
-    print(by_name(runs) if grouped else table(runs))
+    print(
+        by_name(runs) if "--by-name" in argv else scans(runs) if "--scans" in argv else table(runs)
+    )
     return 0
 
 

@@ -139,13 +139,27 @@ def test_a_colony_docks_through_its_faults(selfrep, genomes, tmp_path, fault):
 def _colony_table_counts_the_failed_latches(out: Path, failures: int) -> None:
     """`python -m bench.colony_table`: the row of this run names its failed latches and
     the log's size."""
-    from bench.colony_table import COLUMNS, by_name, row
+    import statistics
+
+    from omegaconf import OmegaConf
+
+    from bench.colony_table import COLUMNS, by_name, row, scans
 
     r = row(out)
     assert set(r) == set(COLUMNS)
     assert r["latch_failures"] == str(failures)
     assert r["log_mb"] == f"{(out / 'log.mcap').stat().st_size / 1e6:.0f}"
     assert by_name([out]).splitlines()[-1].startswith(f"| {out.name} | 1 | 0 |")  # stage 1 only
+    stages = json.loads((out / "summary.json").read_text())["stages_table"]
+    turns = [r["scan_turns"] for r in stages if r["modules"] == 3]
+    scan_s = OmegaConf.load(out / ".hydra" / "config.yaml").replication.scan_turn_s
+    first = scans([out]).splitlines()[2].split("|")
+    assert [c.strip() for c in first[1:5]] == [
+        out.name,
+        "3",
+        str(len(turns)),
+        f"{statistics.median(turns) * scan_s:.0f}",
+    ]
 
 
 def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
