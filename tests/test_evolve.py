@@ -401,6 +401,7 @@ def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_pa
     )
     assert code == 0, err
     s = summary(out)
+    assert s["body_turns"] == [], "a composed sub-network turns several bodies: one recipe"
     assert [row["modules"] for row in s["stages"]] == [3, 4, 5, 6]
     for row in s["stages"]:
         for library in ("trained", "evolved"):
@@ -454,9 +455,9 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         genome = load_genome(out / "library" / f"{name}.json")
         evolved = [int(name.rsplit("-", 1)[1]) + 1] if name.startswith("anti") else None
         assert genome.training.get("evolved_on_bodies") == evolved, name
-        order = "forward" if name.startswith("anti") else None  # replayed as it was scored
+        order = "thesis" if name.startswith("anti") else None  # replayed as it was scored
         assert genome.training.get("turn_order") == order, name
-    assert s["turn_order"] == "forward"
+    assert s["turn_order"] == "thesis"
     counts = topic_counts(out / "log.mcap")
     assert {t for t in counts if t.startswith("/evolve/")} == {
         f"/evolve/anticlockwise-{n}/generation" for n in (2, 3, 4, 5)
@@ -486,10 +487,6 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         (["turn_order=sideways"], "turn_order: Invalid value 'sideways'"),
         (["body_turns=[{modules:7}]"], "body_turns[0].modules must be a stage body"),
         (["body_turns=[{modules:4,walk:1}]"], "body_turns[0] may set modules, evolve and"),
-        (
-            ["brain.growth=compose", "body_turns=[{modules:4}]"],
-            "a turn of its own per body needs brain.growth=retrain",
-        ),
     ],
 )
 def test_bad_library_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
@@ -509,11 +506,11 @@ def test_a_given_turn_evolved_under_another_dispatch_is_refused(selfrep, tmp_pat
     shutil.copytree(SHIPPED_LIBRARY, given)
     path = given / "anticlockwise-3.json"
     genome = json.loads(path.read_text())
-    genome["training"]["turn_order"] = "thesis"
+    genome["training"]["turn_order"] = "forward"
     path.write_text(json.dumps(genome))
     args = ["evolve", "--library", "--genomes", str(given), "--out", str(tmp_path / "x")]
-    code, _, err = selfrep(*args)
-    assert code == 2 and "turn_order=thesis" in err and "Traceback" not in err, err
+    code, _, err = selfrep(*args, "turn_order=thesis")
+    assert code == 2 and "turn_order=forward" in err and "Traceback" not in err, err
 
 
 def test_evolved_genomes_are_also_scored_on_rollouts_they_were_not_evolved_on(serial_run: Path):

@@ -12,3 +12,7 @@ evolve:
   generations: 1
   refine_generations: 1
   restarts: 1
+# The 4-module body's own recipe, at the sizes above.
+body_turns:
+  - modules: 4
+    turn_fitness: {kind: turn, refine_kind: pivot}

@@ -74,15 +74,12 @@ def parse_strategy(cfg: DictConfig, growth: Growth, bodies: tuple[int, ...]) -> 
                 f"{where}.modules must be a stage body ({', '.join(map(str, bodies))}) named "
                 f"once, got {modules}"
             )
-        if growth != Growth.retrain:
-            raise UserError(
-                f"{where}: a turn of its own per body needs brain.growth=retrain (a composed "
-                f"sub-network turns several bodies)"
-            )
         try:
             evolve = OmegaConf.merge(cfg.evolve, entry.get("evolve") or {})
             fitness = OmegaConf.merge(cfg.turn_fitness, entry.get("turn_fitness") or {})
             body_turns[modules] = _recipe(evolve, fitness, "anticlockwise")
         except (OmegaConfBaseException, UserError) as error:
             raise UserError(f"{where}: {error}".splitlines()[0]) from None
-    return LibraryStrategy(walks, turns, body_turns)
+    # A composed sub-network turns several bodies, so under composition the turns' recipe
+    # serves them all.
+    return LibraryStrategy(walks, turns, body_turns if growth == Growth.retrain else {})

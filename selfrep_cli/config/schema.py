@@ -229,7 +229,7 @@ class EvolveLibraryConfig(PhysicsConfig):
     # The dispatch the turns are evolved (and then replayed) under: forward's order on
     # every body, or the thesis's 2 → 1 → 3 on the 4-module body (TurnOrder).
     turn_order: TurnOrder = TurnOrder.forward
-    # Per stage body (`modules`): a turn evolved with its own `evolve` and
+    # Per stage body (`modules`; retrain only): a turn evolved with its own `evolve` and
     # `turn_fitness`, merged over the blocks above (config/library_strategy.py).
     body_turns: list[Any] = field(default_factory=list)
 

@@ -219,7 +219,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "library": str(folder),
         "growth": parts.growth.value,
         "turn_order": parts.turn_order,
-        "body_turns": OmegaConf.to_container(parts.cfg.body_turns),
+        "body_turns": OmegaConf.to_container(parts.cfg.body_turns)
+        if parts.strategy.body_turns
+        else [],
         "stages": stages,
         "goal": goal,
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
