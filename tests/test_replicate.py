@@ -93,7 +93,9 @@ def test_the_log_replays_every_organism_and_spare(oracle_run):
     ids = {e.id for s in scenes for e in s.entities}
     assert {"o1", "o1.1", "o1.2", "spare-0-1", "spare-1-1", "spare-2-1"} <= ids
     deleted = {d.id for s in scenes for d in s.deletions}
-    assert {"o1", "spare-0-1"} <= deleted  # taken modules and the split parent go away
+    taken = json.loads((oracle_run / "summary.json").read_text())["factory"]["modules_taken"]
+    assert "o1" in deleted, "the split parent goes away"
+    assert len({d for d in deleted if d.startswith("spare-")}) == taken, "and each module taken"
     sizes = {len(e.cylinders) for s in scenes for e in s.entities if e.id == "o1"}
     assert sizes == {3, 4, 5, 6}
 

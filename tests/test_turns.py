@@ -57,12 +57,16 @@ def test_a_turn_is_dispatched_in_the_order_its_network_was_evolved_under():
     from selfrep_cli.brain import GenomeLibrary, load_genome
     from selfrep_cli.brain.library import SHIPPED_LIBRARY
 
-    genomes = {p.stem: load_genome(p) for p in Path(SHIPPED_LIBRARY).glob("*-*.json")}
+    shipped = {p.stem: load_genome(p) for p in Path(SHIPPED_LIBRARY).glob("*-*.json")}
+    genomes = {  # as a network evolved before turn orders were recorded
+        name: replace(g, training={k: v for k, v in g.training.items() if k != "turn_order"})
+        for name, g in shipped.items()
+    }
     forward_order, thesis_order = (manoeuvre_plan(b, 3).order for b in ("forward", "clockwise"))
     assert forward_order != thesis_order
-    shipped = GenomeLibrary("retrain", genomes)
-    assert shipped.turn_order(3) == "forward", "a network that records none: forward's"
-    moves = repertoire(shipped, 3, None)
+    unrecorded = GenomeLibrary("retrain", genomes)
+    assert unrecorded.turn_order(3) == "forward", "a network that records none: forward's"
+    moves = repertoire(unrecorded, 3, None)
     assert moves["anticlockwise"].order == moves["clockwise"].order == forward_order
 
     def recording(name: str) -> GenomeLibrary:
@@ -78,9 +82,13 @@ def test_a_turn_is_dispatched_in_the_order_its_network_was_evolved_under():
 
     chain = lambda n: BodyGenotype.chain(n, ModuleGene(), ServoGene())  # noqa: E731
     spec = stage_spec(chain, 4, PhysicsSettings(), FrictionModel(), None, 24, 100)
-    turn = shipped.brains(3)["anticlockwise"]
+    library = GenomeLibrary("retrain", shipped)
+    own = library.turn_order(3)  # the shipped 4-module turn was evolved in the thesis's order
     turned = {
-        order: rollout(turn_spec(spec, order), turn).metrics["heading_change_deg"]
+        order: rollout(turn_spec(spec, order), library.brains(3)["anticlockwise"]).metrics[
+            "heading_change_deg"
+        ]
         for order in ("forward", "thesis")
     }
-    assert turned["forward"] > turned["thesis"] + 10.0, f"evolved under forward: {turned}"
+    other = "forward" if own == "thesis" else "thesis"
+    assert turned[own] > turned[other] + 10.0, f"evolved in {own}: {turned}"
