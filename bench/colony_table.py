@@ -151,6 +151,9 @@ def scans(runs: list[Path]) -> str:
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     flags = {"--by-name", "--scans"}
+    if flags <= set(argv):
+        print("error: give --by-name or --scans, not both", file=sys.stderr)
+        return 2
     runs = runs_in([Path(a) for a in argv if a not in flags])
     if not runs:
         print("error: no replicate run (a directory with summary.json) given", file=sys.stderr)

@@ -47,7 +47,7 @@ evolve:
 # `selfrep evolve` evolves its turns (explored by θ − 0.5·travel, then refined on the spot
 # under pivot, tightening, from the two best exploring runs); neither change alone turned
 # it on the spot. The other bodies keep the recipe above, which turns them faster there
-# (docs/evolution.md, "One recipe per body").
+# (docs/evolution.md, "One recipe per body"). Both apply under brain.growth=retrain only.
 turn_order: thesis
 body_turns:
   - modules: 4

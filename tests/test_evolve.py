@@ -131,8 +131,22 @@ def test_a_tiny_run_writes_everything_and_never_loses_to_its_start(serial_run: P
     assert all(g["best"] >= g["mean"] >= g["worst"] for g in gens)
 
 
+def test_an_evolved_turn_records_the_dispatch_it_was_evolved_in(selfrep, tmp_path):
+    """`selfrep evolve` turns the 4-module body in the thesis's 2 → 1 → 3, so its turn says
+    so, and replication (or a library given it) turns it in that order; a walk records none."""
+    from selfrep_cli.brain import GenomeLibrary
+
+    out = tmp_path / "turn"
+    code, _, err = selfrep("evolve", "--behaviour", "anticlockwise", *TINY, "--out", str(out))
+    assert code == 0, err
+    turn = load_genome(out / "genome.json")
+    assert turn.training["turn_order"] == "thesis"
+    assert GenomeLibrary("retrain", {"anticlockwise-3": turn}).turn_order(3) == "thesis"
+
+
 def test_the_evolved_genome_replays_in_manoeuvre(selfrep, serial_run: Path, tmp_path):
     genome = load_genome(serial_run / "genome.json")
+    assert "turn_order" not in genome.training, "a walk has no turn order"
     assert genome.training["evolved"]["generations"] == 4
     assert genome.signal == load_genome(serial_run / "start_genome.json").signal
     code, _, err = selfrep(
@@ -435,17 +449,24 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     """The default library: one network per stage body, the turns evolved, the walks kept
     as trained."""
     out = tmp_path / "library"
-    own = "body_turns=[{modules:4,evolve:{generations:2}}]"  # the 4-module turn's own recipe
+    own = (  # the 4-module turn's own recipe
+        "body_turns=[{modules:4,evolve:{generations:2},turn_fitness:{kind:turn,refine_kind:pivot}}]"
+    )
     code, _, err = selfrep("evolve", "--library", "debug=evolve_library", own, "--out", str(out))
     assert code == 0, err
     s = summary(out)
     assert s["growth"] == "retrain"
-    assert s["body_turns"] == [{"modules": 4, "evolve": {"generations": 2}}]
+    assert s["body_turns"][0]["evolve"] == {"generations": 2}
     generations = {
         n: len((out / f"anticlockwise-{n}" / "history.jsonl").read_text().splitlines())
         for n in (2, 3, 4, 5)
     }
     assert generations == {2: 2, 3: 3, 4: 2, 5: 2}, "one exploring more on the 4-module body"
+    from selfrep_cli.evolution.checkpoint import load_checkpoint
+
+    refining = load_checkpoint(out / "anticlockwise-3").runs[-1]
+    assert refining["phase"] == "refine" and refining["start_travel_m"] > 0, "pivot tightens"
+    assert "start_travel_m" not in load_checkpoint(out / "anticlockwise-2").runs[-1], "spin"
     table = (out / "stages.md").read_text().splitlines()
     rows = [line.split("|")[1].strip() for line in table if line.startswith("| ") and "→" in line]
     assert rows == ["3", "4", "5", "6"]
@@ -487,16 +508,18 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         (["turn_order=sideways"], "turn_order: Invalid value 'sideways'"),
         (["body_turns=[{modules:7}]"], "body_turns[0].modules must be a stage body"),
         (["body_turns=[{modules:4,walk:1}]"], "body_turns[0] may set modules, evolve and"),
+        (["body_turns=[{modules:4,evolve:5}]"], "body_turns[0].evolve must be a mapping"),
     ],
 )
 def test_bad_library_values_are_one_line_and_exit_2(selfrep, tmp_path, args, message):
-    code, _, err = selfrep("evolve", "--library", *args, "--out", str(tmp_path / "x"))
+    out = str(tmp_path / "x")
+    code, _, err = selfrep("evolve", "--library", *args, "debug=evolve_library", "--out", out)
     assert code == 2 and message in err and "Traceback" not in err, err
 
 
 def test_a_given_turn_evolved_under_another_dispatch_is_refused(selfrep, tmp_path):
-    """A turn network is replayed in the dispatch it was evolved under, so a library run in
-    another refuses it before any work."""
+    """A turn network is replayed in the dispatch it was evolved under, so a library run
+    that keeps it and would dispatch it otherwise refuses it before any work."""
     import json
     import shutil
 
@@ -509,7 +532,8 @@ def test_a_given_turn_evolved_under_another_dispatch_is_refused(selfrep, tmp_pat
     genome["training"]["turn_order"] = "forward"
     path.write_text(json.dumps(genome))
     args = ["evolve", "--library", "--genomes", str(given), "--out", str(tmp_path / "x")]
-    code, _, err = selfrep(*args, "turn_order=thesis")
+    kept = "behaviours=[forward]"  # the turns are kept as given, not evolved again
+    code, _, err = selfrep(*args, kept, "turn_order=thesis", "debug=evolve_library")
     assert code == 2 and "turn_order=forward" in err and "Traceback" not in err, err
 
 

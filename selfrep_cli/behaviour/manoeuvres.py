@@ -123,11 +123,16 @@ class TurnOrder(StrEnum):
     thesis = "thesis"
 
 
+def turn_plan(servos: int, order: str) -> ManoeuvrePlan:
+    """The plan whose dispatch a replicating organism's turns take on a body of `servos`."""
+    if order == TurnOrder.thesis and servos == 3:
+        return manoeuvre_plan("anticlockwise", servos)
+    return manoeuvre_plan("forward", servos)
+
+
 def turn_dispatch(servos: int, order: str) -> tuple[int, ...]:
     """The dispatch order of a replicating organism's turns on a body of `servos`."""
-    if order == TurnOrder.thesis and servos == 3:
-        return manoeuvre_plan("anticlockwise", servos).order
-    return manoeuvre_plan("forward", servos).order
+    return turn_plan(servos, order).order
 
 
 def _internal(thesis: tuple[int, ...], servos: int) -> tuple[int, ...]:

@@ -19,7 +19,7 @@ from selfrep_cli.behaviour.manoeuvres import (
     ManoeuvrePlan,
     manoeuvre_plan,
     mirror_lag_periods,
-    turn_dispatch,
+    turn_plan,
 )
 from selfrep_cli.behaviour.organism import Move, Organism, rollout_mind
 from selfrep_cli.behaviour.scene import Scene, Watcher
@@ -183,8 +183,9 @@ def stage_spec(
     tick_steps: int,
     iterations: int,
 ) -> RolloutSpec:
-    """A stage body's rollout, dispatched as replication dispatches: the forward order
-    for every gait (a turn's bend is in its head sub-network)."""
+    """A stage body's rollout, dispatched as replication dispatches a walk: the forward
+    order (a turn's bend is in its head sub-network; `turn_spec` gives a turn the order its
+    network records)."""
     servos = modules - 1
     return RolloutSpec(
         chain(modules),
@@ -201,8 +202,8 @@ def stage_spec(
 def turn_spec(spec: RolloutSpec, turn_order: str) -> RolloutSpec:
     """A stage body's turn, dispatched in the order its network was evolved under
     (`TurnOrder`), as replication turns it."""
-    order = turn_dispatch(spec.genotype.servo_count, turn_order)
-    return replace(spec, plan=replace(spec.plan, order=order))
+    turn = turn_plan(spec.genotype.servo_count, turn_order)
+    return replace(spec, plan=replace(spec.plan, order=turn.order, thesis_order=turn.thesis_order))
 
 
 def stage_walks(

@@ -69,11 +69,16 @@ def parse_strategy(cfg: DictConfig, growth: Growth, bodies: tuple[int, ...]) -> 
         if not isinstance(entry, DictConfig) or set(entry) - {"modules", *ENTRY_KEYS}:
             raise UserError(f"{where} may set modules, {' and '.join(ENTRY_KEYS)}, got {entry}")
         modules = entry.get("modules")
-        if modules not in bodies or modules in body_turns:
+        if type(modules) is not int or modules not in bodies or modules in body_turns:
             raise UserError(
                 f"{where}.modules must be a stage body ({', '.join(map(str, bodies))}) named "
                 f"once, got {modules}"
             )
+        for key in ENTRY_KEYS:
+            if entry.get(key) is not None and not isinstance(entry.get(key), DictConfig):
+                raise UserError(
+                    f"{where}.{key} must be a mapping of its settings, got {entry[key]}"
+                )
         try:
             evolve = OmegaConf.merge(cfg.evolve, entry.get("evolve") or {})
             fitness = OmegaConf.merge(cfg.turn_fitness, entry.get("turn_fitness") or {})

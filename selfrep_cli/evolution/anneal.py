@@ -26,7 +26,9 @@ def annealed(task: Task, settings: EvolveSettings) -> Fitness | None:
     cannot score again; a retrained library's turn has one body and a baseline of 1)."""
     refining = task.fitnesses[-1]
     one_body = isinstance(task, EvaluationTask) or (
-        isinstance(task, SubnetTask) and [t.baseline for t in task.trials] == [1.0]
+        isinstance(task, SubnetTask)
+        and len(task.trials) == 1
+        and task.trials[0].behaviour != "forward"  # a turn's score is not divided by a baseline
     )
     return refining if settings.refine_anneal and one_body and refining.kind == "pivot" else None
 

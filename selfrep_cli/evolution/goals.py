@@ -8,7 +8,7 @@ from typing import Any
 from selfrep_cli import reference
 from selfrep_cli.brain import Genome
 from selfrep_cli.evolution.checkpoint import EvolutionState
-from selfrep_cli.evolution.fitness import Fitness
+from selfrep_cli.evolution.fitness import TURNS, Fitness
 from selfrep_cli.evolution.settings import StrategySettings
 
 METRICS = (
@@ -36,9 +36,13 @@ def metrics_row(metrics: dict[str, float]) -> dict[str, float]:
 def evolved_genome(
     state: EvolutionState, fitness: Fitness, strategy: StrategySettings, seed: int
 ) -> Genome:
-    """The best weights found, as a genome that says how it was evolved."""
+    """The best weights found, as a genome that says how it was evolved (and, for a turn,
+    in which dispatch: `selfrep evolve` turns the 4-module body in the thesis's 2 → 1 → 3,
+    `GenomeLibrary.turn_order`)."""
+    turning = fitness.kind in TURNS
     training = {
         **state.start.training,
+        **({"turn_order": "thesis"} if turning else {}),
         "evolved": {
             "strategy": "CMA-ES (pycma)",
             "fitness": fitness.kind,

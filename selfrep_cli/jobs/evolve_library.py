@@ -88,10 +88,13 @@ def parse(cfg: DictConfig) -> LibraryParts:
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
     order = evolution_order(growth, STAGES, behaviours)
-    for name, genome in given.items():  # a turn is replayed in the dispatch it was scored in
+    # The thesis's order under retraining only (as body_turns): a composed turn's head
+    # sub-network turns several bodies.
+    turn_order = str(cfg.turn_order) if growth == Growth.retrain else "forward"
+    for name, genome in given.items():  # a kept turn is replayed in the order it was scored in
         recorded, servos = genome.training.get("turn_order", "forward"), genome.topology.servos
-        turns = name.startswith("anticlockwise")
-        if turns and turn_dispatch(servos, recorded) != turn_dispatch(servos, cfg.turn_order):
+        kept = name.startswith("anticlockwise") and name not in order
+        if kept and turn_dispatch(servos, recorded) != turn_dispatch(servos, turn_order):
             raise UserError(
                 f"--genomes: {name} was evolved with turn_order={recorded}; give "
                 f"turn_order={recorded} (or train it anew: genomes=null)"
@@ -104,7 +107,7 @@ def parse(cfg: DictConfig) -> LibraryParts:
         tick_steps,
         growth,
         order,
-        str(cfg.turn_order),
+        turn_order,
     )
 
 
