@@ -43,13 +43,8 @@ evolve:
   refine_starts: 1
   # A library's sub-networks start from replicate's training: no fresh starts.
   fresh_starts: 0
-# The 4-module body's turn is dispatched in the thesis's 2 → 1 → 3 and evolved as
-# `selfrep evolve` evolves its turns (explored by θ − 0.5·travel, then refined on the spot
-# under pivot, tightening, from the two best exploring runs); neither change alone turned
-# it on the spot. The other bodies keep the recipe above, which turns them faster there
-# (docs/evolution.md, "One recipe per body"). Both apply under brain.growth=retrain only.
-turn_order: thesis
-body_turns:
-  - modules: 4
-    turn_fitness: {kind: turn, refine_kind: pivot}
-    evolve: {sigma0: 0.1, generations: 60, restarts: 6, refine_generations: 30, refine_starts: 2}
+# Every turn in forward's dispatch order, under the recipe above. experiment=library_thesis_turn
+# turns the 4-module body in the thesis's 2 → 1 → 3 with its own recipe (body_turns):
+# docs/evolution.md, "One recipe per body".
+turn_order: forward
+body_turns: []

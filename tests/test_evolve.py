@@ -452,7 +452,9 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     own = (  # the 4-module turn's own recipe
         "body_turns=[{modules:4,evolve:{generations:2},turn_fitness:{kind:turn,refine_kind:pivot}}]"
     )
-    code, _, err = selfrep("evolve", "--library", "debug=evolve_library", own, "--out", str(out))
+    named = "experiment=library_thesis_turn"  # the thesis's order, the 4-module body's recipe
+    args = ["evolve", "--library", named, "debug=evolve_library", own, "--out", str(out)]
+    code, _, err = selfrep(*args)
     assert code == 0, err
     s = summary(out)
     assert s["growth"] == "retrain"

@@ -228,7 +228,6 @@ class EvolveLibraryConfig(PhysicsConfig):
     turn_fitness: FitnessConfig = field(default_factory=FitnessConfig)
     # The dispatch the turns are evolved (and then replayed) under: forward's order on
     # every body, or the thesis's 2 → 1 → 3 on the 4-module body (TurnOrder; retrain only).
-    # The library's default is in conf/evolve_library.yaml (thesis).
     turn_order: TurnOrder = TurnOrder.forward
     # Per stage body (`modules`; retrain only): a turn evolved with its own `evolve` and
     # `turn_fitness`, merged over the blocks above (config/library_strategy.py).

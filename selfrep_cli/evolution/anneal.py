@@ -1,7 +1,7 @@
 """Refining that tightens (`evolve.refine_anneal`): while a turn is refined under `pivot`,
 CMA-ES ranks each candidate at a travel tolerance that starts at the refining run's start's
 own travel and shrinks to `pivot`'s β, so an arc is pulled onto the spot in steps instead of
-scoring near nothing from the first generation (docs/experiments.md, "Refining that
+scoring near nothing from the first generation (docs/experiments-previous.md, "Refining that
 tightens"). The evolution keeps its best by the fitness itself; only what CMA-ES is told
 changes. Everything read here is in the checkpoint, so a resumed run tells the same."""
 

@@ -95,7 +95,7 @@ class EvolveSettings(StrategySettings):
     # `refine_every`-th generation (its last, unless it is the lone refining run), held
     # after (evolution/anneal.py), so an arc is pulled onto the spot in steps instead of
     # scoring near nothing from the first generation; the best is kept under the refining
-    # β itself (docs/experiments.md, "Refining that tightens"). Off: every refining
+    # β itself (docs/experiments-previous.md, "Refining that tightens"). Off: every refining
     # generation ranks at the refining β.
     refine_anneal: bool = True
     # Where no exploring candidate beat the start (every step of σ0 broke its gait),
