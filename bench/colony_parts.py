@@ -12,7 +12,7 @@ other:
 
 The log never feeds back, so both simulate the same colony; the summaries' `simulation_s`
 are compared. A writer process built to take that share gave none of it back, pair by
-pair (docs/experiments.md, "A writer process for the log"). Writes
+pair (docs/experiments-previous.md, "A writer process for the log"). Writes
 bench/COLONY_PARTS.md. Not part of `make bench` (two colonies, about 3 minutes at four
 generations):
 `.venv/bin/python -m bench.colony_parts [GENERATIONS] [SEED]`.
