@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from selfrep_cli.behaviour.controller import CpgController, Feedback, gait_controller
-from selfrep_cli.behaviour.manoeuvres import manoeuvre_plan, mirror_lag_periods, turn_dispatch
+from selfrep_cli.behaviour.manoeuvres import manoeuvre_plan, mirror_lag_periods, turn_plan
 from selfrep_cli.brain import Brain, GenomeLibrary
 
 HOLD = "hold"  # no manoeuvre: the servos keep their last targets
@@ -43,13 +43,13 @@ def repertoire(library: GenomeLibrary, servos: int, lag_periods: float | None) -
     """Forward, backward and both turns of a body of `servos` servos, from a genome.
 
     Backward runs the forward brain with the backward order. Turns use the order their
-    network was evolved under (`turn_dispatch`: forward's, or the thesis's 2 → 1 → 3 on 3
+    network was evolved under (`turn_plan`: forward's, or the thesis's 2 → 1 → 3 on 3
     servos); their brain's head sub-network holds the bend.
     """
     brains = library.brains(servos)
     lag = mirror_lag_periods(servos, lag_periods)
     forward = manoeuvre_plan("forward", servos).order
-    turn = turn_dispatch(servos, library.turn_order(servos))
+    turn = turn_plan(servos, library.turn_order(servos)).order
     return {
         "forward": Move(brains["forward"], forward, lag),
         "backward": Move(brains["forward"], manoeuvre_plan("backward", servos).order, lag),

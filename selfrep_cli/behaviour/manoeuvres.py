@@ -130,11 +130,6 @@ def turn_plan(servos: int, order: str) -> ManoeuvrePlan:
     return manoeuvre_plan("forward", servos)
 
 
-def turn_dispatch(servos: int, order: str) -> tuple[int, ...]:
-    """The dispatch order of a replicating organism's turns on a body of `servos`."""
-    return turn_plan(servos, order).order
-
-
 def _internal(thesis: tuple[int, ...], servos: int) -> tuple[int, ...]:
     """Thesis servo k (1 = tail end) is index N − k here (0 = head joint)."""
     return tuple(servos - k for k in thesis)

@@ -1,8 +1,8 @@
 """How `selfrep evolve --library` evolves each sub-network: one strategy and fitness for the
-walks (`evolve`, `fitness`), the turns' fitness (`turn_fitness`), and for named stage
-bodies a turn evolved otherwise (`body_turns`: each entry's `evolve` and `turn_fitness`
-merged over those), because no one recipe turns every body fastest on the spot
-(docs/evolution.md, "One recipe per body")."""
+walks (`evolve`, `fitness`), the turns' fitness (`turn_fitness`), and under retraining the
+turns' dispatch (`turn_order`) and, for named stage bodies, a turn evolved otherwise
+(`body_turns`: each entry's `evolve` and `turn_fitness` merged over those), because no one
+recipe turns every body fastest on the spot (docs/evolution.md, "One recipe per body")."""
 
 from __future__ import annotations
 
@@ -41,6 +41,7 @@ class LibraryStrategy:
     walks: Recipe
     turns: Recipe
     body_turns: dict[int, Recipe] = field(default_factory=dict)  # modules → the turn's recipe
+    turn_order: str = "forward"  # the turns' dispatch (TurnOrder), recorded in each turn
 
     def for_subnet(self, name: str, bodies: tuple[int, ...]) -> Recipe:
         """The recipe of sub-network `name`, scored on `bodies` (one, under retraining)."""
@@ -85,6 +86,8 @@ def parse_strategy(cfg: DictConfig, growth: Growth, bodies: tuple[int, ...]) -> 
             body_turns[modules] = _recipe(evolve, fitness, "anticlockwise")
         except (OmegaConfBaseException, UserError) as error:
             raise UserError(f"{where}: {error}".splitlines()[0]) from None
-    # A composed sub-network turns several bodies, so under composition the turns' recipe
-    # serves them all.
-    return LibraryStrategy(walks, turns, body_turns if growth == Growth.retrain else {})
+    # A composed turn's sub-network turns several bodies, so under composition one recipe
+    # and forward's order serve them all.
+    if growth != Growth.retrain:
+        return LibraryStrategy(walks, turns)
+    return LibraryStrategy(walks, turns, body_turns, str(cfg.turn_order))

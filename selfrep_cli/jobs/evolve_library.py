@@ -20,7 +20,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from selfrep_cli.analysis.library import library_table, print_library_report
 from selfrep_cli.behaviour import rollout, stage_spec, turn_spec
-from selfrep_cli.behaviour.manoeuvres import turn_dispatch
+from selfrep_cli.behaviour.manoeuvres import turn_plan
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
 from selfrep_cli.brain.library import TurnSettings, plan_library
@@ -62,7 +62,6 @@ class LibraryParts:
     tick_steps: int
     growth: Growth
     order: dict[str, tuple[int, ...]]  # sub-network → the stage bodies it is scored on
-    turn_order: str  # the turns' dispatch (TurnOrder), recorded in each turn network
 
 
 def parse(cfg: DictConfig) -> LibraryParts:
@@ -88,13 +87,11 @@ def parse(cfg: DictConfig) -> LibraryParts:
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
     given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
     order = evolution_order(growth, STAGES, behaviours)
-    # The thesis's order under retraining only (as body_turns): a composed turn's head
-    # sub-network turns several bodies.
-    turn_order = str(cfg.turn_order) if growth == Growth.retrain else "forward"
+    turn_order = strategy.turn_order
     for name, genome in given.items():  # a kept turn is replayed in the order it was scored in
         recorded, servos = genome.training.get("turn_order", "forward"), genome.topology.servos
         kept = name.startswith("anticlockwise") and name not in order
-        if kept and turn_dispatch(servos, recorded) != turn_dispatch(servos, turn_order):
+        if kept and turn_plan(servos, recorded).order != turn_plan(servos, turn_order).order:
             raise UserError(
                 f"--genomes: {name} was evolved with turn_order={recorded}; give "
                 f"turn_order={recorded} (or train it anew: genomes=null)"
@@ -107,7 +104,6 @@ def parse(cfg: DictConfig) -> LibraryParts:
         tick_steps,
         growth,
         order,
-        turn_order,
     )
 
 
@@ -124,7 +120,7 @@ def _trial(parts: LibraryParts, modules: int, behaviour: str, baseline: float) -
         cfg.iterations,
     )
     if behaviour != "forward":
-        spec = turn_spec(spec, parts.turn_order)
+        spec = turn_spec(spec, parts.strategy.turn_order)
     return Trial(modules, behaviour, spec, max(baseline, 1e-6))
 
 
@@ -210,7 +206,9 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     folder.mkdir()
     for name, genome in sorted(library.genomes.items()):
         if name.startswith("anticlockwise"):  # replayed in the dispatch it was scored in
-            genome = replace(genome, training={**genome.training, "turn_order": parts.turn_order})
+            genome = replace(
+                genome, training={**genome.training, "turn_order": parts.strategy.turn_order}
+            )
         genome.save(folder / f"{name}.json")
     stages = [
         {"modules": b["modules"], "trained": b, "evolved": a}
@@ -221,7 +219,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         "command": COMMAND,
         "library": str(folder),
         "growth": parts.growth.value,
-        "turn_order": parts.turn_order,
+        "turn_order": parts.strategy.turn_order,
         "body_turns": OmegaConf.to_container(parts.cfg.body_turns)
         if parts.strategy.body_turns
         else [],
