@@ -26,6 +26,8 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
+from selfrep_cli.analysis.replication import scans_by_stage
+
 COLUMNS = (
     "run",
     "seed",
@@ -124,26 +126,23 @@ def _groups(runs: list[Path]) -> dict[str, list[Path]]:
 
 
 def scans(runs: list[Path]) -> str:
-    """Per group and stage body: the median scan and stage seconds over its stage rows."""
+    """Per group and stage body: the median scan and stage seconds over its stage rows
+    (`scans_by_stage`, what a replicate summary's `scans` holds, over the group's runs)."""
     lines = [
         "| group | modules | stage rows | median scan s | mean scan s | median stage s |",
         "|---|---|---|---|---|---|",
     ]
     for name, members in _groups(runs).items():
-        rows: dict[int, list[tuple[float, float]]] = {}
+        rows, turn_s = [], set()
         for run in members:
-            summary = json.loads((run / "summary.json").read_text())
-            turn_s = OmegaConf.load(run / ".hydra" / "config.yaml").replication.scan_turn_s
-            for r in summary["stages_table"]:
-                rows.setdefault(r["modules"], []).append(
-                    (r["scan_turns"] * turn_s, r["simulated_s"])
-                )
-        for modules, pairs in sorted(rows.items()):
-            scan = [p[0] for p in pairs]
-            stage = statistics.median(p[1] for p in pairs)
+            rows += json.loads((run / "summary.json").read_text())["stages_table"]
+            turn_s.add(OmegaConf.load(run / ".hydra" / "config.yaml").replication.scan_turn_s)
+        if len(turn_s) > 1:
+            raise SystemExit(f"error: group {name} mixes replication.scan_turn_s {turn_s}")
+        for modules, s in scans_by_stage(rows, turn_s.pop()).items():
             lines.append(
-                f"| {name} | {modules} | {len(pairs)} | {statistics.median(scan):.0f} "
-                f"| {statistics.mean(scan):.1f} | {stage:.1f} |"
+                f"| {name} | {modules} | {s['stages']} | {s['median_scan_s']:.0f} "
+                f"| {s['mean_scan_s']:.1f} | {s['median_stage_s']:.1f} |"
             )
     return "\n".join(lines)
 

@@ -115,12 +115,38 @@ def test_nothing_in_view_scans_in_discrete_turns_until_its_stage_runs_out_of_tim
     assert d.memory.state == State.scan
     assert d.memory.manoeuvre == "anticlockwise"
     assert d.scan_turns == 1 and d.look_in_s == POLICY.settings.scan_turn_s
-    # It cannot know the factory is empty; it scans until the world says time is up.
+    # It cannot know the factory is empty; it scans (in place, with wandering off) until
+    # the world says time is up.
+    in_place = ReplicationPolicy(ReplicationSettings(wander_after_s=0.0))
     for t in (10.0, 500.0, 5000.0):
-        assert POLICY.decide(d.memory, NOTHING_IN_VIEW, t=t).memory.state == State.scan
+        later = in_place.decide(d.memory, NOTHING_IN_VIEW, t=t)
+        assert later.memory.state == State.scan and later.scan_turns == 1
     out = dataclasses.replace(NOTHING_IN_VIEW, happened=(Happened(Change.out_of_time, 2),))
     d = POLICY.decide(d.memory, out, t=900.0)
     assert d.memory.state == State.done and d.memory.manoeuvre == "hold"
+
+
+def test_a_scan_that_sees_nothing_walks_on_then_scans_from_there_and_homes_if_it_sees():
+    s = POLICY.settings
+    d = POLICY.decide(Memory(), NOTHING_IN_VIEW, t=5.0)  # the scan's first look
+    t = 5.0 + s.wander_after_s - 1
+    d = POLICY.decide(d.memory, NOTHING_IN_VIEW, t=t)
+    assert d.memory.manoeuvre == "anticlockwise" and d.scan_turns == 1
+    d = POLICY.decide(d.memory, NOTHING_IN_VIEW, t=t + 1)
+    assert d.events[0][0] == "wanders" and d.events[0][1]["after_s"] == s.wander_after_s
+    assert d.memory.state == State.scan and d.memory.manoeuvre == "forward"
+    assert d.look_in_s == s.look_s and d.scan_turns == 0
+    walking = POLICY.decide(d.memory, NOTHING_IN_VIEW, t=t + 1 + s.look_s)
+    assert walking.memory.manoeuvre == "forward" and not walking.events
+    # A module seen on the way is homed on; the walk over, it scans again from there, for
+    # the whole of `wander_after_s` before it walks on again.
+    assert POLICY.decide(walking.memory, seen(2.0), t=t + 3).memory.state == State.home
+    end = t + 1 + s.wander_s
+    again = POLICY.decide(walking.memory, NOTHING_IN_VIEW, t=end)
+    assert again.memory.manoeuvre == "anticlockwise" and again.scan_turns == 1
+    still = POLICY.decide(again.memory, NOTHING_IN_VIEW, t=end + s.wander_after_s - 1)
+    assert still.memory.manoeuvre == "anticlockwise"
+    assert POLICY.decide(still.memory, NOTHING_IN_VIEW, t=end + s.wander_after_s).events
 
 
 def test_a_homing_organism_that_loses_its_module_scans_after_lost_looks():

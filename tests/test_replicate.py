@@ -162,6 +162,10 @@ def _colony_table_counts_the_failed_latches(out: Path, failures: int) -> None:
         str(len(turns)),
         f"{statistics.median(turns) * scan_s:.0f}",
     ]
+    # The summary says it too, for the run alone.
+    scans_3 = json.loads((out / "summary.json").read_text())["scans"]["3"]
+    assert scans_3["median_scan_s"] == statistics.median(turns) * scan_s
+    assert scans_3["stages"] == len(turns)
 
 
 def test_the_camera_detects_the_module_in_view(selfrep, genomes, tmp_path):
@@ -290,6 +294,7 @@ def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tm
         (["brain.delays=3"], "the shipped library (genomes=evolved) is for the default body"),
         (["body.module.length=0.12"], "give genomes=null to train the networks for this one"),
         (["eye_regions=0"], "eye_regions must be a whole number ≥ 1, got 0"),
+        (["replication.wander_s=0"], "replication.wander_after_s must be ≥ 0 seconds"),
         (
             ["factory=thesis", "factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"],
             "the factory has no stock",

@@ -3,6 +3,7 @@ often its eye was right."""
 
 from __future__ import annotations
 
+import statistics
 from pathlib import Path
 from typing import Any
 
@@ -105,6 +106,11 @@ def print_replication_report(summary: dict[str, Any]) -> None:
         f"organisms at the end: {', '.join(f'{n} ({m} modules)' for n, m in o['final'].items())}; "
         f"genomes {'identical' if o['identical_genomes'] else 'differ'}"
     )
+    if summary.get("scans"):
+        scans = ", ".join(
+            f"{m} modules {v['median_scan_s']:g} s" for m, v in summary["scans"].items()
+        )
+        console.print(f"median seconds of scan turns a stage, by body: {scans}")
     s = summary["snapshots"]
     if s["count"]:
         console.print(
@@ -216,6 +222,24 @@ def colony_outcome(history: ColonyHistory, digests: dict[str, str]) -> dict[str,
         "identical_genomes": len({digests.get(n) for n in alive}) <= 1
         and all(n in digests for n in alive),
         "parents": {n: b.parent for n, b in history.born.items() if b.parent},
+    }
+
+
+def scans_by_stage(stages: list[dict[str, Any]], scan_turn_s: float) -> dict[str, Any]:
+    """Per stage body (its modules): how long its stages spent in scan turns (the turns
+    times `replication.scan_turn_s`; median and mean) and how long they lasted (median):
+    what a library's faster turn buys a colony, compared run against run on one seed."""
+    by_modules: dict[int, list[dict[str, Any]]] = {}
+    for row in stages:
+        by_modules.setdefault(row["modules"], []).append(row)
+    return {
+        str(modules): {
+            "stages": len(rows),
+            "median_scan_s": statistics.median(r["scan_turns"] * scan_turn_s for r in rows),
+            "mean_scan_s": statistics.mean(r["scan_turns"] * scan_turn_s for r in rows),
+            "median_stage_s": statistics.median(r["simulated_s"] for r in rows),
+        }
+        for modules, rows in sorted(by_modules.items())
     }
 
 

@@ -7,7 +7,9 @@ tested on hand-made percepts (tests/test_policy.py). It knows nothing of the fac
 stock: a module is what the camera sees. The states:
 
     scan   turn in discrete turns (`scan_turn_s`), a snapshot after each, towards the side
-           where a module was last seen (anticlockwise at first); a module seen → home
+           where a module was last seen (anticlockwise at first); a module seen → home;
+           nothing seen for `wander_after_s`, it walks forward for `wander_s` (a
+           snapshot every `look_s`) and scans again from there
     home   forward, a snapshot every `look_s`; steer towards the module when its bearing is
            off by more than `steer_deg` (a turn until the next snapshot); a module seen
            less than `farther_share` the size of the one homed on a moment ago (within
@@ -60,6 +62,13 @@ class ReplicationSettings:
     stage_budget_s: float = 900.0
     look_s: float = 1.0
     scan_turn_s: float = 2.0
+    # A scan that has seen nothing for longer than the slowest body's full turn (155 s,
+    # the 3-module body of the shipped library) has nothing in the eye's reach: turning on
+    # the spot never brings a module into view, so the organism walks on for `wander_s`
+    # and scans from there (docs/colonies.md, "Wandering"). 0: it scans in place until
+    # its stage's time runs out.
+    wander_after_s: float = 180.0
+    wander_s: float = 30.0
     steer_deg: float = 8.0
     lost_looks: int = 4
     blind_s: float = 3.0
@@ -105,6 +114,10 @@ class ReplicationSettings:
         for key in ("stage_budget_s", "look_s", "scan_turn_s", "depart_s", "retry_s"):
             if not getattr(self, key) > 0:
                 raise UserError(f"replication.{key} must be positive seconds")
+        if self.wander_after_s < 0 or (self.wander_after_s and not self.wander_s > 0):
+            raise UserError(
+                "replication.wander_after_s must be ≥ 0 seconds (0: off) and wander_s positive"
+            )
         if not 0 < self.split_tolerance <= 0.5:
             raise UserError(
                 f"replication.split_tolerance must be in (0, 0.5] rad, got {self.split_tolerance}"
@@ -144,6 +157,8 @@ class Memory:
     last_side: str = "anticlockwise"  # where the module was last seen: scan that way
     home_since_s: float = 0.0  # when this homing began
     ignore_until_s: float = -1e9  # after giving up on a target: nothing is taken for one
+    scan_since_s: float | None = None  # the first look of this scan (None: not looked yet)
+    wander_until_s: float = -1e9  # walking on from a scan that saw nothing, until then
     depart_until_s: float = 0.0
 
 
@@ -221,9 +236,7 @@ class ReplicationPolicy:
                 )
                 self._home(d, percept, t)
             else:
-                d.scan_turns += 1
-                d.run(m.last_side)
-                d.look_in_s = s.scan_turn_s
+                self._scan_on(d, t)
             return d
         if s.home_give_up_s and t - m.home_since_s > s.home_give_up_s:
             d.event("gave up homing", after_s=t - m.home_since_s)
@@ -347,11 +360,33 @@ class ReplicationPolicy:
             d.run("anticlockwise" if off > 0 else "clockwise")
         d.look_in_s = s.look_s
 
+    def _scan_on(self, d: Decision, t: float) -> None:
+        """Nothing (new) seen while scanning: the next scan turn, or a walk on when the scan
+        has seen nothing for `wander_after_s`, and a new scan from where the walk ends."""
+        m, s = d.memory, self.settings
+        if m.scan_since_s is None:
+            m.scan_since_s = t
+        if t < m.wander_until_s:
+            d.look_in_s = s.look_s  # walking on
+            return
+        if m.wander_until_s > -1e9:  # the walk is over: a new scan from here
+            m.wander_until_s, m.scan_since_s = -1e9, t
+        if s.wander_after_s and t - m.scan_since_s >= s.wander_after_s:
+            d.event("wanders", after_s=t - m.scan_since_s, for_s=s.wander_s)
+            m.wander_until_s = t + s.wander_s
+            d.run("forward")
+            d.look_in_s = s.look_s
+            return
+        d.scan_turns += 1
+        d.run(m.last_side)
+        d.look_in_s = s.scan_turn_s
+
     def _scan(self, d: Decision) -> None:
         m = d.memory
         m.state = State.scan
         m.misses = 0
         m.target_seen_s = -1e9  # a new search: whatever it sees first is the target
+        m.scan_since_s, m.wander_until_s = None, -1e9
         d.run(m.last_side)
         d.scan_turns += 1
         d.look_in_s = self.settings.scan_turn_s

@@ -2,9 +2,8 @@
 modules and splits into two copies that carry its genome (thesis §4.2, stages 1–4).
 
 The job composes the rooms: it parses its config once into typed parts, trains (or loads)
-the eye's classifier and the organisms' sub-networks, builds the replication scene, runs
-it until every organism rests, logs it for Foxglove, and measures each stage's forward
-gait with the rollout manoeuvre uses (the fig. 5.6 analogue).
+the eye's classifier and the sub-networks, builds the replication scene, runs it until every
+organism rests, logs it for Foxglove, and measures each stage's gait (the fig. 5.6 analogue).
 """
 
 from __future__ import annotations
@@ -20,6 +19,7 @@ from selfrep_cli.analysis.replication import (
     print_replication_report,
     replication_figures,
     replication_outcome,
+    scans_by_stage,
 )
 from selfrep_cli.behaviour import Scene, Watcher
 from selfrep_cli.behaviour.eyes import Sensing, build_eye, oracle_for
@@ -226,7 +226,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
     faults = {**parts.faults.__dict__, "latch_failures": rules.latch_failures}
     outcome = replication_outcome(
         history, digests, factory, recorder.snapshots, str(parts.sensing), nearest, rules.failure
-    ) | {"faults": faults}
+    ) | {"faults": faults, "scans": scans_by_stage(history.stage_table(), settings.scan_turn_s)}
     summary = {
         "command": COMMAND,
         "stages": settings.stages,
