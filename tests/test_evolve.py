@@ -449,8 +449,9 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     """The default library: one network per stage body, the turns evolved, the walks kept
     as trained."""
     out = tmp_path / "library"
-    own = (  # the 4-module turn's own recipe
-        "body_turns=[{modules:4,evolve:{generations:2},turn_fitness:{kind:turn,refine_kind:pivot}}]"
+    own = (  # the 4-module turn's own recipe, the 3-module turn's own period
+        "body_turns=[{modules:4,evolve:{generations:2},turn_fitness:{kind:turn,refine_kind:pivot}},"
+        "{modules:3,period:12}]"
     )
     named = "experiment=library_thesis_turn"  # the thesis's order, the 4-module body's recipe
     args = ["evolve", "--library", named, "debug=evolve_library", own, "--out", str(out)]
@@ -480,6 +481,7 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         assert genome.training.get("evolved_on_bodies") == evolved, name
         order = "thesis" if name.startswith("anti") else None  # replayed as it was scored
         assert genome.training.get("turn_order") == order, name
+        assert genome.signal["period"] == (12 if name == "anticlockwise-2" else 24), name
     assert s["turn_order"] == "thesis"
     counts = topic_counts(out / "log.mcap")
     assert {t for t in counts if t.startswith("/evolve/")} == {
@@ -500,6 +502,8 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
     )
     assert code in (0, 1), err
     assert summary(tmp_path / "r")["growth"] == "retrain"
+    # Its networks have two periods: not composable, so no composed rows beside.
+    assert {r["growth"] for r in summary(tmp_path / "r")["stage_rollouts"]} == {"retrain"}
 
 
 @pytest.mark.parametrize(
@@ -509,7 +513,8 @@ def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
         (["turn_fitness.kind=stride"], "fitness.kind=stride scores walks"),
         (["turn_order=sideways"], "turn_order: Invalid value 'sideways'"),
         (["body_turns=[{modules:7}]"], "body_turns[0].modules must be a stage body"),
-        (["body_turns=[{modules:4,walk:1}]"], "body_turns[0] may set modules, evolve and"),
+        (["body_turns=[{modules:4,walk:1}]"], "body_turns[0] may set modules, period, evolve"),
+        (["body_turns=[{modules:3,period:2}]"], "body_turns[0].period must be 4 to 48 ticks"),
         (["body_turns=[{modules:4,evolve:5}]"], "body_turns[0].evolve must be a mapping"),
     ],
 )

@@ -143,12 +143,6 @@ def load_subnets(
             check_subnet(genome, name, delays, str(path))
             check_made_for(genome, made_for, str(path))
             given[name] = genome
-    periods = {n: g.period_ticks() for n, g in given.items()}
-    if len(set(periods.values())) > 1:
-        raise UserError(
-            f"--genomes {root}: the networks' waves have different periods {periods}; a "
-            f"composed brain needs one"
-        )
     if not given:
         raise UserError(f"--genomes {root} holds none of {', '.join(f'{n}.json' for n in names)}")
     return given
@@ -161,9 +155,12 @@ def plan_library(
     stages: int,
     given_dir: str | Path | None,
     delays: int,
+    periods: dict[str, int] | None = None,
 ) -> tuple[dict[str, Genome], dict[str, GenomeRecipe]]:
     """The sub-networks a run needs: those given (`--genomes`), and the recipes of the
-    rest. Retraining is compared with composition, so it needs composition's too."""
+    rest (`periods`: a sub-network's own training period in ticks, under retraining).
+    Retraining is compared with composition, so it needs composition's too; a composed
+    brain runs its sub-networks on one period, one retrained network per body needs not."""
     growths = {growth, Growth.compose}
     names = sorted({n for g in growths for n in subnet_names(g, stages)})
     if str(given_dir) == EVOLVED:
@@ -172,14 +169,28 @@ def plan_library(
         given = load_subnets(given_dir, names, delays, base.made_for or {}) if given_dir else {}
         check_evolved_for(given, growth, stages)
     recipes = {n: subnet_recipe(base, n, turn) for n in names if n not in given}
-    periods = {fundamental_period(r.wave) for r in recipes.values()}
-    periods |= {g.period_ticks() for g in given.values()}
-    if len(periods) > 1:
+    for name, period in (periods or {}).items():
+        if name in recipes:
+            recipes[name] = replace(recipes[name], wave=replace(recipes[name].wave, period=period))
+    found = {n: fundamental_period(r.wave) for n, r in recipes.items()}
+    found |= {n: g.period_ticks() for n, g in given.items()}
+    if growth == Growth.compose and len(set(found.values())) > 1:
         raise UserError(
-            f"the given genomes' wave period is not the one the missing sub-networks would be "
-            f"trained on (signal.period): {sorted(periods)}; a composed brain needs one"
+            f"the sub-networks' wave periods differ ({_periods(found)}); a composed brain "
+            f"runs them on one (signal.period, or --genomes of one period)"
         )
     return given, recipes
+
+
+def _periods(found: dict[str, float]) -> str:
+    return ", ".join(f"{n} {p:g}" for n, p in sorted(found.items()))
+
+
+def composable(genomes: dict[str, Genome], stages: int) -> bool:
+    """Whether composition's sub-networks among `genomes` share one period (a library
+    retrained per body with its own turn periods is not composed)."""
+    names = subnet_names(Growth.compose, stages)
+    return len({genomes[n].period_ticks() for n in names if n in genomes}) <= 1
 
 
 def _shipped(
@@ -205,10 +216,12 @@ def _shipped(
 def genome_libraries(
     genomes: dict[str, Genome], growth: Growth, stages: int
 ) -> dict[str, GenomeLibrary]:
-    """The run's library, and composition's beside retraining (its summary compares)."""
+    """The run's library, and composition's beside retraining (its summary compares),
+    where its sub-networks share one period."""
+    growths = [growth, Growth.compose] if composable(genomes, stages) else [growth]
     return {
         g: GenomeLibrary(g, {n: genomes[n] for n in subnet_names(g, stages)})
-        for g in dict.fromkeys([growth, Growth.compose])
+        for g in dict.fromkeys(growths)
     }
 
 

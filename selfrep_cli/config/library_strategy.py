@@ -1,8 +1,9 @@
 """How `selfrep evolve --library` evolves each sub-network: one strategy and fitness for the
 walks (`evolve`, `fitness`), the turns' fitness (`turn_fitness`), and under retraining the
 turns' dispatch (`turn_order`) and, for named stage bodies, a turn evolved otherwise
-(`body_turns`: each entry's `evolve` and `turn_fitness` merged over those), because no one
-recipe turns every body fastest on the spot (docs/evolution.md, "One recipe per body")."""
+(`body_turns`: each entry's `evolve` and `turn_fitness` merged over those, and its own
+training `period` in ticks), because no one recipe turns every body fastest on the spot
+(docs/evolution.md, "One recipe per body")."""
 
 from __future__ import annotations
 
@@ -18,6 +19,9 @@ from selfrep_cli.evolution.fitness import Fitness, FitnessSettings
 from selfrep_cli.evolution.settings import EvolveSettings
 
 ENTRY_KEYS = ("evolve", "turn_fitness")
+# A turn's own training period: at least the shortest wave the delay line and the tick
+# resolve well, at most the default's twice.
+PERIOD_TICKS = (4, 48)
 
 
 @dataclass(frozen=True)
@@ -42,6 +46,8 @@ class LibraryStrategy:
     turns: Recipe
     body_turns: dict[int, Recipe] = field(default_factory=dict)  # modules → the turn's recipe
     turn_order: str = "forward"  # the turns' dispatch (TurnOrder), recorded in each turn
+    # modules → the period (ticks) its turn is trained on, where not the signal's
+    turn_periods: dict[int, int] = field(default_factory=dict)
 
     def for_subnet(self, name: str, bodies: tuple[int, ...]) -> Recipe:
         """The recipe of sub-network `name`, scored on `bodies` (one, under retraining)."""
@@ -64,11 +70,13 @@ def parse_strategy(cfg: DictConfig, growth: Growth, bodies: tuple[int, ...]) -> 
     """Validate the strategies before any work; UserError names the bad value."""
     walks = _recipe(cfg.evolve, cfg.fitness, "forward")
     turns = _recipe(cfg.evolve, cfg.turn_fitness, "anticlockwise")
-    body_turns = {}
+    body_turns, turn_periods = {}, {}
     for n, entry in enumerate(cfg.body_turns or []):
         where = f"body_turns[{n}]"
-        if not isinstance(entry, DictConfig) or set(entry) - {"modules", *ENTRY_KEYS}:
-            raise UserError(f"{where} may set modules, {' and '.join(ENTRY_KEYS)}, got {entry}")
+        if not isinstance(entry, DictConfig) or set(entry) - {"modules", "period", *ENTRY_KEYS}:
+            raise UserError(
+                f"{where} may set modules, period, {' and '.join(ENTRY_KEYS)}, got {entry}"
+            )
         modules = entry.get("modules")
         if type(modules) is not int or modules not in bodies or modules in body_turns:
             raise UserError(
@@ -80,14 +88,20 @@ def parse_strategy(cfg: DictConfig, growth: Growth, bodies: tuple[int, ...]) -> 
                 raise UserError(
                     f"{where}.{key} must be a mapping of its settings, got {entry[key]}"
                 )
+        period = entry.get("period")
+        if period is not None:
+            low, high = PERIOD_TICKS
+            if type(period) is not int or not low <= period <= high:
+                raise UserError(f"{where}.period must be {low} to {high} ticks, got {period}")
+            turn_periods[modules] = period
         try:
             evolve = OmegaConf.merge(cfg.evolve, entry.get("evolve") or {})
             fitness = OmegaConf.merge(cfg.turn_fitness, entry.get("turn_fitness") or {})
             body_turns[modules] = _recipe(evolve, fitness, "anticlockwise")
         except (OmegaConfBaseException, UserError) as error:
             raise UserError(f"{where}: {error}".splitlines()[0]) from None
-    # A composed turn's sub-network turns several bodies, so under composition one recipe
-    # and forward's order serve them all.
+    # A composed turn's sub-network turns several bodies, so under composition one recipe,
+    # one period and forward's order serve them all.
     if growth != Growth.retrain:
         return LibraryStrategy(walks, turns)
-    return LibraryStrategy(walks, turns, body_turns, str(cfg.turn_order))
+    return LibraryStrategy(walks, turns, body_turns, str(cfg.turn_order), turn_periods)

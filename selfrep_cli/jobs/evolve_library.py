@@ -85,7 +85,14 @@ def parse(cfg: DictConfig) -> LibraryParts:
     turn = from_config(TurnSettings, cfg.turn)
     turn.validate(start.edges[0].servo.upper)
     base = replace(parse_recipe(cfg), seed=cfg.seed, made_for=made_for(start, controller.tick))
-    given, recipes = plan_library(base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays)
+    periods = {f"anticlockwise-{m - 1}": p for m, p in strategy.turn_periods.items()}
+    given, recipes = plan_library(
+        base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays, periods
+    )
+    if trained_before := sorted(set(periods) & set(given)):
+        raise UserError(
+            f"body_turns' period trains a turn anew, but --genomes holds {trained_before[0]}"
+        )
     order = evolution_order(growth, STAGES, behaviours)
     turn_order = strategy.turn_order
     for name, genome in given.items():  # a kept turn is replayed in the order it was scored in
