@@ -542,6 +542,10 @@ def test_a_given_turn_evolved_under_another_dispatch_is_refused(selfrep, tmp_pat
     kept = "behaviours=[forward]"  # the turns are kept as given, not evolved again
     code, _, err = selfrep(*args, kept, "turn_order=thesis", "debug=evolve_library")
     assert code == 2 and "turn_order=forward" in err and "Traceback" not in err, err
+    # A body's own training period trains its turn anew: not one --genomes holds.
+    period = "body_turns=[{modules:3,period:12}]"
+    code, _, err = selfrep(*args, period, "debug=evolve_library")
+    assert code == 2 and "--genomes holds anticlockwise-2" in err and "Traceback" not in err, err
 
 
 def test_evolved_genomes_are_also_scored_on_rollouts_they_were_not_evolved_on(serial_run: Path):
