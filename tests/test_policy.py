@@ -54,6 +54,21 @@ def test_a_module_well_to_one_side_is_turned_towards():
     assert d.memory.last_side == "clockwise"
 
 
+def test_a_fast_turning_body_looks_again_once_it_has_turned_a_step():
+    """With `turn_step_deg`, a homing turn lasts as long as the body's measured turn takes
+    to turn that far, never longer than `look_s` (a slow body keeps its look a second)."""
+    step = 4.0
+    fast = ReplicationPolicy(ReplicationSettings(turn_step_deg=step, turn_rates_deg_s=((4, 29.0),)))
+    d = fast.decide(Memory(), seen(20.0), t=10.0)  # three servos: the 4-module body
+    assert d.memory.manoeuvre == "anticlockwise"
+    assert d.look_in_s == pytest.approx(step / 29.0)
+    ahead = fast.decide(Memory(), seen(2.0), t=10.0)
+    assert ahead.memory.manoeuvre == "forward" and ahead.look_in_s == fast.settings.look_s
+    slow = ReplicationPolicy(ReplicationSettings(turn_step_deg=step, turn_rates_deg_s=((4, 2.0),)))
+    assert slow.decide(Memory(), seen(20.0), t=10.0).look_in_s == slow.settings.look_s
+    assert POLICY.decide(Memory(), seen(20.0), t=10.0).look_in_s == POLICY.settings.look_s
+
+
 def test_a_module_near_and_inside_the_turning_arc_is_backed_off_from():
     d = POLICY.decide(Memory(), seen(28.0, size=0.06, near=True), t=10.0)
     assert d.memory.manoeuvre == "backward"

@@ -295,6 +295,7 @@ def test_a_sweep_goes_on_past_a_job_out_of_time_and_exits_1(selfrep, genomes, tm
         (["body.module.length=0.12"], "give genomes=null to train the networks for this one"),
         (["eye_regions=0"], "eye_regions must be a whole number ≥ 1, got 0"),
         (["replication.wander_s=0"], "replication.wander_after_s must be ≥ 0 seconds"),
+        (["replication.turn_step_deg=-1"], "replication.turn_step_deg must be ≥ 0, got -1"),
         (
             ["factory=thesis", "factory.dispensers=[{x:1,y:0,yaw:0,stock:0}]"],
             "the factory has no stock",

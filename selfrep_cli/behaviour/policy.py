@@ -70,6 +70,14 @@ class ReplicationSettings:
     wander_after_s: float = 180.0
     wander_s: float = 30.0
     steer_deg: float = 8.0
+    # A homing turn (steering, avoiding) lasts until the next look, `look_s`; a body that
+    # turns fast overshoots there and swings about its target (docs/colonies.md, "Fast
+    # turns"). With a step, it looks again once its body has turned about this many degrees
+    # at its turn's measured rate (`turn_rates_deg_s`, from the job's stage rollouts), never
+    # later than `look_s`. 0: off.
+    turn_step_deg: float = 0.0
+    # (modules, degrees a second) of each stage body's turn: set by the job, not the config.
+    turn_rates_deg_s: tuple[tuple[int, float], ...] = ()
     lost_looks: int = 4
     blind_s: float = 3.0
     # The head swings with the gait, so a module near and to one side drops out of view
@@ -122,6 +130,8 @@ class ReplicationSettings:
             raise UserError(
                 f"replication.split_tolerance must be in (0, 0.5] rad, got {self.split_tolerance}"
             )
+        if self.turn_step_deg < 0:
+            raise UserError(f"replication.turn_step_deg must be ≥ 0, got {self.turn_step_deg}")
         if not self.steer_deg > 0 or self.lost_looks < 1 or self.blend_s < 0:
             raise UserError(
                 "replication.steer_deg must be positive, lost_looks ≥ 1 and blend_s ≥ 0"
@@ -250,7 +260,7 @@ class ReplicationPolicy:
         ):
             # Steer by where the target was a moment ago (the body turns a few degrees a
             # second at most).
-            self._steer(d, m.target_off_deg, m.target_near)
+            self._steer(d, m.target_off_deg, m.target_near, len(percept.joint_angles))
             return d
         if view.seen:
             m.misses = 0
@@ -269,6 +279,7 @@ class ReplicationPolicy:
             side = "anticlockwise" if percept.flow.avoid > 0 else "clockwise"
             d.event("avoiding", turn=side, parallax=list(percept.flow.parallax))
             d.run(side)
+            d.look_in_s = self._turn_look_s(len(percept.joint_angles))
         elif m.misses >= s.lost_looks:
             d.event("lost", after_looks=m.misses)
             self._scan(d)
@@ -338,9 +349,17 @@ class ReplicationPolicy:
         m.target_size, m.target_seen_s = view.size, t
         m.target_off_deg, m.target_near = off, view.near
         m.last_side = "anticlockwise" if off >= 0 else "clockwise"
-        self._steer(d, off, view.near)
+        self._steer(d, off, view.near, len(percept.joint_angles))
 
-    def _steer(self, d: Decision, off: float, near: bool) -> None:
+    def _turn_look_s(self, servos: int) -> float:
+        """When to look again after a homing turn of a body of `servos` servos begins."""
+        s = self.settings
+        rate = dict(s.turn_rates_deg_s).get(servos + 1)
+        if not s.turn_step_deg or not rate:
+            return s.look_s
+        return min(s.look_s, max(s.look_s / 10, s.turn_step_deg / rate))
+
+    def _steer(self, d: Decision, off: float, near: bool, servos: int) -> None:
         """Forward, or a turn until the next look, for a target `off` degrees from the
         body's heading. Near, a small sideways offset reads as a large bearing: go
         straight in unless it is well off to the side; well off to the side and near, it
@@ -358,6 +377,8 @@ class ReplicationPolicy:
             d.run("forward")
         else:
             d.run("anticlockwise" if off > 0 else "clockwise")
+            d.look_in_s = self._turn_look_s(servos)
+            return
         d.look_in_s = s.look_s
 
     def _scan_on(self, d: Decision, t: float) -> None:

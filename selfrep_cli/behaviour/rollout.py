@@ -248,6 +248,16 @@ def stage_walks(
     return rows
 
 
+def turn_rates(rows: list[dict], growth: str) -> tuple[tuple[int, float], ...]:
+    """(modules, degrees a second) of each stage body's turn under `growth`, from
+    `stage_walks`' rows: what an organism knows of how fast its own body turns."""
+    return tuple(
+        (r["modules"], 360.0 / r["scan_360_s"])
+        for r in rows
+        if r["growth"] == growth and r.get("scan_360_s")
+    )
+
+
 def default_spec(
     behaviour: str = "forward", modules: int = 4, iterations: int = 100
 ) -> RolloutSpec:

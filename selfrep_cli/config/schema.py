@@ -104,7 +104,9 @@ FactoryConfig = schema_of(
     FactorySettings, "FactoryConfig", nested={"dispensers": DispenserConfig, "rule": RuleConfig}
 )
 ReplicationConfig = schema_of(
-    ReplicationSettings, "ReplicationConfig", exclude=("stages", "generations")
+    ReplicationSettings,
+    "ReplicationConfig",
+    exclude=("stages", "generations", "turn_rates_deg_s"),
 )
 
 

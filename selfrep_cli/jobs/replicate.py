@@ -26,7 +26,7 @@ from selfrep_cli.behaviour.eyes import Sensing, build_eye, oracle_for
 from selfrep_cli.behaviour.gyro import GyroSpec
 from selfrep_cli.behaviour.policy import ReplicationSettings
 from selfrep_cli.behaviour.replication import ReplicationSetup, replication_scene
-from selfrep_cli.behaviour.rollout import stage_walks
+from selfrep_cli.behaviour.rollout import stage_walks, turn_rates
 from selfrep_cli.body.genotype import Chain
 from selfrep_cli.brain import Genome, GenomeLibrary, GenomeRecipe
 from selfrep_cli.brain.compose import Growth
@@ -153,17 +153,9 @@ def _simulate(parts: ReplicateParts, library: GenomeLibrary, classifier, log: Ru
     pictures = pictures_for(settings.generations)
     recorder = ReplicationRecorder(log, module, parts.camera, parts.eye.camera, pictures)
     setup = ReplicationSetup(
-        parts.factory,
-        module,
-        parts.chain.of(3),
-        library,
-        settings,
-        make_eye,
-        parts.lag_periods,
-        settings.blend_s,
-        lamp=parts.eye.lamp,
-        faults=parts.faults,
-    )
+        parts.factory, module, parts.chain.of(3), library, settings, make_eye,
+        parts.lag_periods, settings.blend_s, lamp=parts.eye.lamp, faults=parts.faults,
+    )  # fmt: skip
     with World(parts.physics, parts.friction) as world:
         scene = replication_scene(world, setup, parts.tick_steps, recorder.on_event, parts.seed)
         scene.on_look = recorder.look_logger(scene)
@@ -206,16 +198,19 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         timing["brain_training_s"] = time.perf_counter() - clock
         libraries = genome_libraries({**parts.given, **trained}, parts.growth, settings.stages)
         clock = time.perf_counter()
-        scene, recorder, simulated_s = _simulate(parts, libraries[parts.growth], classifier, log)
-        timing["simulation_s"] = time.perf_counter() - clock
-        clock = time.perf_counter()
-        # Each stage body's walk and turn, alone, as `selfrep manoeuvre` drives it.
+        # Each stage body's walk and turn, alone, as `selfrep manoeuvre` drives it; the
+        # organisms know their turns' rates from it (replication.turn_step_deg).
         walks = (parts.physics, parts.friction, parts.lag_periods, parts.tick_steps)
         stage_rows = stage_walks(
             libraries, settings.stages, parts.chain.of, *walks, parts.sample_every
         )
-        recorder.log_stage_rollouts(stage_rows, simulated_s)
+        rates = turn_rates(stage_rows, str(parts.growth))
+        parts = replace(parts, settings=replace(settings, turn_rates_deg_s=rates))
         timing["stage_rollouts_s"] = time.perf_counter() - clock
+        clock = time.perf_counter()
+        scene, recorder, simulated_s = _simulate(parts, libraries[parts.growth], classifier, log)
+        recorder.log_stage_rollouts(stage_rows, simulated_s)
+        timing["simulation_s"] = time.perf_counter() - clock
     clock = time.perf_counter()
     rules, digests = scene.rules, write_genomes(run_dir, scene.everyone)
     history = recorder.history(simulated_s)  # the colony's life, from its logged events
