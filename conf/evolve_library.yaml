@@ -43,8 +43,24 @@ evolve:
   refine_starts: 1
   # A library's sub-networks start from replicate's training: no fresh starts.
   fresh_starts: 0
-# Every turn in forward's dispatch order, under the recipe above. experiment=library_thesis_turn
-# turns the 4-module body in the thesis's 2 → 1 → 3 with its own recipe (body_turns):
-# docs/evolution.md, "One recipe per body".
-turn_order: forward
-body_turns: []
+# Each stage body's turn on the wave period and recipe that turned it fastest on the spot
+# (docs/evolution.md, "One recipe per body"; docs/experiments.md, "A period per body"): the
+# 3-module turn trained on a 12-tick wave and refined under pivot; the 4-module turn in the
+# thesis's 2 → 1 → 3 with `selfrep evolve`'s recipe; the 5-module turn on an 8-tick wave,
+# refined under pivot; the 6-module turn by the recipe above. The walks stay as trained (24
+# ticks). Under brain.growth=retrain only (a composed brain runs one period, forward's
+# order and one recipe). experiment=library_spin is the library before: every turn by the
+# recipe above, on 24 ticks, in forward's order.
+turn_order: thesis
+body_turns:
+  - modules: 3
+    period: 12
+    turn_fitness: {kind: spin, refine_kind: pivot}
+    evolve: {refine_generations: 30, refine_starts: 2}
+  - modules: 4
+    turn_fitness: {kind: turn, refine_kind: pivot}
+    evolve: {sigma0: 0.1, generations: 60, restarts: 6, refine_generations: 30, refine_starts: 2}
+  - modules: 5
+    period: 8
+    turn_fitness: {kind: spin, refine_kind: pivot}
+    evolve: {refine_generations: 30, refine_starts: 2}
