@@ -134,6 +134,26 @@ def test_composition_shares_a_sub_network_between_bodies_and_retraining_does_not
         check_evolved_for({"anticlockwise-3": turn}, Growth.compose, 4)
 
 
+def test_eq_4_2_composes_each_stage_body_from_the_2_and_3_servo_sub_networks():
+    """Stage 2 one 3-servo net, stage 3 two 2-servo nets, stage 4 one of each."""
+    from selfrep_cli.brain.compose import GenomeLibrary, Growth
+
+    def net(servos: int) -> Genome:
+        scaling = MinMaxScaling(lo=-0.4 * np.ones(servos), hi=0.4 * np.ones(servos))
+        model = FocusedTDNN(FtdnnTopology(servos=servos)).double()
+        return Genome.from_model(model, scaling, 0.5, wave_to_dict(WaveSpec(servos, lag=0)), {})
+
+    genomes = {f"{b}-{n}": net(n) for b in ("forward", "anticlockwise") for n in (2, 3)}
+    library = GenomeLibrary(Growth.compose, genomes)
+    parts = {n: [p.name for p in library.brains(n)["forward"].parts] for n in (2, 3, 4, 5)}
+    assert parts == {
+        2: ["forward-2"],
+        3: ["forward-3"],
+        4: ["forward-2", "forward-2"],
+        5: ["forward-3", "forward-2"],
+    }
+
+
 def test_the_mirrored_genome_is_the_exact_mirror_image():
     torch.manual_seed(1)
     wave = WaveSpec(servos=3, lag=0, pulse_servos=(0,), pulse_level=-0.3)

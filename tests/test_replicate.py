@@ -61,14 +61,11 @@ def test_four_stages_end_in_two_three_module_copies_with_identical_genomes(oracl
     assert s["factory"]["modules_taken"] == 3
     assert [r["ended_by"] for r in s["stages_table"]] == ["dock", "dock", "dock", "fission"]
     assert [r["modules"] for r in s["stages_table"]] == [3, 4, 5, 6]
-    # eq. 4.2: stage 2 one 3-servo net, stage 3 two 2-servo nets, stage 4 one of each.
+    # One network per stage body (eq. 4.2's composition: tests/test_brain.py); the shipped
+    # library's turns run on more than one period, so no composed rows beside.
     forward = {r["stage"]: r["composition"]["forward"] for r in s["stage_rollouts"]}
-    assert forward == {
-        1: ["forward-2"],
-        2: ["forward-3"],
-        3: ["forward-2", "forward-2"],
-        4: ["forward-3", "forward-2"],
-    }
+    assert forward == {1: ["forward-2"], 2: ["forward-3"], 3: ["forward-4"], 4: ["forward-5"]}
+    assert {r["growth"] for r in s["stage_rollouts"]} == {"retrain"}
     assert s["timing"]["real_time_factor"] > 1 and s["timing"]["simulated_s"] > 0
     homing = s["homing_to_dock"]  # every dock here follows a homing
     assert homing["count"] == s["factory"]["modules_taken"]
@@ -424,9 +421,9 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
         proc.communicate(timeout=60)
 
 
-def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
-    """The thesis's hand-placed world and eye (the largest region only, as
-    experiment=replication runs it) at seed 0."""
+def test_two_generations_end_with_four_organisms(selfrep, composed_genomes, tmp_path):
+    """The thesis's hand-placed world, eye (the largest region only) and composed brain, as
+    experiment=replication runs them, at seed 0."""
     code, _, err, out = run(
         selfrep,
         tmp_path,
@@ -438,8 +435,9 @@ def test_two_generations_end_with_four_organisms(selfrep, genomes, tmp_path):
         "factory=thesis",
         "eye_regions=1",
         "eye=thesis",
+        "brain.growth=compose",
         "--genomes",
-        str(genomes),
+        str(composed_genomes),
     )
     assert code == 0, err
     s = summary(out)

@@ -62,20 +62,21 @@ class ReplicationSettings:
     stage_budget_s: float = 900.0
     look_s: float = 1.0
     scan_turn_s: float = 2.0
-    # A scan that has seen nothing for longer than the slowest body's full turn (155 s,
-    # the 3-module body of the shipped library) has nothing in the eye's reach: turning on
-    # the spot never brings a module into view, so the organism walks on for `wander_s`
-    # and scans from there (docs/colonies.md, "Wandering"). 0: it scans in place until
-    # its stage's time runs out.
+    # A scan that has seen nothing for longer than any body's full turn (the slowest
+    # measured, 155 s, the 3-module body of experiment=library_spin's library) has nothing
+    # in the eye's reach: turning on the spot never brings a module into view, so the
+    # organism walks on for `wander_s` and scans from there (docs/colonies-previous.md,
+    # "Wandering"). 0: it scans in place until its stage's time runs out.
     wander_after_s: float = 180.0
     wander_s: float = 30.0
     steer_deg: float = 8.0
-    # A homing turn (steering, avoiding) lasts until the next look, `look_s`; a body that
-    # turns fast overshoots there and swings about its target (docs/colonies.md, "Fast
-    # turns"). With a step, it looks again once its body has turned about this many degrees
-    # at its turn's measured rate (`turn_rates_deg_s`, from the job's stage rollouts), never
-    # later than `look_s`. 0: off.
-    turn_step_deg: float = 0.0
+    # A homing turn (steering, avoiding) that lasts until the next look, `look_s`, swings a
+    # fast-turning body past its target (the shipped library's 4-module body turns about
+    # 29° a second): colonies of 8 took longer, up to several times (docs/colonies.md, "The
+    # per-body library"). So it looks again once its body has turned about this many degrees (half
+    # the steering band, `steer_deg`) at its turn's measured rate (`turn_rates_deg_s`,
+    # from the job's stage rollouts), never later than `look_s`. 0: until the next look.
+    turn_step_deg: float = 4.0
     # (modules, degrees a second) of each stage body's turn: set by the job, not the config.
     turn_rates_deg_s: tuple[tuple[int, float], ...] = ()
     lost_looks: int = 4
