@@ -446,8 +446,8 @@ def test_a_library_evolves_every_sub_network_on_its_stage_bodies(selfrep, tmp_pa
 
 
 def test_a_retrained_library_evolves_one_turn_per_stage_body(selfrep, tmp_path):
-    """The default library: one network per stage body, the turns evolved, the walks kept
-    as trained."""
+    """A retrained library (here experiment=library_thesis_turn's, with a body's own
+    period): one network per stage body, the turns evolved, the walks kept as trained."""
     out = tmp_path / "library"
     own = (  # the 4-module turn's own recipe, the 3-module turn's own period
         "body_turns=[{modules:4,evolve:{generations:2},turn_fitness:{kind:turn,refine_kind:pivot}},"
@@ -542,10 +542,11 @@ def test_a_given_turn_evolved_under_another_dispatch_is_refused(selfrep, tmp_pat
     kept = "behaviours=[forward]"  # the turns are kept as given, not evolved again
     code, _, err = selfrep(*args, kept, "turn_order=thesis", "debug=evolve_library")
     assert code == 2 and "turn_order=forward" in err and "Traceback" not in err, err
-    # A body's own training period trains its turn anew: not one --genomes holds.
-    period = "body_turns=[{modules:3,period:12}]"
+    # A turn evolved from a given start keeps its wave: another period asked is refused.
+    period = "body_turns=[{modules:3,period:8}]"
     code, _, err = selfrep(*args, period, "debug=evolve_library")
-    assert code == 2 and "--genomes holds anticlockwise-2" in err and "Traceback" not in err, err
+    assert code == 2 and "holds anticlockwise-2 on a 12-tick wave" in err, err
+    assert "Traceback" not in err, err
 
 
 def test_evolved_genomes_are_also_scored_on_rollouts_they_were_not_evolved_on(serial_run: Path):

@@ -162,6 +162,11 @@ def test_a_scan_that_sees_nothing_walks_on_then_scans_from_there_and_homes_if_it
     still = POLICY.decide(again.memory, NOTHING_IN_VIEW, t=end + s.wander_after_s - 1)
     assert still.memory.manoeuvre == "anticlockwise"
     assert POLICY.decide(still.memory, NOTHING_IN_VIEW, t=end + s.wander_after_s).events
+    # A body whose turn takes longer than that (1° a second) first turns all the way round.
+    slow = ReplicationPolicy(ReplicationSettings(turn_rates_deg_s=((3, 1.0),)))
+    first = slow.decide(Memory(), NOTHING_IN_VIEW, t=0.0)
+    assert not slow.decide(first.memory, NOTHING_IN_VIEW, t=s.wander_after_s).events
+    assert slow.decide(first.memory, NOTHING_IN_VIEW, t=360.0).events[0][0] == "wanders"
 
 
 def test_a_homing_organism_that_loses_its_module_scans_after_lost_looks():

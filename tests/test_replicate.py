@@ -66,6 +66,9 @@ def test_four_stages_end_in_two_three_module_copies_with_identical_genomes(oracl
     forward = {r["stage"]: r["composition"]["forward"] for r in s["stage_rollouts"]}
     assert forward == {1: ["forward-2"], 2: ["forward-3"], 3: ["forward-4"], 4: ["forward-5"]}
     assert {r["growth"] for r in s["stage_rollouts"]} == {"retrain"}
+    # Each body's turn rate, as its organisms knew it (replication.turn_step_deg).
+    rates = {str(r["modules"]): 360.0 / r["scan_360_s"] for r in s["stage_rollouts"]}
+    assert s["turn_rates_deg_s"] == pytest.approx(rates) and len(rates) == 4
     assert s["timing"]["real_time_factor"] > 1 and s["timing"]["simulated_s"] > 0
     homing = s["homing_to_dock"]  # every dock here follows a homing
     assert homing["count"] == s["factory"]["modules_taken"]
@@ -381,7 +384,10 @@ def test_live_streams_the_scene_to_a_websocket_client(genomes, tmp_path):
         "--genomes",
         str(genomes),
         "factory=thesis",
+        # A spare out of reach and a long stage: the run outlasts the client's connection
+        # under a loaded CI (at 900 s it once ended first); the test stops it.
         "factory.dispensers=[{x:30,y:30,yaw:0,stock:1}]",
+        "replication.stage_budget_s=7200",
     )
 
     async def scene_frame(ws) -> bytes:

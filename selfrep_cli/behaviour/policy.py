@@ -62,10 +62,10 @@ class ReplicationSettings:
     stage_budget_s: float = 900.0
     look_s: float = 1.0
     scan_turn_s: float = 2.0
-    # A scan that has seen nothing for longer than any body's full turn (the slowest
-    # measured, 155 s, the 3-module body of experiment=library_spin's library) has nothing
-    # in the eye's reach: turning on the spot never brings a module into view, so the
-    # organism walks on for `wander_s` and scans from there (docs/colonies-previous.md,
+    # A scan that has seen nothing for this long, and for a full turn of its body (at the
+    # turn's measured rate, where known: a trained turn takes minutes), has nothing in the
+    # eye's reach: turning on the spot never brings a module into view, so the organism
+    # walks on for `wander_s` and scans from there (docs/colonies-previous.md,
     # "Wandering"). 0: it scans in place until its stage's time runs out.
     wander_after_s: float = 180.0
     wander_s: float = 30.0
@@ -247,7 +247,7 @@ class ReplicationPolicy:
                 )
                 self._home(d, percept, t)
             else:
-                self._scan_on(d, t)
+                self._scan_on(d, t, len(percept.joint_angles))
             return d
         if s.home_give_up_s and t - m.home_since_s > s.home_give_up_s:
             d.event("gave up homing", after_s=t - m.home_since_s)
@@ -259,8 +259,8 @@ class ReplicationPolicy:
             self._another_farther(m, view.size, t)
             or self._elsewhere(m, _off_heading_deg(percept), t)
         ):
-            # Steer by where the target was a moment ago (the body turns a few degrees a
-            # second at most).
+            # Steer by where the target was a moment ago (what the body turned since is
+            # within `jump_deg`).
             self._steer(d, m.target_off_deg, m.target_near, len(percept.joint_angles))
             return d
         if view.seen:
@@ -382,10 +382,13 @@ class ReplicationPolicy:
             return
         d.look_in_s = s.look_s
 
-    def _scan_on(self, d: Decision, t: float) -> None:
+    def _scan_on(self, d: Decision, t: float, servos: int) -> None:
         """Nothing (new) seen while scanning: the next scan turn, or a walk on when the scan
-        has seen nothing for `wander_after_s`, and a new scan from where the walk ends."""
+        has seen nothing for `wander_after_s` and (where the body's turn rate is known) for
+        a full turn, and a new scan from where the walk ends."""
         m, s = d.memory, self.settings
+        rate = dict(s.turn_rates_deg_s).get(servos + 1)
+        wander_after_s = max(s.wander_after_s, 360.0 / rate if rate else 0.0)
         if m.scan_since_s is None:
             m.scan_since_s = t
         if t < m.wander_until_s:
@@ -393,7 +396,7 @@ class ReplicationPolicy:
             return
         if m.wander_until_s > -1e9:  # the walk is over: a new scan from here
             m.wander_until_s, m.scan_since_s = -1e9, t
-        if s.wander_after_s and t - m.scan_since_s >= s.wander_after_s:
+        if s.wander_after_s and t - m.scan_since_s >= wander_after_s:
             d.event("wanders", after_s=t - m.scan_since_s, for_s=s.wander_s)
             m.wander_until_s = t + s.wander_s
             d.run("forward")

@@ -89,11 +89,13 @@ def parse(cfg: DictConfig) -> LibraryParts:
     given, recipes = plan_library(
         base, turn, growth, STAGES, cfg.genomes, cfg.brain.delays, periods
     )
-    if trained_before := sorted(set(periods) & set(given)):
-        raise UserError(
-            f"body_turns' period trains a turn anew, but --genomes holds {trained_before[0]}"
-        )
     order = evolution_order(growth, STAGES, behaviours)
+    for name in sorted(set(periods) & set(order) & set(given)):  # evolved from a given start
+        if given[name].period_ticks() != periods[name]:
+            raise UserError(
+                f"--genomes holds {name} on a {given[name].period_ticks():g}-tick wave; "
+                f"body_turns asks {periods[name]} ticks (body_turns=[] keeps the given wave)"
+            )
     turn_order = strategy.turn_order
     for name, genome in given.items():  # a kept turn is replayed in the order it was scored in
         recorded, servos = genome.training.get("turn_order", "forward"), genome.topology.servos

@@ -231,6 +231,7 @@ def main(cfg: DictConfig) -> dict[str, Any]:
         **outcome,
         "vision_training": vision_metrics,
         "stage_rollouts": stage_rows,
+        "turn_rates_deg_s": dict(parts.settings.turn_rates_deg_s),  # what its organisms knew
         "sub_networks": {n: {"attempts": a} for n, a in attempts.items()},
         "artefacts": sources,  # which it made and which it reused (artefacts.py)
         "run_directory": str(run_dir),
